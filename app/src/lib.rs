@@ -1,0 +1,1 @@
+//! porofrac application library: case schema, units, output, drivers.
