@@ -1,1 +1,3 @@
 //! porofrac application library: case schema, units, output, drivers.
+pub mod output;
+pub mod units; pub mod config;

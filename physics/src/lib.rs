@@ -1,1 +1,31 @@
-//! placeholder
+//! `porofrac-physics`: elements, quadrature, pointwise kernels, constitutive laws and
+//! assembly of residuals and Jacobians for porofrac (DESIGN.md sections 3 and 4).
+//!
+//! SI units throughout: coordinates in m, stresses and moduli in Pa, force densities in
+//! N/m^3, tractions in Pa. Tension is positive.
+//!
+//! - [`fe`]: shapes (gmsh node order), quadrature, isoparametric tabulation of cells
+//!   and facets.
+//! - [`kernels`]: pointwise residual (f0, f1) and Jacobian (g0..g3) functions, one file
+//!   per PDE term.
+//! - [`materials`]: constitutive parameters with validation.
+//! - [`assembly`]: physics-agnostic element loops writing into [`assembly::MatrixSink`]
+//!   and [`assembly::VectorSink`] (implemented by the app for PETSc), plus
+//!   post-processing integrals.
+//! - [`terms`]: kernels bound to materials and loads as [`assembly::VolumeTerm`] and
+//!   [`assembly::BoundaryTerm`] (elasticity, body force, traction, pressure) and stress
+//!   post-processing.
+//!
+//! No dependency on PETSc, MPI or the mesh crate: the app adapts them to the traits of
+//! [`assembly`].
+
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+// Element loops index several arrays with the same small indices.
+#![allow(clippy::needless_range_loop)]
+
+pub mod assembly;
+pub mod fe;
+pub mod kernels;
+pub mod materials;
+pub mod terms;

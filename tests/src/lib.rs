@@ -1,1 +1,138 @@
-//! End-to-end tests live in tests/tests/*.rs; they run the release `porofrac` binary.
+//! Helpers for porofrac's end-to-end tests (tests/tests/*.rs): they run the release `porofrac`
+//! binary on real cases, on one or several MPI ranks, and read what it wrote.
+//!
+//! Run through `ci/test`, which builds the binary first (`cargo build --release -p porofrac`).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+/// The workspace root.
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+}
+
+/// The porofrac binary of the same profile as this test (target/release or target/debug).
+pub fn porofrac() -> PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    // target/<profile>/deps/<test>-<hash>
+    let profile_dir = exe.parent().unwrap().parent().unwrap();
+    let bin = profile_dir.join("porofrac");
+    assert!(bin.exists(), "{} is missing: build it first (cargo build -p porofrac)", bin.display());
+    bin
+}
+
+/// A case file under cases/.
+pub fn case(name: &str) -> PathBuf {
+    root().join("cases").join(name).join("case.toml")
+}
+
+/// Result of one run.
+pub struct Run {
+    /// Exit code (None when killed by the timeout).
+    pub code: Option<i32>,
+    /// Captured standard output.
+    pub stdout: String,
+    /// Captured standard error.
+    pub stderr: String,
+}
+
+impl Run {
+    /// Panics with the run's output unless it exited 0.
+    pub fn ok(self) -> Run {
+        assert_eq!(self.code, Some(0), "porofrac failed:\nstdout:\n{}\nstderr:\n{}", self.stdout, self.stderr);
+        self
+    }
+}
+
+fn run_with_timeout(mut cmd: Command, timeout: Duration) -> Run {
+    cmd.stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped());
+    cmd.env("OMPI_ALLOW_RUN_AS_ROOT", "1").env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1");
+    cmd.env("OMPI_MCA_btl", "self,vader,tcp").env("OMPI_MCA_btl_base_warn_component_unused", "0");
+    let mut child = cmd.spawn().expect("cannot start the command");
+    // Read the pipes on threads so a chatty child cannot block on a full pipe.
+    let mut out = child.stdout.take().unwrap();
+    let mut err = child.stderr.take().unwrap();
+    let t_out = std::thread::spawn(move || {
+        let mut s = String::new();
+        std::io::Read::read_to_string(&mut out, &mut s).ok();
+        s
+    });
+    let t_err = std::thread::spawn(move || {
+        let mut s = String::new();
+        std::io::Read::read_to_string(&mut err, &mut s).ok();
+        s
+    });
+    let start = Instant::now();
+    let code = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status.code();
+        }
+        if start.elapsed() > timeout {
+            child.kill().ok();
+            child.wait().ok();
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    Run { code, stdout: t_out.join().unwrap(), stderr: t_err.join().unwrap() }
+}
+
+/// Runs `porofrac <args>` on `ranks` MPI ranks (`mpirun -n ranks --oversubscribe`), killing it
+/// after `timeout_s` seconds (a hang shows up as `code == None`).
+pub fn mpirun(ranks: usize, args: &[&str], timeout_s: u64) -> Run {
+    let mut cmd = Command::new("mpirun");
+    cmd.args(["-n", &ranks.to_string(), "--oversubscribe"]).arg(porofrac()).args(args);
+    run_with_timeout(cmd, Duration::from_secs(timeout_s))
+}
+
+/// Runs porofrac without mpirun (MPI singleton).
+pub fn porofrac_run(args: &[&str], timeout_s: u64) -> Run {
+    let mut cmd = Command::new(porofrac());
+    cmd.args(args);
+    run_with_timeout(cmd, Duration::from_secs(timeout_s))
+}
+
+/// Writes a variant of a case into `dir`: its mesh file made absolute and `edits` applied as
+/// (old text, new text) replacements on case.toml. Returns the new case file.
+pub fn case_variant(name: &str, dir: &Path, edits: &[(&str, &str)]) -> PathBuf {
+    let src = case(name);
+    let mut text = std::fs::read_to_string(&src).unwrap();
+    for (old, new) in edits {
+        assert!(text.contains(old), "{} has no {old:?}", src.display());
+        text = text.replacen(old, new, 1);
+    }
+    // Mesh files stay where the case is.
+    let folder = src.parent().unwrap();
+    for ext in ["geo", "msh"] {
+        if let Some(start) = text.find(&format!(".{ext}\"")) {
+            let open = text[..start].rfind('"').unwrap();
+            let file = text[open + 1..start + ext.len() + 1].to_string();
+            text = text.replacen(&format!("\"{file}\""), &format!("\"{}\"", folder.join(&file).display()), 1);
+        }
+    }
+    let path = dir.join("case.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Reads `<out>/summary.json`.
+pub fn summary(out: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(out.join("summary.json")).expect("summary.json missing");
+    serde_json::from_str(&text).expect("summary.json is not JSON")
+}
+
+/// Debian's python3, which sees python3-h5py, python3-meshio and python3-paraview.
+pub const PYTHON: &str = "/usr/bin/python3";
+
+/// A script under tests/python/.
+pub fn script(name: &str) -> PathBuf {
+    root().join("tests").join("python").join(name)
+}
+
+/// Runs a command (no MPI) with a timeout.
+pub fn command(program: &str, args: &[&str], timeout_s: u64) -> Run {
+    let mut cmd = Command::new(program);
+    cmd.args(args);
+    run_with_timeout(cmd, Duration::from_secs(timeout_s))
+}

@@ -1,0 +1,728 @@
+//! Time-series output: one HDF5 file written collectively over MPI-IO plus an XDMF 3 index that
+//! ParaView (and meshio) open.
+//!
+//! # Files
+//!
+//! `<dir>/<name>.h5`:
+//!
+//! | path                    | shape                          | type | content                        |
+//! |-------------------------|--------------------------------|------|--------------------------------|
+//! | `/mesh/geometry`        | `N x 3`                        | f64  | node coordinates (m)           |
+//! | `/mesh/topology`        | `M x nodes_per_cell`           | i64  | global node numbers, XDMF order|
+//! | `/mesh_<k>/...`         | as `/mesh`                     |      | mesh k >= 1 ([`Writer::new_mesh`]) |
+//! | `/step_<s>`             | group, attribute `time` (f64)  |      | output step s = 0, 1, ...      |
+//! | `/step_<s>/<field>`     | `N` or `N x c` (`M`, `M x c`)  | f64  | point (cell) field             |
+//!
+//! Scalars are stored 1-D, other fields as rows of `c` components (3 vector, 6 symmetric
+//! tensor, 9 full tensor, row-major).
+//!
+//! `<dir>/<name>.xdmf`: a `Temporal` collection with one `Uniform` grid `step_<s>` per completed
+//! step. Each grid references its mesh's `geometry` and `topology` datasets and carries one
+//! `Attribute` per field (`Center` `Node`/`Cell`, `AttributeType` `Scalar`/`Vector`/`Tensor6`/
+//! `Tensor`). HDF5 references name the file only (`<name>.h5:/step_0/displacement`) so the
+//! folder can be moved. Rank 0 rewrites the `.xdmf` atomically at every [`Writer::end_step`]: a
+//! run that dies leaves an index of the steps completed so far.
+//!
+//! # Parallel model
+//!
+//! Every method is collective over the communicator given to [`Writer::create`]: all ranks call
+//! them in the same order with the same names, times and global sizes. Rank `r` passes its own
+//! contiguous block of rows (nodes `[node_offset, node_offset + n_owned)`, likewise cells).
+//! Arguments are checked on every rank and the verdicts exchanged before any collective HDF5 call,
+//! so a mistake on one rank becomes an error on all ranks instead of a deadlock.
+//!
+//! Data rows go through hyperslab selections of each rank's own rows. `hdf5-metno` 0.15 offers no
+//! safe way to set the MPI-IO transfer mode, so the data transfer itself is independent
+//! (`H5FD_MPIO_INDEPENDENT`) while all metadata operations are collective.
+//!
+//! # Room for later
+//!
+//! A topology change (crack growth) is [`Writer::new_mesh`]: later steps reference
+//! `/mesh_<k>`. A second grid per step (crack interface cells) fits by turning each step grid into
+//! a `Spatial` collection; the HDF5 layout would gain `/step_<s>/crack/<field>`.
+
+mod h5;
+mod xdmf;
+
+use mpi::topology::SimpleCommunicator;
+use mpi::traits::*;
+use std::collections::hash_map::DefaultHasher;
+use std::hash::{Hash, Hasher};
+use std::path::{Path, PathBuf};
+use xdmf::{Center, Document, FieldRef, MeshRef, StepRef};
+
+/// Cell types the writer knows, with connectivity given in gmsh node order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CellType {
+    /// 3-node triangle.
+    Tri3,
+    /// 6-node triangle (gmsh order = XDMF/VTK order: vertices, then edges 01, 12, 20).
+    Tri6,
+    /// 4-node tetrahedron.
+    Tet4,
+    /// 10-node tetrahedron. Gmsh orders the last two edge nodes (2,3) then (1,3); XDMF/VTK
+    /// order them (1,3) then (2,3), so local nodes 8 and 9 are swapped on output.
+    Tet10,
+}
+
+impl CellType {
+    /// Number of nodes per cell.
+    pub fn nodes_per_cell(self) -> usize {
+        match self {
+            CellType::Tri3 => 3,
+            CellType::Tri6 => 6,
+            CellType::Tet4 => 4,
+            CellType::Tet10 => 10,
+        }
+    }
+
+    /// XDMF 3 `TopologyType` name.
+    pub fn xdmf_name(self) -> &'static str {
+        match self {
+            CellType::Tri3 => "Triangle",
+            CellType::Tri6 => "Triangle_6",
+            CellType::Tet4 => "Tetrahedron",
+            CellType::Tet10 => "Tetrahedron_10",
+        }
+    }
+
+    /// For each XDMF local node, the gmsh local node it is taken from.
+    fn gmsh_of_xdmf(self) -> &'static [usize] {
+        match self {
+            CellType::Tri3 => &[0, 1, 2],
+            CellType::Tri6 => &[0, 1, 2, 3, 4, 5],
+            CellType::Tet4 => &[0, 1, 2, 3],
+            CellType::Tet10 => &[0, 1, 2, 3, 4, 5, 6, 7, 9, 8],
+        }
+    }
+}
+
+/// Failure of an output operation. Every variant names the file concerned.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    /// A file-system operation failed (create directory, write, fsync, rename, ...).
+    #[error("cannot {action} {}: {source}", path.display())]
+    Io {
+        /// What was being attempted, e.g. "create directory".
+        action: &'static str,
+        /// The file or directory concerned.
+        path: PathBuf,
+        /// The operating-system error (e.g. "No space left on device").
+        source: std::io::Error,
+    },
+    /// An HDF5 call failed.
+    #[error("HDF5 error in {} while {what}: {source}", path.display())]
+    Hdf5 {
+        /// The HDF5 file.
+        path: PathBuf,
+        /// What was being done, e.g. "writing /step_3/stress".
+        what: String,
+        /// The HDF5 error stack.
+        source: ::hdf5::Error,
+    },
+    /// The caller asked for something inconsistent (wrong lengths, bad names, order of calls).
+    #[error("invalid output request for {}: {msg}", path.display())]
+    Invalid {
+        /// The file the request was for.
+        path: PathBuf,
+        /// What is wrong.
+        msg: String,
+    },
+    /// Another rank failed in this collective operation; its own error says why.
+    #[error("output to {} failed on rank {rank} while {what}", path.display())]
+    OtherRank {
+        /// The file the operation was for.
+        path: PathBuf,
+        /// The first rank that failed.
+        rank: usize,
+        /// The operation, or the failing rank's message when it is known.
+        what: String,
+    },
+}
+
+/// Result of output operations.
+pub type Result<T, E = OutputError> = std::result::Result<T, E>;
+
+/// A block of rows owned by this rank out of a global table.
+#[derive(Debug, Clone, Copy)]
+struct Rows {
+    n_global: usize,
+    offset: usize,
+    n_owned: usize,
+}
+
+/// The step currently being written.
+struct OpenStep {
+    index: usize,
+    time: f64,
+    group: ::hdf5::Group,
+    fields: Vec<FieldRef>,
+}
+
+/// Collective writer of a mesh and a time series of point and cell fields (see the module
+/// documentation for the file layout).
+///
+/// Call [`Writer::create`], then per output step [`Writer::begin_step`], any number of
+/// [`Writer::point_field`] / [`Writer::cell_field`], and [`Writer::end_step`]; finally
+/// [`Writer::close`] (dropping the writer also closes the file, collectively as well).
+pub struct Writer {
+    comm: SimpleCommunicator,
+    h5_path: PathBuf,
+    xdmf_path: PathBuf,
+    file: Option<::hdf5::File>,
+    doc: Document,
+    nodes: Rows,
+    cells: Rows,
+    open: Option<OpenStep>,
+}
+
+impl std::fmt::Debug for Writer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Writer")
+            .field("h5_path", &self.h5_path)
+            .field("steps", &self.doc.steps.len())
+            .field("meshes", &self.doc.meshes.len())
+            .finish()
+    }
+}
+
+/// Stable (per build) fingerprint of values that must agree across ranks.
+fn fingerprint<T: Hash + ?Sized>(v: &T) -> u64 {
+    let mut h = DefaultHasher::new();
+    v.hash(&mut h);
+    h.finish()
+}
+
+/// Exchanges every rank's verdict on a step of a collective operation (and a fingerprint of the
+/// arguments that must be identical everywhere). Returns the local error if there is one, else
+/// an [`OutputError::OtherRank`] if any rank failed or disagrees, else `Ok`.
+fn agree<T>(
+    comm: &SimpleCommunicator,
+    path: &Path,
+    what: &str,
+    key: u64,
+    local: Result<T>,
+) -> Result<T> {
+    let size = comm.size() as usize;
+    let mine = [u64::from(local.is_ok()), key];
+    let mut all = vec![0u64; 2 * size];
+    comm.all_gather_into(&mine[..], &mut all[..]);
+    let value = local?;
+    if let Some(r) = (0..size).find(|&r| all[2 * r] == 0) {
+        return Err(OutputError::OtherRank {
+            path: path.to_path_buf(),
+            rank: r,
+            what: what.to_string(),
+        });
+    }
+    if let Some(r) = (0..size).find(|&r| all[2 * r + 1] != key) {
+        return Err(OutputError::Invalid {
+            path: path.to_path_buf(),
+            msg: format!("{what}: arguments differ between rank {r} and rank {}", comm.rank()),
+        });
+    }
+    Ok(value)
+}
+
+/// Broadcasts the outcome of an operation done by rank 0 alone. Rank 0 returns its own result;
+/// the others return `Ok` or an [`OutputError::OtherRank`] carrying rank 0's message.
+fn root_outcome(comm: &SimpleCommunicator, path: &Path, local: Result<()>) -> Result<()> {
+    let root = comm.process_at_rank(0);
+    let is_root = comm.rank() == 0;
+    let mut msg = match (&local, is_root) {
+        (Err(e), true) => e.to_string().into_bytes(),
+        _ => Vec::new(),
+    };
+    // 0: success; n + 1: failure with an n-byte message.
+    let mut code: u64 = if is_root && local.is_err() {
+        msg.len() as u64 + 1
+    } else {
+        0
+    };
+    root.broadcast_into(&mut code);
+    if code > 1 {
+        msg.resize(code as usize - 1, 0);
+        root.broadcast_into(&mut msg[..]);
+    }
+    if is_root {
+        return local;
+    }
+    if code == 0 {
+        Ok(())
+    } else {
+        Err(OutputError::OtherRank {
+            path: path.to_path_buf(),
+            rank: 0,
+            what: String::from_utf8_lossy(&msg).into_owned(),
+        })
+    }
+}
+
+/// Checks that the blocks `(offset, n_owned)` of all ranks tile `[0, n_global)` exactly.
+fn check_tiling(comm: &SimpleCommunicator, rows: Rows, what: &str) -> std::result::Result<(), String> {
+    let size = comm.size() as usize;
+    let mine = [rows.offset as u64, rows.n_owned as u64, rows.n_global as u64];
+    let mut all = vec![0u64; 3 * size];
+    comm.all_gather_into(&mine[..], &mut all[..]);
+    let mut blocks: Vec<(u64, u64, usize)> = (0..size)
+        .map(|r| (all[3 * r], all[3 * r + 1], r))
+        .collect();
+    if let Some(r) = (0..size).find(|&r| all[3 * r + 2] != rows.n_global as u64) {
+        return Err(format!(
+            "global number of {what} is {} on rank {r} but {} on rank {}",
+            all[3 * r + 2],
+            rows.n_global,
+            comm.rank()
+        ));
+    }
+    blocks.sort_unstable();
+    let mut next = 0u64;
+    for (offset, n, r) in blocks {
+        if n == 0 {
+            continue;
+        }
+        if offset != next {
+            return Err(format!(
+                "{what} rows of rank {r} start at {offset}, expected {next} \
+                 (blocks must tile 0..{} without gaps or overlaps)",
+                rows.n_global
+            ));
+        }
+        next = offset + n;
+    }
+    if next != rows.n_global as u64 {
+        return Err(format!(
+            "owned {what} rows add up to {next}, but the global number is {}",
+            rows.n_global
+        ));
+    }
+    Ok(())
+}
+
+/// Checks a user-supplied name used in HDF5 paths and XDMF references.
+fn check_name(kind: &str, name: &str) -> std::result::Result<(), String> {
+    if name.is_empty() || name == "." || name == ".." {
+        return Err(format!("{kind} name {name:?} is empty or reserved"));
+    }
+    if let Some(c) = name.chars().find(|c| matches!(c, '/' | '\\' | ':') || c.is_control()) {
+        return Err(format!("{kind} name {name:?} contains {c:?}"));
+    }
+    Ok(())
+}
+
+impl Writer {
+    /// Creates `<dir>/<name>.h5` (collective, MPI-IO; an existing file is truncated and a stale
+    /// `<dir>/<name>.xdmf` removed) and writes the mesh once to `/mesh`.
+    ///
+    /// `owned_coords` are this rank's node rows `[node_offset, node_offset + len)` out of
+    /// `n_global_nodes` (2D meshes pass z = 0). `owned_cells` is this rank's flat connectivity
+    /// (`nodes_per_cell` global node numbers per cell, gmsh local order) for the cell rows
+    /// `[cell_offset, ...)` out of `n_global_cells`. The blocks of all ranks must tile the
+    /// global tables. `dir` is created (rank 0) if missing.
+    #[allow(clippy::too_many_arguments)]
+    pub fn create(
+        comm: &SimpleCommunicator,
+        dir: &Path,
+        name: &str,
+        cell_type: CellType,
+        n_global_nodes: usize,
+        node_offset: usize,
+        owned_coords: &[[f64; 3]],
+        n_global_cells: usize,
+        cell_offset: usize,
+        owned_cells: &[usize],
+    ) -> Result<Writer> {
+        let h5_name = format!("{name}.h5");
+        let h5_path = dir.join(&h5_name);
+        let xdmf_path = dir.join(format!("{name}.xdmf"));
+        let local = check_name("output", name).map_err(|msg| OutputError::Invalid {
+            path: h5_path.clone(),
+            msg,
+        });
+        agree(comm, &h5_path, "checking the output name", fingerprint(name), local)?;
+        let (nodes, cells) = check_mesh(
+            comm,
+            &h5_path,
+            0,
+            cell_type,
+            (n_global_nodes, node_offset, owned_coords),
+            (n_global_cells, cell_offset, owned_cells),
+        )?;
+
+        let prepared = if comm.rank() == 0 {
+            prepare_dir(dir, &xdmf_path)
+        } else {
+            Ok(())
+        };
+        root_outcome(comm, &h5_path, prepared)?;
+
+        let comm = comm.duplicate();
+        let file = h5::create_file(&comm, &h5_path).map_err(|source| OutputError::Hdf5 {
+            path: h5_path.clone(),
+            what: "creating the file (MPI-IO)".into(),
+            source,
+        });
+        let file = agree(&comm, &h5_path, "creating the file", 0, file)?;
+
+        let mut writer = Writer {
+            comm,
+            h5_path,
+            xdmf_path,
+            file: Some(file),
+            doc: Document {
+                name: name.to_string(),
+                h5_file: h5_name,
+                meshes: Vec::new(),
+                steps: Vec::new(),
+            },
+            nodes: Rows {
+                n_global: 0,
+                offset: 0,
+                n_owned: 0,
+            },
+            cells: Rows {
+                n_global: 0,
+                offset: 0,
+                n_owned: 0,
+            },
+            open: None,
+        };
+        writer.write_mesh(cell_type, nodes, cells, owned_coords, owned_cells)?;
+        Ok(writer)
+    }
+
+    /// Writes a new mesh to `/mesh_<k>` (k = 1, 2, ...) that the following steps refer to, e.g.
+    /// after crack growth changed the topology. Arguments as in [`Writer::create`]. Must not be
+    /// called inside a step.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new_mesh(
+        &mut self,
+        cell_type: CellType,
+        n_global_nodes: usize,
+        node_offset: usize,
+        owned_coords: &[[f64; 3]],
+        n_global_cells: usize,
+        cell_offset: usize,
+        owned_cells: &[usize],
+    ) -> Result<()> {
+        let local = match &self.open {
+            Some(s) => Err(self.invalid(format!("new_mesh inside step {} (call end_step first)", s.index))),
+            None => Ok(()),
+        };
+        agree(&self.comm, &self.h5_path, "starting a new mesh", 0, local)?;
+        let (nodes, cells) = check_mesh(
+            &self.comm,
+            &self.h5_path,
+            self.doc.meshes.len(),
+            cell_type,
+            (n_global_nodes, node_offset, owned_coords),
+            (n_global_cells, cell_offset, owned_cells),
+        )?;
+        self.write_mesh(cell_type, nodes, cells, owned_coords, owned_cells)
+    }
+
+    /// Opens output step `k` (0, 1, ...) at `time` (s): creates `/step_<k>` with attribute
+    /// `time`. Times must be finite and strictly increasing (ParaView merges equal times).
+    pub fn begin_step(&mut self, time: f64) -> Result<()> {
+        let index = self.doc.steps.len();
+        let last = self.doc.steps.last().map(|s| s.time);
+        let local = if let Some(s) = &self.open {
+            Err(self.invalid(format!("begin_step while step {} is open", s.index)))
+        } else if !time.is_finite() {
+            Err(self.invalid(format!("step time {time} is not finite")))
+        } else if last.is_some_and(|t| time <= t) {
+            Err(self.invalid(format!(
+                "step time {time:?} is not after the previous step time {:?}",
+                last.unwrap_or_default()
+            )))
+        } else {
+            Ok(())
+        };
+        let what = format!("beginning step {index}");
+        agree(&self.comm, &self.h5_path, &what, time.to_bits(), local)?;
+
+        let group_name = format!("step_{index}");
+        let group = self
+            .file()
+            .create_group(&group_name)
+            .and_then(|g| h5::write_f64_attr(&g, "time", time).map(|()| g))
+            .map_err(|source| self.h5_err(format!("creating /{group_name}"), source));
+        let group = agree(&self.comm, &self.h5_path, &what, 0, group)?;
+        self.open = Some(OpenStep {
+            index,
+            time,
+            group,
+            fields: Vec::new(),
+        });
+        Ok(())
+    }
+
+    /// Writes the point field `name` of the open step: `ncomp` (1 scalar, 3 vector, 6 symmetric
+    /// tensor xx yy zz xy yz xz, 9 tensor row-major) values per owned node, row-major. 2D
+    /// vectors are padded to 3 components by the caller.
+    pub fn point_field(&mut self, name: &str, ncomp: usize, owned_rows: &[f64]) -> Result<()> {
+        self.field(Center::Node, name, ncomp, owned_rows)
+    }
+
+    /// Writes the cell field `name` of the open step: `ncomp` values per owned cell (see
+    /// [`Writer::point_field`]).
+    pub fn cell_field(&mut self, name: &str, ncomp: usize, owned_rows: &[f64]) -> Result<()> {
+        self.field(Center::Cell, name, ncomp, owned_rows)
+    }
+
+    /// Closes the open step: flushes the HDF5 file, then rank 0 rewrites `<name>.xdmf` atomically
+    /// (`<name>.xdmf.tmp`, fsync, rename). If the `.xdmf` cannot be written the error is
+    /// returned on every rank, the previous `.xdmf` stays in place and the step is still listed
+    /// by the next successful `end_step`.
+    pub fn end_step(&mut self) -> Result<()> {
+        let local = match &self.open {
+            None => Err(self.invalid("end_step without begin_step".into())),
+            Some(_) => Ok(()),
+        };
+        agree(&self.comm, &self.h5_path, "ending a step", 0, local)?;
+        let step = self.open.take().expect("checked above");
+        let what = format!("flushing step {}", step.index);
+        drop(step.group);
+        let flushed = self
+            .file()
+            .flush()
+            .map_err(|source| self.h5_err(what.clone(), source));
+        self.doc.steps.push(StepRef {
+            index: step.index,
+            time: step.time,
+            mesh: self.doc.meshes.len() - 1,
+            fields: step.fields,
+        });
+        agree(&self.comm, &self.h5_path, &what, 0, flushed)?;
+        self.write_xdmf()
+    }
+
+    /// Flushes and closes the HDF5 file (collective). A step still open is left out of the
+    /// `.xdmf` (its data stays in the `.h5`).
+    pub fn close(mut self) -> Result<()> {
+        self.open = None;
+        let file = self.file.take().expect("file is open until close");
+        let closed = file.close().map_err(|source| self.h5_err("closing".into(), source));
+        agree(&self.comm, &self.h5_path, "closing the file", 0, closed)
+    }
+
+    /// Path of the HDF5 file.
+    pub fn h5_path(&self) -> &Path {
+        &self.h5_path
+    }
+
+    /// Path of the XDMF index.
+    pub fn xdmf_path(&self) -> &Path {
+        &self.xdmf_path
+    }
+
+    /// Number of completed steps.
+    pub fn n_steps(&self) -> usize {
+        self.doc.steps.len()
+    }
+
+    fn file(&self) -> &::hdf5::File {
+        self.file.as_ref().expect("file is open until close")
+    }
+
+    fn invalid(&self, msg: String) -> OutputError {
+        OutputError::Invalid {
+            path: self.h5_path.clone(),
+            msg,
+        }
+    }
+
+    fn h5_err(&self, what: String, source: ::hdf5::Error) -> OutputError {
+        OutputError::Hdf5 {
+            path: self.h5_path.clone(),
+            what,
+            source,
+        }
+    }
+
+    fn field(&mut self, center: Center, name: &str, ncomp: usize, owned_rows: &[f64]) -> Result<()> {
+        let (rows, kind) = match center {
+            Center::Node => (self.nodes, "point"),
+            Center::Cell => (self.cells, "cell"),
+        };
+        let local = match &self.open {
+            None => Err(format!("{kind} field {name:?} outside a step (call begin_step first)")),
+            Some(step) => check_name("field", name).and_then(|()| {
+                if xdmf::attribute_type(ncomp).is_none() {
+                    Err(format!(
+                        "{kind} field {name:?} has {ncomp} components; expected 1, 3, 6 or 9"
+                    ))
+                } else if step.fields.iter().any(|f| f.name == name) {
+                    Err(format!("field {name:?} written twice in step {}", step.index))
+                } else if owned_rows.len() != rows.n_owned * ncomp {
+                    Err(format!(
+                        "{kind} field {name:?}: {} values given, expected {} owned rows x {ncomp}",
+                        owned_rows.len(),
+                        rows.n_owned
+                    ))
+                } else {
+                    Ok(())
+                }
+            }),
+        }
+        .map_err(|msg| self.invalid(msg));
+        let index = self.open.as_ref().map_or(0, |s| s.index);
+        let what = format!("writing {kind} field /step_{index}/{name}");
+        let key = fingerprint(&(name, ncomp, kind));
+        agree(&self.comm, &self.h5_path, &what, key, local)?;
+
+        let step = self.open.as_mut().expect("checked above");
+        let written = h5::write_rows(&step.group, name, rows.n_global, ncomp, rows.offset, owned_rows)
+            .map(|_| ())
+            .map_err(|source| OutputError::Hdf5 {
+                path: self.h5_path.clone(),
+                what: what.clone(),
+                source,
+            });
+        agree(&self.comm, &self.h5_path, &what, 0, written)?;
+        step.fields.push(FieldRef {
+            name: name.to_string(),
+            center,
+            ncomp,
+            dataset: format!("/step_{index}/{name}"),
+        });
+        Ok(())
+    }
+
+    /// Writes a checked mesh (see [`check_mesh`]) to `/mesh` (first) or `/mesh_<k>`.
+    fn write_mesh(
+        &mut self,
+        cell_type: CellType,
+        nodes: Rows,
+        cells: Rows,
+        owned_coords: &[[f64; 3]],
+        owned_cells: &[usize],
+    ) -> Result<()> {
+        let group_name = mesh_group(self.doc.meshes.len());
+        let npc = cell_type.nodes_per_cell();
+        let what = format!("writing mesh {group_name}");
+        let geometry: Vec<f64> = owned_coords.iter().flatten().copied().collect();
+        let perm = cell_type.gmsh_of_xdmf();
+        let topology: Vec<i64> = owned_cells
+            .chunks_exact(npc)
+            .flat_map(|c| perm.iter().map(move |&g| c[g] as i64))
+            .collect();
+        let written = self
+            .file()
+            .create_group(&group_name)
+            .and_then(|g| {
+                h5::write_rows(&g, "geometry", nodes.n_global, 3, nodes.offset, &geometry)?;
+                h5::write_rows(&g, "topology", cells.n_global, npc, cells.offset, &topology)?;
+                Ok(())
+            })
+            .map_err(|source| self.h5_err(what.clone(), source));
+        agree(&self.comm, &self.h5_path, &what, 0, written)?;
+
+        self.doc.meshes.push(MeshRef {
+            group: group_name,
+            topology_type: cell_type.xdmf_name(),
+            nodes_per_cell: npc,
+            n_nodes: nodes.n_global,
+            n_cells: cells.n_global,
+        });
+        self.nodes = nodes;
+        self.cells = cells;
+        Ok(())
+    }
+
+    /// Rank 0 renders and atomically replaces the `.xdmf`; the outcome is shared with all ranks.
+    fn write_xdmf(&self) -> Result<()> {
+        let local = if self.comm.rank() == 0 {
+            xdmf::write_atomic(&self.xdmf_path, self.doc.render().as_bytes()).map_err(|e| {
+                OutputError::Io {
+                    action: e.action,
+                    path: e.path,
+                    source: e.source,
+                }
+            })
+        } else {
+            Ok(())
+        };
+        root_outcome(&self.comm, &self.xdmf_path, local)
+    }
+}
+
+/// HDF5 group of mesh `k`.
+fn mesh_group(k: usize) -> String {
+    if k == 0 {
+        "/mesh".to_string()
+    } else {
+        format!("/mesh_{k}")
+    }
+}
+
+/// Checks (collectively) mesh `k`'s arguments: connectivity length, node numbers in range, and
+/// that the node and cell blocks of all ranks tile the global tables. Returns the row blocks.
+fn check_mesh(
+    comm: &SimpleCommunicator,
+    path: &Path,
+    k: usize,
+    cell_type: CellType,
+    (n_global_nodes, node_offset, owned_coords): (usize, usize, &[[f64; 3]]),
+    (n_global_cells, cell_offset, owned_cells): (usize, usize, &[usize]),
+) -> Result<(Rows, Rows)> {
+    let npc = cell_type.nodes_per_cell();
+    let nodes = Rows {
+        n_global: n_global_nodes,
+        offset: node_offset,
+        n_owned: owned_coords.len(),
+    };
+    let cells = Rows {
+        n_global: n_global_cells,
+        offset: cell_offset,
+        n_owned: owned_cells.len() / npc,
+    };
+    let local = if owned_cells.len() % npc != 0 {
+        Err(format!(
+            "{} connectivity entries is not a multiple of {npc} ({cell_type:?})",
+            owned_cells.len()
+        ))
+    } else if let Some(i) = owned_cells.iter().position(|&n| n >= n_global_nodes) {
+        Err(format!(
+            "cell {} refers to node {}, but there are {n_global_nodes} nodes",
+            cell_offset + i / npc,
+            owned_cells[i]
+        ))
+    } else {
+        Ok(())
+    };
+    // Both tilings are checked on every rank (they are collective); a local error wins.
+    let node_tiling = check_tiling(comm, nodes, "node");
+    let cell_tiling = check_tiling(comm, cells, "cell");
+    let group = mesh_group(k);
+    let local = local
+        .and(node_tiling)
+        .and(cell_tiling)
+        .map_err(|msg| OutputError::Invalid {
+            path: path.to_path_buf(),
+            msg: format!("mesh {group}: {msg}"),
+        });
+    let what = format!("checking mesh {group}");
+    agree(comm, path, &what, fingerprint(&(npc, k)), local)?;
+    Ok((nodes, cells))
+}
+
+/// Rank 0: creates the output directory and removes a stale index from an earlier run.
+fn prepare_dir(dir: &Path, xdmf_path: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|source| OutputError::Io {
+        action: "create directory",
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    match std::fs::remove_file(xdmf_path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(OutputError::Io {
+            action: "remove stale index",
+            path: xdmf_path.to_path_buf(),
+            source: e,
+        }),
+        _ => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,76 @@
+//! Collective error handling: one failing rank ends every rank with one message and one exit code.
+//!
+//! Every phase of a run ends with [`agree`]: the ranks learn together whether any of them failed.
+//! The lowest failing rank prints its message; all ranks return the same exit code, so `mpirun`
+//! exits with it and no rank is left waiting in a collective call.
+
+use mpi::collective::SystemOperation;
+use mpi::topology::SimpleCommunicator;
+use mpi::traits::*;
+use std::fmt;
+
+/// Exit code for bad input: configuration, mesh, group names, material values.
+pub const EXIT_INPUT: i32 = 2;
+/// Exit code for a failure while running: PETSc errors, solver divergence, output errors.
+pub const EXIT_RUNTIME: i32 = 1;
+
+/// An error that ends the run, with the exit code it maps to.
+#[derive(Debug)]
+pub struct Fatal {
+    /// Process exit code.
+    pub code: i32,
+    /// One paragraph for the user, or `None` when another rank reports the error.
+    pub message: Option<String>,
+}
+
+impl Fatal {
+    /// Bad input (exit 2).
+    pub fn input(msg: impl fmt::Display) -> Self {
+        Fatal { code: EXIT_INPUT, message: Some(msg.to_string()) }
+    }
+
+    /// Failure while running (exit 1).
+    pub fn runtime(msg: impl fmt::Display) -> Self {
+        Fatal { code: EXIT_RUNTIME, message: Some(msg.to_string()) }
+    }
+}
+
+impl From<petsc::Error> for Fatal {
+    fn from(e: petsc::Error) -> Self {
+        Fatal::runtime(e)
+    }
+}
+
+/// Collective: returns `Ok` on every rank when no rank failed; otherwise every rank gets an
+/// error carrying the exit code of the lowest failing rank, and only that rank keeps its message.
+pub fn agree<T>(world: &SimpleCommunicator, result: Result<T, Fatal>) -> Result<T, Fatal> {
+    let size = world.size();
+    let mine = if result.is_err() { world.rank() } else { size };
+    let mut first = size;
+    world.all_reduce_into(&mine, &mut first, SystemOperation::min());
+    if first == size {
+        return result;
+    }
+    let mut code = match &result {
+        Err(f) => f.code,
+        Ok(_) => 0,
+    };
+    world.process_at_rank(first).broadcast_into(&mut code);
+    let message = match result {
+        Err(f) if world.rank() == first => f.message,
+        _ => None,
+    };
+    Err(Fatal { code, message })
+}
+
+/// Makes a panic on any rank end the whole job at once (MPI_Abort) instead of leaving the other
+/// ranks waiting in a collective call. The panic message is still printed.
+pub fn abort_all_ranks_on_panic() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        default(info);
+        if mpi::environment::is_initialized() && !mpi::environment::is_finalized() {
+            SimpleCommunicator::world().abort(70);
+        }
+    }));
+}

@@ -1,0 +1,5 @@
+/* Headers bound by petsc-sys (bindgen). petscsnes.h pulls in KSP, PC, Mat, Vec, IS, DM and petscsys. */
+#include <petscsys.h>
+#include <petscsnes.h>
+#include <petscksp.h>
+#include <petscdm.h>

@@ -1,0 +1,318 @@
+//! Volume terms and the cell loops for residual vectors and Jacobian matrices.
+
+use super::cell::CellEval;
+use super::{check_fields, AssemblyError, CellSet, DofValues, Field, MatrixSink, VectorSink};
+use crate::fe::Shape;
+use crate::kernels::{Tangent, Tensor, Vector};
+
+/// A field's value and gradient at a quadrature point.
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct FieldPoint {
+    /// Number of components.
+    pub ncomp: usize,
+    /// Value `u[c]` (components `0..ncomp`).
+    pub value: Vector,
+    /// Gradient `grad[c][d] = du_c/dx_d` (1/m times the field's unit).
+    pub grad: Tensor,
+}
+
+/// Everything a volume kernel sees at one quadrature point.
+#[derive(Copy, Clone, Debug)]
+pub struct Point<'a> {
+    /// Spatial dimension (2 or 3).
+    pub dim: usize,
+    /// Coordinates (m).
+    pub x: [f64; 3],
+    /// All fields, in the order given to the assembly call.
+    pub fields: &'a [FieldPoint],
+}
+
+/// Pointwise residual of the test field: terms add to `f0[c]` and `f1[c][d]`.
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct PointResidual {
+    /// Coefficient of the test function value.
+    pub f0: Vector,
+    /// Coefficient of the test function gradient.
+    pub f1: Tensor,
+}
+
+/// Pointwise Jacobian block (test field, trial field): terms add to it.
+/// `g0[c][e]`, `g1[c][e][f]`, `g2[c][e][d]`, `g3[c][e][d][f]` with c, e the test and
+/// trial components and d, f the test and trial derivative directions.
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct PointJacobian {
+    /// d f0[c] / d u[e].
+    pub g0: Tensor,
+    /// d f0[c] / d grad u[e][f].
+    pub g1: [[[f64; 3]; 3]; 3],
+    /// d f1[c][d] / d u[e].
+    pub g2: [[[f64; 3]; 3]; 3],
+    /// d f1[c][d] / d grad u[e][f].
+    pub g3: Tangent,
+}
+
+/// Which of g0..g3 a term fills for a trial field.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub struct Couplings {
+    /// Uses g0.
+    pub g0: bool,
+    /// Uses g1.
+    pub g1: bool,
+    /// Uses g2.
+    pub g2: bool,
+    /// Uses g3.
+    pub g3: bool,
+}
+
+impl Couplings {
+    /// No dependence on the trial field.
+    pub const NONE: Couplings = Couplings {
+        g0: false,
+        g1: false,
+        g2: false,
+        g3: false,
+    };
+    /// Only g3 (e.g. elasticity).
+    pub const G3: Couplings = Couplings {
+        g3: true,
+        ..Couplings::NONE
+    };
+    /// Only g0 (e.g. storage / mass terms).
+    pub const G0: Couplings = Couplings {
+        g0: true,
+        ..Couplings::NONE
+    };
+    /// True if any block is used.
+    pub fn any(self) -> bool {
+        self.g0 || self.g1 || self.g2 || self.g3
+    }
+    /// Union.
+    pub fn or(self, o: Couplings) -> Couplings {
+        Couplings {
+            g0: self.g0 || o.g0,
+            g1: self.g1 || o.g1,
+            g2: self.g2 || o.g2,
+            g3: self.g3 || o.g3,
+        }
+    }
+}
+
+/// A volume PDE term contributing to the equation of one test field: it binds pointwise
+/// kernels to materials and loads. Several terms of one assembly call share the cell
+/// loop; their contributions add.
+pub trait VolumeTerm {
+    /// Index (into the fields of the assembly call) of the test field. Default 0.
+    fn test_field(&self) -> usize {
+        0
+    }
+    /// Quadrature degree wanted on cells of `shape`; a call uses the largest over its
+    /// terms.
+    fn quadrature_degree(&self, shape: Shape) -> usize;
+    /// Add this term's f0 / f1 at point `p` of `cell`.
+    fn residual(&self, cell: usize, p: &Point<'_>, r: &mut PointResidual);
+    /// Which Jacobian kernels depend on trial field `trial`. Default none.
+    fn couplings(&self, trial: usize) -> Couplings {
+        let _ = trial;
+        Couplings::NONE
+    }
+    /// Add this term's g0..g3 for trial field `trial` at point `p` of `cell`.
+    fn jacobian(&self, cell: usize, trial: usize, p: &Point<'_>, j: &mut PointJacobian) {
+        let _ = (cell, trial, p, j);
+    }
+}
+
+fn check_terms<E>(terms: &[&dyn VolumeTerm], nfields: usize) -> Result<(), AssemblyError<E>> {
+    for (k, t) in terms.iter().enumerate() {
+        if t.test_field() >= nfields {
+            return Err(AssemblyError::Setup(format!(
+                "volume term {k} tests field {} but only {nfields} fields were given",
+                t.test_field()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Add the residual of `terms` over the cells of `set` into `sink`, evaluating `fields`
+/// at `state`. Each cell adds one block per test field, with that field's DOFs.
+pub fn assemble_residual<V, S>(
+    set: &CellSet<'_>,
+    fields: &[Field<'_>],
+    state: &V,
+    terms: &[&dyn VolumeTerm],
+    sink: &mut S,
+) -> Result<(), AssemblyError<S::Error>>
+where
+    V: DofValues + ?Sized,
+    S: VectorSink + ?Sized,
+{
+    check_fields(fields)?;
+    check_terms(terms, fields.len())?;
+    let by_field: Vec<Vec<&dyn VolumeTerm>> = (0..fields.len())
+        .map(|i| terms.iter().copied().filter(|t| t.test_field() == i).collect())
+        .collect();
+    let active: Vec<usize> = (0..fields.len()).filter(|&i| !by_field[i].is_empty()).collect();
+    let degree = |s: Shape| terms.iter().map(|t| t.quadrature_degree(s)).max().unwrap_or(1);
+    let mut ev = CellEval::new(*set, fields);
+    let mut re: Vec<Vec<f64>> = vec![Vec::new(); fields.len()];
+    for &cell in set.cells {
+        ev.load(cell, &degree, state)?;
+        for &i in &active {
+            re[i].clear();
+            re[i].resize(ev.dofs[i].len(), 0.0);
+        }
+        let dim = ev.tab().dim();
+        for q in 0..ev.tab().num_points() {
+            ev.eval_point(q);
+            let p = ev.point(q);
+            let jxw = ev.tab().jxw(q);
+            for &i in &active {
+                let mut r = PointResidual::default();
+                for t in &by_field[i] {
+                    t.residual(cell, &p, &mut r);
+                }
+                let ft = ev.ftab(i);
+                let (n, g) = (ft.values(q), ft.grads(q));
+                let nc = fields[i].ncomp;
+                let out = &mut re[i];
+                for a in 0..n.len() {
+                    for c in 0..nc {
+                        let mut v = n[a] * r.f0[c];
+                        for d in 0..dim {
+                            v += g[a][d] * r.f1[c][d];
+                        }
+                        out[a * nc + c] += jxw * v;
+                    }
+                }
+            }
+        }
+        for &i in &active {
+            sink.add(&ev.dofs[i], &re[i]).map_err(AssemblyError::Sink)?;
+        }
+    }
+    Ok(())
+}
+
+struct Block<'t> {
+    test: usize,
+    trial: usize,
+    couplings: Couplings,
+    terms: Vec<&'t dyn VolumeTerm>,
+}
+
+/// Add the Jacobian dR/du of `terms` over the cells of `set` into `sink`, linearised at
+/// `state`. Each cell adds one block per coupled (test field, trial field) pair, with
+/// rows the test field's DOFs and columns the trial field's.
+pub fn assemble_jacobian<V, S>(
+    set: &CellSet<'_>,
+    fields: &[Field<'_>],
+    state: &V,
+    terms: &[&dyn VolumeTerm],
+    sink: &mut S,
+) -> Result<(), AssemblyError<S::Error>>
+where
+    V: DofValues + ?Sized,
+    S: MatrixSink + ?Sized,
+{
+    check_fields(fields)?;
+    check_terms(terms, fields.len())?;
+    let mut blocks: Vec<Block<'_>> = Vec::new();
+    for i in 0..fields.len() {
+        for j in 0..fields.len() {
+            let ts: Vec<&dyn VolumeTerm> = terms
+                .iter()
+                .copied()
+                .filter(|t| t.test_field() == i && t.couplings(j).any())
+                .collect();
+            if !ts.is_empty() {
+                let couplings = ts.iter().fold(Couplings::NONE, |c, t| c.or(t.couplings(j)));
+                blocks.push(Block {
+                    test: i,
+                    trial: j,
+                    couplings,
+                    terms: ts,
+                });
+            }
+        }
+    }
+    let degree = |s: Shape| terms.iter().map(|t| t.quadrature_degree(s)).max().unwrap_or(1);
+    let mut ev = CellEval::new(*set, fields);
+    let mut ke: Vec<Vec<f64>> = vec![Vec::new(); blocks.len()];
+    for &cell in set.cells {
+        ev.load(cell, &degree, state)?;
+        for (k, b) in blocks.iter().enumerate() {
+            ke[k].clear();
+            ke[k].resize(ev.dofs[b.test].len() * ev.dofs[b.trial].len(), 0.0);
+        }
+        let dim = ev.tab().dim();
+        for q in 0..ev.tab().num_points() {
+            ev.eval_point(q);
+            let p = ev.point(q);
+            let jxw = ev.tab().jxw(q);
+            for (k, b) in blocks.iter().enumerate() {
+                let mut pj = PointJacobian::default();
+                for t in &b.terms {
+                    t.jacobian(cell, b.trial, &p, &mut pj);
+                }
+                let (fi, fj) = (ev.ftab(b.test), ev.ftab(b.trial));
+                let (na, ga) = (fi.values(q), fi.grads(q));
+                let (nb, gb) = (fj.values(q), fj.grads(q));
+                let (nci, ncj) = (fields[b.test].ncomp, fields[b.trial].ncomp);
+                add_block(&mut ke[k], jxw, dim, &pj, b.couplings, (na, ga, nci), (nb, gb, ncj));
+            }
+        }
+        for (k, b) in blocks.iter().enumerate() {
+            sink.add(&ev.dofs[b.test], &ev.dofs[b.trial], &ke[k])
+                .map_err(AssemblyError::Sink)?;
+        }
+    }
+    Ok(())
+}
+
+type Basis<'b> = (&'b [f64], &'b [[f64; 3]], usize);
+
+/// ke[(a nci + c), (b ncj + e)] += jxw (N_a g0 N_b + N_a g1 dN_b + dN_a g2 N_b + dN_a g3 dN_b).
+fn add_block(
+    ke: &mut [f64],
+    jxw: f64,
+    dim: usize,
+    pj: &PointJacobian,
+    cp: Couplings,
+    (na, ga, nci): Basis<'_>,
+    (nb, gb, ncj): Basis<'_>,
+) {
+    let ncols = nb.len() * ncj;
+    for a in 0..na.len() {
+        for c in 0..nci {
+            let row = (a * nci + c) * ncols;
+            for b in 0..nb.len() {
+                for e in 0..ncj {
+                    let mut v = 0.0;
+                    if cp.g0 {
+                        v += na[a] * pj.g0[c][e] * nb[b];
+                    }
+                    if cp.g1 {
+                        for f in 0..dim {
+                            v += na[a] * pj.g1[c][e][f] * gb[b][f];
+                        }
+                    }
+                    if cp.g2 {
+                        for d in 0..dim {
+                            v += ga[a][d] * pj.g2[c][e][d] * nb[b];
+                        }
+                    }
+                    if cp.g3 {
+                        for d in 0..dim {
+                            let gad = ga[a][d];
+                            let g3 = &pj.g3[c][e][d];
+                            for f in 0..dim {
+                                v += gad * g3[f] * gb[b][f];
+                            }
+                        }
+                    }
+                    ke[row + b * ncj + e] += jxw * v;
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,21 @@
+//! Pointwise kernels in the PyLith `fekernels` style: pure functions of the field value
+//! and gradient, the coordinates and the material at one quadrature point, one file per
+//! PDE term.
+//!
+//! The weak form of a field with test function v is
+//! `R = int( v . f0 + grad v : f1 ) + int_Gamma( v . f0_boundary )`, and the Jacobian
+//! blocks are `g0 = df0/du`, `g1 = df0/d(grad u)`, `g2 = df1/du`, `g3 = df1/d(grad u)`.
+//! Arrays are fixed 3-sized; in 2D only the leading 2 x 2 entries are used.
+//! Index conventions (c, e: test and trial components; d, f: test and trial derivative
+//! directions): `f1[c][d]`, `g1[c][e][f]`, `g2[c][e][d]`, `g3[c][e][d][f]`.
+
+pub mod body_force;
+pub mod elasticity;
+pub mod traction;
+
+/// A 3-vector.
+pub type Vector = [f64; 3];
+/// A 3 x 3 tensor, `t[i][j]`.
+pub type Tensor = [[f64; 3]; 3];
+/// A fourth-order tensor `g3[c][e][d][f]`.
+pub type Tangent = [[[[f64; 3]; 3]; 3]; 3];

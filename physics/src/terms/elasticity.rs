@@ -1,0 +1,115 @@
+//! Quasi-static linear elasticity: `int grad v : sigma(u)`, materials per cell.
+
+use crate::assembly::{
+    cell_averages, CellSet, Couplings, DofValues, Field, Point, PointJacobian, PointResidual, PostError,
+    VolumeTerm,
+};
+use crate::fe::Shape;
+use crate::kernels::{elasticity, Tensor};
+use crate::materials::Elastic;
+
+/// The stress divergence term of the momentum balance, f1 = sigma(grad u), g3 = C.
+/// `material(cell)` gives the cell's material (e.g. by its physical group); 2D is plane
+/// strain.
+pub struct Elasticity<M> {
+    material: M,
+    field: usize,
+    degree: Option<usize>,
+}
+
+impl<M: Fn(usize) -> Elastic> Elasticity<M> {
+    /// Elasticity on displacement field 0.
+    pub fn new(material: M) -> Self {
+        Elasticity {
+            material,
+            field: 0,
+            degree: None,
+        }
+    }
+    /// Use field `field` as the displacement (and test field).
+    pub fn on_field(mut self, field: usize) -> Self {
+        self.field = field;
+        self
+    }
+    /// Override the quadrature degree.
+    pub fn with_quadrature_degree(mut self, degree: usize) -> Self {
+        self.degree = Some(degree);
+        self
+    }
+    /// Default degree on `shape`: 2 (order - 1), at least 1 (exact stiffness on
+    /// straight-sided cells).
+    pub fn default_degree(shape: Shape) -> usize {
+        (2 * (shape.order() - 1)).max(1)
+    }
+}
+
+impl<M: Fn(usize) -> Elastic> VolumeTerm for Elasticity<M> {
+    fn test_field(&self) -> usize {
+        self.field
+    }
+    fn quadrature_degree(&self, shape: Shape) -> usize {
+        self.degree.unwrap_or_else(|| Self::default_degree(shape))
+    }
+    fn residual(&self, cell: usize, p: &Point<'_>, r: &mut PointResidual) {
+        let s = elasticity::f1(p.dim, &(self.material)(cell), &p.fields[self.field].grad);
+        for i in 0..p.dim {
+            for j in 0..p.dim {
+                r.f1[i][j] += s[i][j];
+            }
+        }
+    }
+    fn couplings(&self, trial: usize) -> Couplings {
+        if trial == self.field {
+            Couplings::G3
+        } else {
+            Couplings::NONE
+        }
+    }
+    fn jacobian(&self, cell: usize, trial: usize, p: &Point<'_>, j: &mut PointJacobian) {
+        if trial != self.field {
+            return;
+        }
+        let g = elasticity::g3(p.dim, &(self.material)(cell));
+        for c in 0..p.dim {
+            for e in 0..p.dim {
+                for d in 0..p.dim {
+                    for f in 0..p.dim {
+                        j.g3[c][e][d][f] += g[c][e][d][f];
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Cell-averaged Cauchy stress (Pa), full 3 x 3 (with sigma_zz of plane strain), of the
+/// displacement `fields[u_field]` at `state`: the JxW-weighted mean over the cell's
+/// quadrature points of degree [`Elasticity::default_degree`]. One tensor per cell of
+/// `set.cells`. Von Mises: [`crate::kernels::elasticity::von_mises`].
+pub fn cell_stress<V, M>(
+    set: &CellSet<'_>,
+    fields: &[Field<'_>],
+    u_field: usize,
+    state: &V,
+    material: M,
+) -> Result<Vec<Tensor>, PostError>
+where
+    V: DofValues + ?Sized,
+    M: Fn(usize) -> Elastic,
+{
+    let degree = |s: Shape| Elasticity::<M>::default_degree(s);
+    let avg = cell_averages::<9, _, _>(set, fields, state, &degree, |cell, p| {
+        let s = elasticity::stress(p.dim, &material(cell), &p.fields[u_field].grad);
+        let mut v = [0.0; 9];
+        for i in 0..3 {
+            for j in 0..3 {
+                v[3 * i + j] = s[i][j];
+            }
+        }
+        v
+    })?;
+    Ok(avg
+        .into_iter()
+        .map(|v| [[v[0], v[1], v[2]], [v[3], v[4], v[5]], [v[6], v[7], v[8]]])
+        .collect())
+}
