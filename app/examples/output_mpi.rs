@@ -225,6 +225,50 @@ fn write(world: &mpi::topology::SimpleCommunicator, dir: &Path, name: &str, m: &
     }
 }
 
+/// Errors on one rank must surface on every rank (no deadlock) and leave the writer usable.
+fn fault_checks(world: &mpi::topology::SimpleCommunicator, dir: &Path) {
+    use porofrac::output::OutputError;
+    let (rank, size) = (world.rank() as usize, world.size() as usize);
+    let m = tri6_rectangle();
+    let (n, nc) = (m.coords.len(), m.cells.len() / 6);
+    let (n0, nn) = block(n, rank, size, false);
+    let (c0, cn) = block(nc, rank, size, false);
+    let mut w = Writer::create(world, dir, "faults", m.cell_type, n, n0, &m.coords[n0..n0 + nn], nc, c0, &m.cells[c0 * 6..(c0 + cn) * 6]).unwrap();
+    w.begin_step(0.0).unwrap();
+    // The last rank passes one value too few.
+    let short = usize::from(rank + 1 == size);
+    let err = w.point_field("p", 1, &vec![0.0; nn - short]).unwrap_err();
+    match (&err, short) {
+        (OutputError::Invalid { .. }, 1) => {}
+        (OutputError::OtherRank { rank: r, .. }, 0) if *r == size - 1 => {}
+        _ if size == 1 => {}
+        _ => panic!("rank {rank}: unexpected {err}"),
+    }
+    // Field names that differ between ranks.
+    if size > 1 {
+        let name = if rank == 0 { "a" } else { "b" };
+        let err = w.point_field(name, 1, &vec![0.0; nn]).unwrap_err();
+        assert!(err.to_string().contains("differ"), "rank {rank}: {err}");
+    }
+    w.point_field("p", 1, &vec![rank as f64; nn]).unwrap();
+    w.end_step().unwrap();
+    // The index cannot be replaced: every rank gets the error, the old index stays.
+    let squatter = dir.join("faults.xdmf.tmp");
+    if rank == 0 {
+        std::fs::create_dir(&squatter).unwrap();
+    }
+    w.begin_step(1.0).unwrap();
+    let err = w.end_step().unwrap_err();
+    assert!(err.to_string().contains("faults.xdmf.tmp"), "rank {rank}: {err}");
+    if rank == 0 {
+        std::fs::remove_dir(&squatter).unwrap();
+    }
+    w.begin_step(2.0).unwrap();
+    w.end_step().unwrap();
+    w.close().unwrap();
+    println!("rank {rank}/{size}: fault checks OK ({err})");
+}
+
 fn main() {
     let universe = mpi::initialize().expect("MPI initialised twice");
     let world = universe.world();
@@ -234,4 +278,5 @@ fn main() {
         .unwrap_or_else(|| PathBuf::from("output_mpi"));
     write(&world, &dir, "tri6", &tri6_rectangle());
     write(&world, &dir, "tet10", &tet10_box());
+    fault_checks(&world, &dir);
 }

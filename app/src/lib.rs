@@ -1,3 +1,14 @@
-//! porofrac application library: case schema, units, output, drivers.
+//! porofrac application library: the case schema and its units, the drivers that turn a case
+//! into PETSc solves, and the HDF5/XDMF output.
+
+pub mod commands;
+pub mod config;
+pub mod discretization;
+pub mod elasticity;
+pub mod exact;
 pub mod output;
-pub mod units; pub mod config;
+pub mod parallel;
+pub mod solver;
+pub mod state;
+pub mod summary;
+pub mod units;

@@ -20,21 +20,21 @@ pub fn preset_options(preset: &str) -> &'static [(&'static str, &'static str)] {
     }
 }
 
-/// Puts the preset and the case's `[solver.petsc]` options into PETSc's database, except those
-/// given on the command line (already in the database from PetscInitialize), which win.
+/// Puts the preset and the case's `[solver.petsc]` options (names with the leading dash) into
+/// PETSc's database, except those given on the command line (already in the database from
+/// PetscInitialize), which win.
 pub fn apply_options(preset: &str, case_options: &[(String, Option<String>)]) -> petsc::Result<()> {
     let mut merged: Vec<(String, Option<String>)> =
-        preset_options(preset).iter().map(|(k, v)| (k.to_string(), Some(v.to_string()))).collect();
+        preset_options(preset).iter().map(|(k, v)| (format!("-{k}"), Some(v.to_string()))).collect();
     for (k, v) in case_options {
         match merged.iter_mut().find(|(mk, _)| mk == k) {
             Some(entry) => entry.1 = v.clone(),
             None => merged.push((k.clone(), v.clone())),
         }
     }
-    for (k, v) in merged {
-        let name = format!("-{k}");
+    for (name, value) in merged {
         if !options::has_name(&name)? {
-            options::set_value(&name, v.as_deref())?;
+            options::set_value(&name, value.as_deref())?;
         }
     }
     Ok(())

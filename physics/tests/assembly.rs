@@ -1,12 +1,13 @@
 //! Assembly mechanics: the Jacobian is the derivative of the residual (single field and
 //! a Taylor-Hood u P2 + p P1 pair), sink errors pass through, bad cells are named.
+#![allow(clippy::needless_range_loop)]
 
 mod common;
 
 use common::{cube, hash01, square};
 use porofrac_physics::assembly::{
-    assemble_jacobian, assemble_residual, AssemblyError, ByNode, CellSet, Couplings, DenseMatrix, Field,
-    Interleaved, MatrixSink, Point, PointJacobian, PointResidual, VolumeTerm,
+    assemble_jacobian, assemble_residual, AssemblyError, ByNode, CellSet, Couplings, DenseMatrix,
+    Field, Interleaved, MatrixSink, Point, PointJacobian, PointResidual, VolumeTerm,
 };
 use porofrac_physics::fe::{FeError, Shape};
 use porofrac_physics::materials::Elastic;
@@ -14,7 +15,7 @@ use porofrac_physics::terms::{BodyForce, Elasticity};
 
 fn mat(cell: usize) -> Elastic {
     // Two materials, alternating by cell.
-    if cell % 2 == 0 {
+    if cell & 1 == 0 {
         Elastic::from_young_poisson(10e9, 0.25).unwrap()
     } else {
         Elastic::from_young_poisson(3e9, 0.35).unwrap()
@@ -31,11 +32,18 @@ fn check_jv(set: &CellSet<'_>, fields: &[Field<'_>], terms: &[&dyn VolumeTerm], 
     assemble_residual(set, fields, &uv, terms, &mut r1).unwrap();
     let mut j = DenseMatrix::zeros(n, n);
     assemble_jacobian(set, fields, &u, terms, &mut j).unwrap();
-    let jv: Vec<f64> = (0..n).map(|i| (0..n).map(|k| j.get(i, k) * v[k]).sum()).collect();
+    let jv: Vec<f64> = (0..n)
+        .map(|i| (0..n).map(|k| j.get(i, k) * v[k]).sum())
+        .collect();
     let scale = jv.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     assert!(scale > 0.0);
     for i in 0..n {
-        assert!((r1[i] - r0[i] - jv[i]).abs() < 1e-9 * scale, "dof {i}: {} vs {}", r1[i] - r0[i], jv[i]);
+        assert!(
+            (r1[i] - r0[i] - jv[i]).abs() < 1e-9 * scale,
+            "dof {i}: {} vs {}",
+            r1[i] - r0[i],
+            jv[i]
+        );
     }
 }
 
@@ -79,9 +87,16 @@ impl VolumeTerm for ToyBiot {
     }
     fn couplings(&self, trial: usize) -> Couplings {
         if trial == 0 {
-            Couplings { g1: true, ..Couplings::NONE }
+            Couplings {
+                g1: true,
+                ..Couplings::NONE
+            }
         } else {
-            Couplings { g0: true, g3: true, ..Couplings::NONE }
+            Couplings {
+                g0: true,
+                g3: true,
+                ..Couplings::NONE
+            }
         }
     }
     fn jacobian(&self, _cell: usize, trial: usize, p: &Point<'_>, j: &mut PointJacobian) {
@@ -114,7 +129,10 @@ impl VolumeTerm for ToyCoupling {
     }
     fn couplings(&self, trial: usize) -> Couplings {
         if trial == 1 {
-            Couplings { g2: true, ..Couplings::NONE }
+            Couplings {
+                g2: true,
+                ..Couplings::NONE
+            }
         } else {
             Couplings::NONE
         }
@@ -141,7 +159,10 @@ fn taylor_hood_pair_blocks() {
         };
         // u: DOFs 0..dim*nn interleaved; p: DOF dim*nn + node (mid-edge nodes unused).
         let pdofs = ByNode(move |node: usize, _c: usize| dim * nn + node);
-        let fields = [Field::vector(dim, &Interleaved), Field::vertex_scalar(&pdofs)];
+        let fields = [
+            Field::vector(dim, &Interleaved),
+            Field::vertex_scalar(&pdofs),
+        ];
         let elastic = Elasticity::new(mat);
         let coupling = ToyCoupling { b: 0.8 };
         let flow = ToyBiot {
@@ -162,7 +183,14 @@ fn taylor_hood_pair_blocks() {
             }
         }
         let mut s = Shapes(Vec::new());
-        assemble_jacobian(&set, &fields, &vec![0.0; (dim + 1) * nn], &[&elastic, &coupling, &flow], &mut s).unwrap();
+        assemble_jacobian(
+            &set,
+            &fields,
+            &vec![0.0; (dim + 1) * nn],
+            &[&elastic, &coupling, &flow],
+            &mut s,
+        )
+        .unwrap();
         let (nu, np) = (mesh.shape.num_nodes() * dim, dim + 1);
         let mut kinds = s.0.clone();
         kinds.sort_unstable();
@@ -209,7 +237,13 @@ fn sink_errors_and_bad_cells_are_reported() {
     };
     let mut r = vec![0.0; u.len()];
     let err = assemble_residual(&set_bad, &fields, &u, &[&elastic], &mut r).unwrap_err();
-    assert!(matches!(err, AssemblyError::Fe(FeError::NonPositiveJacobian { cell: 5, .. })), "{err:?}");
+    assert!(
+        matches!(
+            err,
+            AssemblyError::Fe(FeError::NonPositiveJacobian { cell: 5, .. })
+        ),
+        "{err:?}"
+    );
     assert!(err.to_string().contains("cell 5"), "{err}");
 
     // A term testing a field that was not given.

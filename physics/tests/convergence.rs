@@ -1,13 +1,14 @@
 //! Convergence on refined structured Tri6 meshes of the unit square: the L2 error of the
 //! P2 interpolant of a smooth field decreases at order 3, and so does the error of the
 //! P2 finite element solution of a manufactured plane-strain problem.
+#![allow(clippy::needless_range_loop)]
 
 mod common;
 
 use common::{solve_free, square, Csr};
 use porofrac_physics::assembly::{
-    assemble_jacobian, assemble_residual, l2_error, radial_xy, CellSet, Field, Interleaved, L2Sums, Triplets,
-    VolumeTerm,
+    assemble_jacobian, assemble_residual, l2_error, radial_xy, CellSet, Field, Interleaved, L2Sums,
+    Triplets, VolumeTerm,
 };
 use porofrac_physics::fe::Shape;
 use porofrac_physics::materials::Elastic;
@@ -54,14 +55,7 @@ fn interpolant_converges_at_order_3() {
         let (a, b) = ids.split_at(ids.len() / 3);
         let field = Field::vector(2, &Interleaved);
         let part = |cells: &[usize]| {
-            l2_error(
-                &CellSet { cells, ..set },
-                &field,
-                &u,
-                smooth,
-                radial_xy,
-            )
-            .unwrap()
+            l2_error(&CellSet { cells, ..set }, &field, &u, smooth, radial_xy).unwrap()
         };
         let sums: L2Sums = part(a) + part(b);
         let whole = l2_error(&set, &field, &u, smooth, radial_xy).unwrap();
@@ -86,7 +80,12 @@ fn manufactured_solution_converges_at_order_3() {
         [s, s, 0.0]
     };
     let force = move |_cell: usize, x: &[f64; 3]| {
-        let (sx, cx, sy, cy) = ((PI * x[0]).sin(), (PI * x[0]).cos(), (PI * x[1]).sin(), (PI * x[1]).cos());
+        let (sx, cx, sy, cy) = (
+            (PI * x[0]).sin(),
+            (PI * x[0]).cos(),
+            (PI * x[1]).sin(),
+            (PI * x[1]).cos(),
+        );
         let lap = -2.0 * PI * PI * sx * sy;
         let gdiv = PI * PI * (cx * cy - sx * sy);
         let div_sigma = m * lap + (l + m) * gdiv;
@@ -140,6 +139,9 @@ fn gravity_constructor_and_quadrature_override() {
         assemble_residual(&set, &fields, &vec![0.0; r.len()], &[body], &mut r).unwrap();
         let fy: f64 = r.iter().skip(1).step_by(2).sum();
         let fx: f64 = r.iter().step_by(2).sum();
-        assert!((fy - 2500.0 * 9.81).abs() < 1e-9 * 2500.0 * 9.81 && fx.abs() < 1e-9, "{fx} {fy}");
+        assert!(
+            (fy - 2500.0 * 9.81).abs() < 1e-9 * 2500.0 * 9.81 && fx.abs() < 1e-9,
+            "{fx} {fy}"
+        );
     }
 }

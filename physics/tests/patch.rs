@@ -1,6 +1,7 @@
 //! Patch tests: a linear displacement field is reproduced exactly by P1 and P2
 //! triangles and tetrahedra on distorted meshes (interior residual zero, constant exact
 //! stress), and a Dirichlet solve with linear boundary values recovers it.
+#![allow(clippy::needless_range_loop)]
 
 mod common;
 
@@ -14,7 +15,11 @@ use porofrac_physics::materials::Elastic;
 use porofrac_physics::terms::{cell_stress, Elasticity};
 
 /// grad u of the imposed field u = A x + b (non-symmetric A: includes a rotation).
-const A: [[f64; 3]; 3] = [[1.0e-3, 4.0e-4, -2.0e-4], [-1.0e-4, -6.0e-4, 3.0e-4], [5.0e-4, 2.0e-4, 8.0e-4]];
+const A: [[f64; 3]; 3] = [
+    [1.0e-3, 4.0e-4, -2.0e-4],
+    [-1.0e-4, -6.0e-4, 3.0e-4],
+    [5.0e-4, 2.0e-4, 8.0e-4],
+];
 const B: [f64; 3] = [1e-3, -2e-3, 5e-4];
 
 fn linear(dim: usize, x: &[f64; 3]) -> [f64; 3] {
@@ -65,7 +70,11 @@ fn patch(mesh: &Mesh) {
             }
         }
     }
-    assert!(worst < 1e-10, "{:?}: interior residual {worst:e} (relative)", mesh.shape);
+    assert!(
+        worst < 1e-10,
+        "{:?}: interior residual {worst:e} (relative)",
+        mesh.shape
+    );
     // Boundary reactions balance (no loads): sum of all residuals is zero.
     for c in 0..dim {
         let s: f64 = (0..nn).map(|n| r[n * dim + c]).sum();
@@ -80,14 +89,20 @@ fn patch(mesh: &Mesh) {
     for s in &sig {
         for i in 0..3 {
             for j in 0..3 {
-                assert!((s[i][j] - exact[i][j]).abs() < 1e-10 * smax, "{:?} sigma_{i}{j}", mesh.shape);
+                assert!(
+                    (s[i][j] - exact[i][j]).abs() < 1e-10 * smax,
+                    "{:?} sigma_{i}{j}",
+                    mesh.shape
+                );
             }
         }
     }
 
     // 3. Solve J du = -R(u0) with u0 = linear field on the boundary, 0 inside.
     let fixed: Vec<bool> = (0..nn * dim).map(|d| mesh.on_boundary[d / dim]).collect();
-    let u0: Vec<f64> = (0..nn * dim).map(|d| if fixed[d] { u[d] } else { 0.0 }).collect();
+    let u0: Vec<f64> = (0..nn * dim)
+        .map(|d| if fixed[d] { u[d] } else { 0.0 })
+        .collect();
     let mut r0 = vec![0.0; nn * dim];
     assemble_residual(&set, &fields, &u0, &terms, &mut r0).unwrap();
     let mut jac = Triplets::default();
@@ -96,7 +111,11 @@ fn patch(mesh: &Mesh) {
     let du = solve_free(&k, &r0, &fixed);
     let umax = u.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     for d in 0..nn * dim {
-        assert!((u0[d] + du[d] - u[d]).abs() < 1e-9 * umax, "{:?} dof {d}", mesh.shape);
+        assert!(
+            (u0[d] + du[d] - u[d]).abs() < 1e-9 * umax,
+            "{:?} dof {d}",
+            mesh.shape
+        );
     }
 }
 

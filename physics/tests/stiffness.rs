@@ -1,10 +1,13 @@
 //! Element stiffness matrices: symmetric, positive semidefinite, with exactly the rigid
 //! body modes (3 in 2D, 6 in 3D) as null space.
+#![allow(clippy::needless_range_loop)]
 
 mod common;
 
 use common::jacobi_eigenvalues;
-use porofrac_physics::assembly::{assemble_jacobian, CellSet, DenseMatrix, Field, Interleaved, UniformCells, Zero};
+use porofrac_physics::assembly::{
+    assemble_jacobian, CellSet, DenseMatrix, Field, Interleaved, UniformCells, Zero,
+};
 use porofrac_physics::fe::Shape;
 use porofrac_physics::materials::Elastic;
 use porofrac_physics::terms::Elasticity;
@@ -36,7 +39,10 @@ fn element(shape: Shape) -> Vec<[f64; 3]> {
 fn stiffness(shape: Shape) -> (DenseMatrix, Vec<[f64; 3]>) {
     let coords = element(shape);
     let nodes: Vec<usize> = (0..shape.num_nodes()).collect();
-    let topo = UniformCells { shape, nodes: &nodes };
+    let topo = UniformCells {
+        shape,
+        nodes: &nodes,
+    };
     let set = CellSet {
         coords: &coords,
         topology: &topo,
@@ -55,7 +61,11 @@ fn stiffness(shape: Shape) -> (DenseMatrix, Vec<[f64; 3]>) {
 fn rigid_modes(dim: usize, x: &[[f64; 3]]) -> Vec<Vec<f64>> {
     let mut modes = Vec::new();
     for t in 0..dim {
-        modes.push(x.iter().flat_map(|_| (0..dim).map(move |c| if c == t { 1.0 } else { 0.0 })).collect());
+        modes.push(
+            x.iter()
+                .flat_map(|_| (0..dim).map(move |c| if c == t { 1.0 } else { 0.0 }))
+                .collect(),
+        );
     }
     let rot = |i: usize, j: usize| -> Vec<f64> {
         x.iter()
@@ -82,7 +92,10 @@ fn check(shape: Shape) {
     let kmax = k.data.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     for i in 0..n {
         for j in 0..n {
-            assert!((k.get(i, j) - k.get(j, i)).abs() <= 1e-14 * kmax, "{shape:?} not symmetric");
+            assert!(
+                (k.get(i, j) - k.get(j, i)).abs() <= 1e-14 * kmax,
+                "{shape:?} not symmetric"
+            );
         }
     }
     // K r = 0 for every rigid mode.
@@ -97,12 +110,23 @@ fn check(shape: Shape) {
     let ev = jacobi_eigenvalues(&k.data, n);
     let lmax = ev[n - 1];
     let trace: f64 = (0..n).map(|i| k.get(i, i)).sum();
-    assert!((ev.iter().sum::<f64>() - trace).abs() < 1e-12 * trace, "Jacobi routine lost the trace");
+    assert!(
+        (ev.iter().sum::<f64>() - trace).abs() < 1e-12 * trace,
+        "Jacobi routine lost the trace"
+    );
     let rigid = if dim == 2 { 3 } else { 6 };
     let zeros = ev.iter().filter(|&&l| l.abs() < 1e-10 * lmax).count();
     assert_eq!(zeros, rigid, "{shape:?} eigenvalues {ev:?}");
-    assert!(ev[0] > -1e-10 * lmax, "{shape:?}: negative eigenvalue {}", ev[0]);
-    assert!(ev[rigid] > 1e-4 * lmax, "{shape:?}: smallest deformation mode {:e}", ev[rigid] / lmax);
+    assert!(
+        ev[0] > -1e-10 * lmax,
+        "{shape:?}: negative eigenvalue {}",
+        ev[0]
+    );
+    assert!(
+        ev[rigid] > 1e-4 * lmax,
+        "{shape:?}: smallest deformation mode {:e}",
+        ev[rigid] / lmax
+    );
     println!(
         "{shape:?}: {n} x {n}, {zeros} zero eigenvalues (|l| < 1e-10 lmax), smallest nonzero / largest = {:.3e}",
         ev[rigid] / lmax

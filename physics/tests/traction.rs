@@ -1,5 +1,6 @@
 //! Facet loads: a constant pressure over a closed boundary gives no net force; over one
 //! side of a square it gives p * length; consistent P2 nodal loads; outward orientation.
+#![allow(clippy::needless_range_loop)]
 
 mod common;
 
@@ -11,7 +12,12 @@ use porofrac_physics::fe::Shape;
 use porofrac_physics::terms::{Pressure, Traction};
 
 /// Residual of `term` over `facets`, summed per component.
-fn net(mesh: &Mesh, facets: &Facets, ids: &[usize], term: &dyn BoundaryTerm) -> ([f64; 3], Vec<f64>) {
+fn net(
+    mesh: &Mesh,
+    facets: &Facets,
+    ids: &[usize],
+    term: &dyn BoundaryTerm,
+) -> ([f64; 3], Vec<f64>) {
     let dim = mesh.shape.dim();
     let set = FacetSet {
         coords: &mesh.coords,
@@ -68,7 +74,10 @@ fn closed_boundary_has_zero_net_force() {
         if !warped {
             let lin = Pressure::new(|_, x: &[f64; 3]| p * x[0]);
             let (s, _) = net(&mesh, &facets, &ids, &lin);
-            assert!((s[0] - p).abs() < 1e-12 * p && s[1].abs() < 1e-12 * p && s[2].abs() < 1e-12 * p, "{s:?}");
+            assert!(
+                (s[0] - p).abs() < 1e-12 * p && s[1].abs() < 1e-12 * p && s[2].abs() < 1e-12 * p,
+                "{s:?}"
+            );
         }
     }
 }
@@ -84,11 +93,18 @@ fn pressure_on_a_square_side() {
         let ids: Vec<usize> = all
             .ids()
             .into_iter()
-            .filter(|&f| all.nodes[f * all.shape.num_nodes()..(f + 1) * all.shape.num_nodes()].iter().all(|&n| (mesh.coords[n][0] - 1.0).abs() < 1e-12))
+            .filter(|&f| {
+                all.nodes[f * all.shape.num_nodes()..(f + 1) * all.shape.num_nodes()]
+                    .iter()
+                    .all(|&n| (mesh.coords[n][0] - 1.0).abs() < 1e-12)
+            })
             .collect();
         assert_eq!(ids.len(), 5);
         let (s, _) = net(&mesh, &all, &ids, &Pressure::new(|_, _| p));
-        assert!((s[0] - p * 1.0).abs() < 1e-9 * p && s[1].abs() < 1e-9 * p, "{shape:?}: {s:?}");
+        assert!(
+            (s[0] - p * 1.0).abs() < 1e-9 * p && s[1].abs() < 1e-9 * p,
+            "{shape:?}: {s:?}"
+        );
         // The same as a traction vector t = -p n.
         let (t, _) = net(&mesh, &all, &ids, &Traction::new(|_, _| [-p, 0.0, 0.0]));
         assert!((t[0] - s[0]).abs() < 1e-9 * p && t[1].abs() < 1e-9 * p);
@@ -105,7 +121,11 @@ fn consistent_p2_loads_and_orientation() {
     let coords = vec![[0.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 1.0, 0.0]];
     let p = 6.0;
     let fields = [Field::vector(2, &Interleaved)];
-    for (nodes, orient) in [(vec![0, 1, 2], true), (vec![1, 0, 2], true), (vec![1, 0, 2], false)] {
+    for (nodes, orient) in [
+        (vec![0, 1, 2], true),
+        (vec![1, 0, 2], true),
+        (vec![1, 0, 2], false),
+    ] {
         let facets = Facets {
             shape: Shape::Line3,
             nodes: nodes.clone(),
@@ -132,9 +152,19 @@ fn consistent_p2_loads_and_orientation() {
             }
         };
         assemble_boundary_residual(&set, &fields, &Zero, &[&term], &mut r).unwrap();
-        let expect = [-p * 2.0 / 6.0, 0.0, -p * 2.0 / 6.0, 0.0, -p * 2.0 * 2.0 / 3.0, 0.0];
+        let expect = [
+            -p * 2.0 / 6.0,
+            0.0,
+            -p * 2.0 / 6.0,
+            0.0,
+            -p * 2.0 * 2.0 / 3.0,
+            0.0,
+        ];
         for d in 0..6 {
-            assert!((r[d] - expect[d]).abs() < 1e-13, "{nodes:?} orient {orient}: {r:?}");
+            assert!(
+                (r[d] - expect[d]).abs() < 1e-13,
+                "{nodes:?} orient {orient}: {r:?}"
+            );
         }
     }
 }
@@ -153,7 +183,10 @@ fn facets_from_cells_point_outward() {
     let ids = with_inside.ids();
     let fields = [Field::vector(3, &Interleaved)];
     let term = Pressure::new(|_, _| 1.0);
-    let (mut a, mut b) = (vec![0.0; mesh.coords.len() * 3], vec![0.0; mesh.coords.len() * 3]);
+    let (mut a, mut b) = (
+        vec![0.0; mesh.coords.len() * 3],
+        vec![0.0; mesh.coords.len() * 3],
+    );
     let set_a = FacetSet {
         coords: &mesh.coords,
         topology: &with_inside,
@@ -169,6 +202,9 @@ fn facets_from_cells_point_outward() {
     assert_eq!(a, b);
     // Face x = 1 (area 1, n = +x): the x-residuals of its nodes sum to p * 1; the other
     // faces adjacent to those nodes have n_x = 0.
-    let fx: f64 = (0..mesh.coords.len()).filter(|&n| mesh.coords[n][0] == 1.0).map(|n| a[3 * n]).sum();
+    let fx: f64 = (0..mesh.coords.len())
+        .filter(|&n| mesh.coords[n][0] == 1.0)
+        .map(|n| a[3 * n])
+        .sum();
     assert!((fx - 1.0).abs() < 1e-13, "{fx}");
 }

@@ -129,7 +129,7 @@ pub enum OutputError {
         msg: String,
     },
     /// Another rank failed in this collective operation; its own error says why.
-    #[error("output to {} failed on rank {rank} while {what}", path.display())]
+    #[error("output to {} failed on rank {rank}: {what}", path.display())]
     OtherRank {
         /// The file the operation was for.
         path: PathBuf,
@@ -174,6 +174,26 @@ pub struct Writer {
     nodes: Rows,
     cells: Rows,
     open: Option<OpenStep>,
+    /// Set when an HDF5 operation failed on some rank: the ranks' views of the file may have
+    /// diverged, so the file is neither written to nor closed any more (see `Drop`).
+    poisoned: bool,
+}
+
+impl Drop for Writer {
+    /// Closes the file (collective). After an HDF5 failure (e.g. disk full) closing a parallel
+    /// file can deadlock inside HDF5 because the ranks' metadata diverged, so the handles are
+    /// leaked instead: the `.h5` keeps whatever reached the disk and the `.xdmf` still lists the
+    /// steps completed before the failure.
+    fn drop(&mut self) {
+        if self.poisoned {
+            if let Some(step) = self.open.take() {
+                std::mem::forget(step.group);
+            }
+            if let Some(file) = self.file.take() {
+                std::mem::forget(file);
+            }
+        }
+    }
 }
 
 impl std::fmt::Debug for Writer {
@@ -386,6 +406,7 @@ impl Writer {
                 n_owned: 0,
             },
             open: None,
+            poisoned: false,
         };
         writer.write_mesh(cell_type, nodes, cells, owned_coords, owned_cells)?;
         Ok(writer)
@@ -405,6 +426,7 @@ impl Writer {
         cell_offset: usize,
         owned_cells: &[usize],
     ) -> Result<()> {
+        self.usable()?;
         let local = match &self.open {
             Some(s) => Err(self.invalid(format!("new_mesh inside step {} (call end_step first)", s.index))),
             None => Ok(()),
@@ -424,6 +446,7 @@ impl Writer {
     /// Opens output step `k` (0, 1, ...) at `time` (s): creates `/step_<k>` with attribute
     /// `time`. Times must be finite and strictly increasing (ParaView merges equal times).
     pub fn begin_step(&mut self, time: f64) -> Result<()> {
+        self.usable()?;
         let index = self.doc.steps.len();
         let last = self.doc.steps.last().map(|s| s.time);
         let local = if let Some(s) = &self.open {
@@ -447,7 +470,7 @@ impl Writer {
             .create_group(&group_name)
             .and_then(|g| h5::write_f64_attr(&g, "time", time).map(|()| g))
             .map_err(|source| self.h5_err(format!("creating /{group_name}"), source));
-        let group = agree(&self.comm, &self.h5_path, &what, 0, group)?;
+        let group = self.agree_h5(&what, group)?;
         self.open = Some(OpenStep {
             index,
             time,
@@ -475,6 +498,7 @@ impl Writer {
     /// returned on every rank, the previous `.xdmf` stays in place and the step is still listed
     /// by the next successful `end_step`.
     pub fn end_step(&mut self) -> Result<()> {
+        self.usable()?;
         let local = match &self.open {
             None => Err(self.invalid("end_step without begin_step".into())),
             Some(_) => Ok(()),
@@ -493,17 +517,34 @@ impl Writer {
             mesh: self.doc.meshes.len() - 1,
             fields: step.fields,
         });
-        agree(&self.comm, &self.h5_path, &what, 0, flushed)?;
+        self.agree_h5(&what, flushed)?;
         self.write_xdmf()
     }
 
     /// Flushes and closes the HDF5 file (collective). A step still open is left out of the
     /// `.xdmf` (its data stays in the `.h5`).
     pub fn close(mut self) -> Result<()> {
+        self.usable()?;
         self.open = None;
         let file = self.file.take().expect("file is open until close");
         let closed = file.close().map_err(|source| self.h5_err("closing".into(), source));
         agree(&self.comm, &self.h5_path, "closing the file", 0, closed)
+    }
+
+    /// Errors if an earlier HDF5 failure made the file unusable.
+    fn usable(&self) -> Result<()> {
+        if self.poisoned {
+            Err(self.invalid("the file is unusable after an earlier HDF5 error".into()))
+        } else {
+            Ok(())
+        }
+    }
+
+    /// [`agree`] on the outcome of an HDF5 operation; any failure poisons the writer.
+    fn agree_h5<T>(&mut self, what: &str, local: Result<T>) -> Result<T> {
+        let agreed = agree(&self.comm, &self.h5_path, what, 0, local);
+        self.poisoned |= agreed.is_err();
+        agreed
     }
 
     /// Path of the HDF5 file.
@@ -541,6 +582,7 @@ impl Writer {
     }
 
     fn field(&mut self, center: Center, name: &str, ncomp: usize, owned_rows: &[f64]) -> Result<()> {
+        self.usable()?;
         let (rows, kind) = match center {
             Center::Node => (self.nodes, "point"),
             Center::Cell => (self.cells, "cell"),
@@ -571,15 +613,12 @@ impl Writer {
         let key = fingerprint(&(name, ncomp, kind));
         agree(&self.comm, &self.h5_path, &what, key, local)?;
 
-        let step = self.open.as_mut().expect("checked above");
+        let step = self.open.as_ref().expect("checked above");
         let written = h5::write_rows(&step.group, name, rows.n_global, ncomp, rows.offset, owned_rows)
             .map(|_| ())
-            .map_err(|source| OutputError::Hdf5 {
-                path: self.h5_path.clone(),
-                what: what.clone(),
-                source,
-            });
-        agree(&self.comm, &self.h5_path, &what, 0, written)?;
+            .map_err(|source| self.h5_err(what.clone(), source));
+        self.agree_h5(&what, written)?;
+        let step = self.open.as_mut().expect("checked above");
         step.fields.push(FieldRef {
             name: name.to_string(),
             center,
@@ -616,7 +655,7 @@ impl Writer {
                 Ok(())
             })
             .map_err(|source| self.h5_err(what.clone(), source));
-        agree(&self.comm, &self.h5_path, &what, 0, written)?;
+        self.agree_h5(&what, written)?;
 
         self.doc.meshes.push(MeshRef {
             group: group_name,

@@ -1,7 +1,10 @@
 //! Boundary terms (facet loads) and the facet loops.
 
 use super::cell::eval_field;
-use super::{check_fields, AssemblyError, Basis, DofValues, FacetSet, Field, FieldPoint, MatrixSink, VectorSink};
+use super::{
+    check_fields, AssemblyError, Basis, DofValues, FacetSet, Field, FieldPoint, MatrixSink,
+    VectorSink,
+};
 use crate::fe::{FacetTabulation, Shape};
 use crate::kernels::{Tensor, Vector};
 
@@ -33,7 +36,7 @@ pub trait BoundaryTerm {
         let _ = trial;
         false
     }
-    /// Add g0[c][e] = d f0[c] / d u_trial[e].
+    /// Add `g0[c][e] = d f0[c] / d u_trial[e]`.
     fn jacobian(&self, facet: usize, trial: usize, p: &FacetPoint<'_>, g0: &mut Tensor) {
         let _ = (facet, trial, p, g0);
     }
@@ -95,7 +98,9 @@ impl<'a> FacetEval<'a> {
             let n = fnodes.len() * field.ncomp;
             self.dofs[f].clear();
             self.dofs[f].resize(n, 0);
-            field.dofs.cell_dofs(facet, fnodes, field.ncomp, &mut self.dofs[f]);
+            field
+                .dofs
+                .cell_dofs(facet, fnodes, field.ncomp, &mut self.dofs[f]);
             self.vals[f].clear();
             self.vals[f].resize(n, 0.0);
             state.gather(&self.dofs[f], &mut self.vals[f]);
@@ -164,10 +169,24 @@ where
     check_fields(fields)?;
     check_terms(terms, fields.len())?;
     let by_field: Vec<Vec<&dyn BoundaryTerm>> = (0..fields.len())
-        .map(|i| terms.iter().copied().filter(|t| t.test_field() == i).collect())
+        .map(|i| {
+            terms
+                .iter()
+                .copied()
+                .filter(|t| t.test_field() == i)
+                .collect()
+        })
         .collect();
-    let active: Vec<usize> = (0..fields.len()).filter(|&i| !by_field[i].is_empty()).collect();
-    let degree = |s: Shape| terms.iter().map(|t| t.quadrature_degree(s)).max().unwrap_or(1);
+    let active: Vec<usize> = (0..fields.len())
+        .filter(|&i| !by_field[i].is_empty())
+        .collect();
+    let degree = |s: Shape| {
+        terms
+            .iter()
+            .map(|t| t.quadrature_degree(s))
+            .max()
+            .unwrap_or(1)
+    };
     let mut ev = FacetEval::new(*set, fields);
     let mut re: Vec<Vec<f64>> = vec![Vec::new(); fields.len()];
     for &facet in set.facets {
@@ -231,7 +250,13 @@ where
     if blocks.is_empty() {
         return Ok(());
     }
-    let degree = |s: Shape| terms.iter().map(|t| t.quadrature_degree(s)).max().unwrap_or(1);
+    let degree = |s: Shape| {
+        terms
+            .iter()
+            .map(|t| t.quadrature_degree(s))
+            .max()
+            .unwrap_or(1)
+    };
     let mut ev = FacetEval::new(*set, fields);
     let mut ke: Vec<Vec<f64>> = vec![Vec::new(); blocks.len()];
     for &facet in set.facets {
@@ -256,7 +281,8 @@ where
                     for c in 0..nci {
                         for b in 0..nb.len() {
                             for e in 0..ncj {
-                                ke[k][(a * nci + c) * ncols + b * ncj + e] += jxw * na[a] * g0[c][e] * nb[b];
+                                ke[k][(a * nci + c) * ncols + b * ncj + e] +=
+                                    jxw * na[a] * g0[c][e] * nb[b];
                             }
                         }
                     }
@@ -264,7 +290,8 @@ where
             }
         }
         for (k, (i, j, _)) in blocks.iter().enumerate() {
-            sink.add(&ev.dofs[*i], &ev.dofs[*j], &ke[k]).map_err(AssemblyError::Sink)?;
+            sink.add(&ev.dofs[*i], &ev.dofs[*j], &ke[k])
+                .map_err(AssemblyError::Sink)?;
         }
     }
     Ok(())

@@ -24,11 +24,13 @@ mod cell;
 mod post;
 mod volume;
 
-pub use boundary::{assemble_boundary_jacobian, assemble_boundary_residual, BoundaryTerm, FacetPoint};
+pub use boundary::{
+    assemble_boundary_jacobian, assemble_boundary_residual, BoundaryTerm, FacetPoint,
+};
 pub use post::{cell_averages, error_quadrature_degree, l2_error, radial_xy, L2Sums, PostError};
 pub use volume::{
-    assemble_jacobian, assemble_residual, Couplings, FieldPoint, Point, PointJacobian, PointResidual,
-    VolumeTerm,
+    assemble_jacobian, assemble_residual, Couplings, FieldPoint, Point, PointJacobian,
+    PointResidual, VolumeTerm,
 };
 
 use crate::fe::{FeError, Shape};

@@ -78,7 +78,12 @@ impl L2Sums {
     }
     /// The four sums, for a reduction.
     pub fn to_array(&self) -> [f64; 4] {
-        [self.error_sq, self.exact_sq, self.scalar_error_sq, self.scalar_exact_sq]
+        [
+            self.error_sq,
+            self.exact_sq,
+            self.scalar_error_sq,
+            self.scalar_exact_sq,
+        ]
     }
     /// From reduced sums.
     pub fn from_array(a: [f64; 4]) -> L2Sums {

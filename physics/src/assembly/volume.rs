@@ -2,7 +2,7 @@
 
 use super::cell::CellEval;
 use super::{check_fields, AssemblyError, CellSet, DofValues, Field, MatrixSink, VectorSink};
-use crate::fe::Shape;
+use crate::fe::{Shape, MAX_NODES};
 use crate::kernels::{Tangent, Tensor, Vector};
 
 /// A field's value and gradient at a quadrature point.
@@ -41,13 +41,13 @@ pub struct PointResidual {
 /// trial components and d, f the test and trial derivative directions.
 #[derive(Copy, Clone, Debug, Default, PartialEq)]
 pub struct PointJacobian {
-    /// d f0[c] / d u[e].
+    /// `d f0[c] / d u[e]`.
     pub g0: Tensor,
-    /// d f0[c] / d grad u[e][f].
+    /// `d f0[c] / d grad u[e][f]`.
     pub g1: [[[f64; 3]; 3]; 3],
-    /// d f1[c][d] / d u[e].
+    /// `d f1[c][d] / d u[e]`.
     pub g2: [[[f64; 3]; 3]; 3],
-    /// d f1[c][d] / d grad u[e][f].
+    /// `d f1[c][d] / d grad u[e][f]`.
     pub g3: Tangent,
 }
 
@@ -149,10 +149,24 @@ where
     check_fields(fields)?;
     check_terms(terms, fields.len())?;
     let by_field: Vec<Vec<&dyn VolumeTerm>> = (0..fields.len())
-        .map(|i| terms.iter().copied().filter(|t| t.test_field() == i).collect())
+        .map(|i| {
+            terms
+                .iter()
+                .copied()
+                .filter(|t| t.test_field() == i)
+                .collect()
+        })
         .collect();
-    let active: Vec<usize> = (0..fields.len()).filter(|&i| !by_field[i].is_empty()).collect();
-    let degree = |s: Shape| terms.iter().map(|t| t.quadrature_degree(s)).max().unwrap_or(1);
+    let active: Vec<usize> = (0..fields.len())
+        .filter(|&i| !by_field[i].is_empty())
+        .collect();
+    let degree = |s: Shape| {
+        terms
+            .iter()
+            .map(|t| t.quadrature_degree(s))
+            .max()
+            .unwrap_or(1)
+    };
     let mut ev = CellEval::new(*set, fields);
     let mut re: Vec<Vec<f64>> = vec![Vec::new(); fields.len()];
     for &cell in set.cells {
@@ -235,7 +249,13 @@ where
             }
         }
     }
-    let degree = |s: Shape| terms.iter().map(|t| t.quadrature_degree(s)).max().unwrap_or(1);
+    let degree = |s: Shape| {
+        terms
+            .iter()
+            .map(|t| t.quadrature_degree(s))
+            .max()
+            .unwrap_or(1)
+    };
     let mut ev = CellEval::new(*set, fields);
     let mut ke: Vec<Vec<f64>> = vec![Vec::new(); blocks.len()];
     for &cell in set.cells {
@@ -258,7 +278,15 @@ where
                 let (na, ga) = (fi.values(q), fi.grads(q));
                 let (nb, gb) = (fj.values(q), fj.grads(q));
                 let (nci, ncj) = (fields[b.test].ncomp, fields[b.trial].ncomp);
-                add_block(&mut ke[k], jxw, dim, &pj, b.couplings, (na, ga, nci), (nb, gb, ncj));
+                add_block(
+                    &mut ke[k],
+                    jxw,
+                    dim,
+                    &pj,
+                    b.couplings,
+                    (na, ga, nci),
+                    (nb, gb, ncj),
+                );
             }
         }
         for (k, b) in blocks.iter().enumerate() {
@@ -271,7 +299,8 @@ where
 
 type Basis<'b> = (&'b [f64], &'b [[f64; 3]], usize);
 
-/// ke[(a nci + c), (b ncj + e)] += jxw (N_a g0 N_b + N_a g1 dN_b + dN_a g2 N_b + dN_a g3 dN_b).
+/// ke[(a nci + c), (b ncj + e)] += jxw (N_a g0 N_b + N_a g1 dN_b + dN_a g2 N_b + dN_a g3 dN_b),
+/// contracting the trial side first (per point O(nb nc^2 dim^2 + na nb nc^2 dim)).
 fn add_block(
     ke: &mut [f64],
     jxw: f64,
@@ -282,35 +311,72 @@ fn add_block(
     (nb, gb, ncj): Basis<'_>,
 ) {
     let ncols = nb.len() * ncj;
-    for a in 0..na.len() {
-        for c in 0..nci {
-            let row = (a * nci + c) * ncols;
-            for b in 0..nb.len() {
+    if cp.g0 || cp.g1 {
+        // t[b][c][e]: coefficient of N_a.
+        let mut t = [[[0.0; 3]; 3]; MAX_NODES];
+        for b in 0..nb.len() {
+            for c in 0..nci {
                 for e in 0..ncj {
                     let mut v = 0.0;
                     if cp.g0 {
-                        v += na[a] * pj.g0[c][e] * nb[b];
+                        v += pj.g0[c][e] * nb[b];
                     }
                     if cp.g1 {
                         for f in 0..dim {
-                            v += na[a] * pj.g1[c][e][f] * gb[b][f];
+                            v += pj.g1[c][e][f] * gb[b][f];
                         }
                     }
-                    if cp.g2 {
-                        for d in 0..dim {
-                            v += ga[a][d] * pj.g2[c][e][d] * nb[b];
-                        }
+                    t[b][c][e] = v;
+                }
+            }
+        }
+        for a in 0..na.len() {
+            let s = jxw * na[a];
+            for c in 0..nci {
+                let row = &mut ke[(a * nci + c) * ncols..(a * nci + c + 1) * ncols];
+                for b in 0..nb.len() {
+                    for e in 0..ncj {
+                        row[b * ncj + e] += s * t[b][c][e];
                     }
-                    if cp.g3 {
-                        for d in 0..dim {
-                            let gad = ga[a][d];
+                }
+            }
+        }
+    }
+    if cp.g2 || cp.g3 {
+        // w[b][c][e][d]: coefficient of dN_a/dx_d.
+        let mut w = [[[[0.0; 3]; 3]; 3]; MAX_NODES];
+        for b in 0..nb.len() {
+            for c in 0..nci {
+                for e in 0..ncj {
+                    for d in 0..dim {
+                        let mut v = 0.0;
+                        if cp.g2 {
+                            v += pj.g2[c][e][d] * nb[b];
+                        }
+                        if cp.g3 {
                             let g3 = &pj.g3[c][e][d];
                             for f in 0..dim {
-                                v += gad * g3[f] * gb[b][f];
+                                v += g3[f] * gb[b][f];
                             }
                         }
+                        w[b][c][e][d] = jxw * v;
                     }
-                    ke[row + b * ncj + e] += jxw * v;
+                }
+            }
+        }
+        for a in 0..na.len() {
+            let gaa = ga[a];
+            for c in 0..nci {
+                let row = &mut ke[(a * nci + c) * ncols..(a * nci + c + 1) * ncols];
+                for b in 0..nb.len() {
+                    for e in 0..ncj {
+                        let wb = &w[b][c][e];
+                        let mut v = 0.0;
+                        for d in 0..dim {
+                            v += gaa[d] * wb[d];
+                        }
+                        row[b * ncj + e] += v;
+                    }
                 }
             }
         }

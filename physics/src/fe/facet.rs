@@ -148,7 +148,9 @@ impl FacetTabulation {
         for q in 0..self.rule.len() {
             let (x, n) = (self.x[q], self.normal[q]);
             s += self.jxw[q]
-                * ((x[0] - inside[0]) * n[0] + (x[1] - inside[1]) * n[1] + (x[2] - inside[2]) * n[2]);
+                * ((x[0] - inside[0]) * n[0]
+                    + (x[1] - inside[1]) * n[1]
+                    + (x[2] - inside[2]) * n[2]);
         }
         if s < 0.0 {
             self.flip();
@@ -225,7 +227,8 @@ mod tests {
         assert!((f.normal(0)[0] + 0.8).abs() < 1e-14);
         // Curved Line3: a parabolic arc; length by a fine rule matches the closed form.
         let mut f = FacetTabulation::new(Shape::Line3, 20).unwrap();
-        f.reinit(1, &[[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [1.0, 0.5, 0.0]]).unwrap();
+        f.reinit(1, &[[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [1.0, 0.5, 0.0]])
+            .unwrap();
         // y = x(2-x)/2, ds = sqrt(1 + (1-x)^2) dx on [0, 2]: 2 * (sqrt2 + asinh 1)/2.
         let exact = 2f64.sqrt() + 1f64.asinh();
         assert!((f.measure() - exact).abs() < 1e-6, "{}", f.measure());
@@ -248,7 +251,9 @@ mod tests {
         assert!((f.normal(0)[2] - 1.0).abs() < 1e-14);
         assert!(f.orient_outward([0.1, 0.1, 2.0]));
         assert!((f.normal(0)[2] + 1.0).abs() < 1e-14);
-        let e = f.reinit(9, &[v[0], v[0], v[0], v[0], v[0], v[0]]).unwrap_err();
+        let e = f
+            .reinit(9, &[v[0], v[0], v[0], v[0], v[0], v[0]])
+            .unwrap_err();
         assert!(e.to_string().contains("facet 9"));
         assert!(FacetTabulation::new(Shape::Tet4, 1).is_err());
     }
@@ -260,7 +265,11 @@ mod tests {
         for shape in [Shape::Tri3, Shape::Tri6, Shape::Tet4, Shape::Tet10] {
             let mut nodes = shape.reference_nodes();
             for x in nodes.iter_mut() {
-                *x = [1.3 * x[0] + 0.2 * x[1], 0.9 * x[1] - 0.1 * x[2], 1.1 * x[2] + 0.3 * x[0]];
+                *x = [
+                    1.3 * x[0] + 0.2 * x[1],
+                    0.9 * x[1] - 0.1 * x[2],
+                    1.1 * x[2] + 0.3 * x[0],
+                ];
             }
             if shape.dim() == 2 {
                 for x in nodes.iter_mut() {
@@ -276,14 +285,20 @@ mod tests {
             for local in shape.facets() {
                 ft.reinit_gather(0, local, &nodes).unwrap();
                 let mut fixed = ft.clone();
-                assert!(!fixed.orient_outward(c), "{shape:?} facet {local:?} points inward");
+                assert!(
+                    !fixed.orient_outward(c),
+                    "{shape:?} facet {local:?} points inward"
+                );
                 for q in 0..ft.num_points() {
                     for k in 0..3 {
                         total[k] += ft.jxw(q) * ft.normal(q)[k];
                     }
                 }
             }
-            assert!(total.iter().all(|t| t.abs() < 1e-14), "{shape:?}: {total:?}");
+            assert!(
+                total.iter().all(|t| t.abs() < 1e-14),
+                "{shape:?}: {total:?}"
+            );
         }
     }
 }

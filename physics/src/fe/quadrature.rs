@@ -245,7 +245,7 @@ fn legendre(n: usize, t: f64) -> (f64, f64) {
 /// (1-b)(1-c)^2 raising the degree in b by 1 and in c by 2.
 fn collapsed(dim: usize, degree: usize) -> QuadratureRule {
     let (ga, wa) = gauss_legendre(degree / 2 + 1);
-    let (gb, wb) = gauss_legendre((degree + 1) / 2 + 1);
+    let (gb, wb) = gauss_legendre(degree.div_ceil(2) + 1);
     let mut points = Vec::new();
     let mut weights = Vec::new();
     if dim == 2 {
@@ -298,7 +298,9 @@ mod tests {
                         .points
                         .iter()
                         .zip(&rule.weights)
-                        .map(|(p, w)| w * p[0].powi(i as i32) * p[1].powi(j as i32) * p[2].powi(k as i32))
+                        .map(|(p, w)| {
+                            w * p[0].powi(i as i32) * p[1].powi(j as i32) * p[2].powi(k as i32)
+                        })
                         .sum();
                     let ex = exact(dim, [i, j, k]);
                     assert!(
@@ -328,7 +330,10 @@ mod tests {
             check(&r, d);
         }
         // Point counts of the Dunavant rules.
-        let n: Vec<usize> = [1, 2, 4, 5, 6, 8].iter().map(|&d| QuadratureRule::triangle(d).len()).collect();
+        let n: Vec<usize> = [1, 2, 4, 5, 6, 8]
+            .iter()
+            .map(|&d| QuadratureRule::triangle(d).len())
+            .collect();
         assert_eq!(n, vec![1, 3, 6, 7, 12, 16]);
     }
 
@@ -339,7 +344,10 @@ mod tests {
             assert!(r.degree >= d);
             check(&r, d);
         }
-        let n: Vec<usize> = [1, 2, 5].iter().map(|&d| QuadratureRule::tetrahedron(d).len()).collect();
+        let n: Vec<usize> = [1, 2, 5]
+            .iter()
+            .map(|&d| QuadratureRule::tetrahedron(d).len())
+            .collect();
         assert_eq!(n, vec![1, 4, 14]);
     }
 }

@@ -310,7 +310,7 @@ mod tests {
         assert_eq!(r[7], [0.0, 0.0, 0.5]); // edge (3,0)
         assert_eq!(r[8], [0.0, 0.5, 0.5]); // edge (3,2)
         assert_eq!(r[9], [0.5, 0.0, 0.5]); // edge (3,1)
-        // Facet mid-nodes are the cell's mid-nodes of the facet's edges.
+                                           // Facet mid-nodes are the cell's mid-nodes of the facet's edges.
         for s in [Shape::Tri6, Shape::Tet10] {
             let r = s.reference_nodes();
             let f = s.facet_shape().unwrap();

@@ -26,6 +26,9 @@ mod tests {
         // Same load either way.
         let g = [0.1, -9.8, 0.3];
         let rho = 2000.0;
-        assert_eq!(f0_gravity(rho, &g), f0_force(&[rho * g[0], rho * g[1], rho * g[2]]));
+        assert_eq!(
+            f0_gravity(rho, &g),
+            f0_force(&[rho * g[0], rho * g[1], rho * g[2]])
+        );
     }
 }

@@ -46,7 +46,7 @@ pub fn f1(dim: usize, mat: &Elastic, grad_u: &Tensor) -> Tensor {
     s
 }
 
-/// Jacobian kernel g3[c][e][d][f] = d f1[c][d] / d grad_u[e][f]
+/// Jacobian kernel `g3[c][e][d][f] = d f1[c][d] / d grad_u[e][f]`
 /// = lambda delta_cd delta_ef + mu (delta_ce delta_df + delta_cf delta_de) (Pa),
 /// on the `dim` block.
 pub fn g3(dim: usize, mat: &Elastic) -> Tangent {
@@ -57,7 +57,8 @@ pub fn g3(dim: usize, mat: &Elastic) -> Tangent {
         for e in 0..dim {
             for dd in 0..dim {
                 for f in 0..dim {
-                    g[c][e][dd][f] = l * d(c, dd) * d(e, f) + m * (d(c, e) * d(dd, f) + d(c, f) * d(dd, e));
+                    g[c][e][dd][f] =
+                        l * d(c, dd) * d(e, f) + m * (d(c, e) * d(dd, f) + d(c, f) * d(dd, e));
                 }
             }
         }
@@ -80,7 +81,11 @@ mod tests {
         Elastic::from_young_poisson(30e9, 0.2).unwrap()
     }
 
-    const GRAD: Tensor = [[1.0e-3, 2.0e-4, -3.0e-4], [-1.0e-4, -5.0e-4, 4.0e-4], [2.5e-4, 1.5e-4, 7.0e-4]];
+    const GRAD: Tensor = [
+        [1.0e-3, 2.0e-4, -3.0e-4],
+        [-1.0e-4, -5.0e-4, 4.0e-4],
+        [2.5e-4, 1.5e-4, 7.0e-4],
+    ];
 
     #[test]
     fn g3_is_the_derivative_of_f1() {
@@ -102,7 +107,10 @@ mod tests {
                     for c in 0..3 {
                         for d in 0..3 {
                             let fd = (fp[c][d] - fm[c][d]) / (2.0 * h);
-                            assert!((fd - g[c][e][d][f]).abs() <= 1e-9 * scale, "dim {dim} g3[{c}][{e}][{d}][{f}]");
+                            assert!(
+                                (fd - g[c][e][d][f]).abs() <= 1e-9 * scale,
+                                "dim {dim} g3[{c}][{e}][{d}][{f}]"
+                            );
                         }
                     }
                 }

@@ -43,9 +43,10 @@ impl<F: Fn(usize, &[f64; 3]) -> [f64; 3]> BodyForce<F> {
     }
 }
 
-/// Gravity rho g with density `rho(cell)` (kg/m^3) and acceleration `g` (m/s^2, e.g.
-/// `[0, -9.81, 0]`); default quadrature degree `order` (exact for the constant load).
-pub fn gravity<R: Fn(usize) -> f64>(rho: R, g: [f64; 3]) -> BodyForce<impl Fn(usize, &[f64; 3]) -> [f64; 3]> {
+fn gravity<R: Fn(usize) -> f64>(
+    rho: R,
+    g: [f64; 3],
+) -> BodyForce<impl Fn(usize, &[f64; 3]) -> [f64; 3]> {
     BodyForce {
         force: move |cell: usize, _x: &[f64; 3]| {
             let r = rho(cell);
@@ -58,8 +59,12 @@ pub fn gravity<R: Fn(usize) -> f64>(rho: R, g: [f64; 3]) -> BodyForce<impl Fn(us
 }
 
 impl BodyForce<fn(usize, &[f64; 3]) -> [f64; 3]> {
-    /// Gravity, see [`gravity`].
-    pub fn gravity<R: Fn(usize) -> f64>(rho: R, g: [f64; 3]) -> BodyForce<impl Fn(usize, &[f64; 3]) -> [f64; 3]> {
+    /// Gravity rho g with density `rho(cell)` (kg/m^3) and acceleration `g` (m/s^2, e.g.
+    /// `[0, -9.81, 0]`); default quadrature degree `order` (exact for the constant load).
+    pub fn gravity<R: Fn(usize) -> f64>(
+        rho: R,
+        g: [f64; 3],
+    ) -> BodyForce<impl Fn(usize, &[f64; 3]) -> [f64; 3]> {
         gravity(rho, g)
     }
 }

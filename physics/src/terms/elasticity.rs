@@ -1,8 +1,8 @@
 //! Quasi-static linear elasticity: `int grad v : sigma(u)`, materials per cell.
 
 use crate::assembly::{
-    cell_averages, CellSet, Couplings, DofValues, Field, Point, PointJacobian, PointResidual, PostError,
-    VolumeTerm,
+    cell_averages, CellSet, Couplings, DofValues, Field, Point, PointJacobian, PointResidual,
+    PostError, VolumeTerm,
 };
 use crate::fe::Shape;
 use crate::kernels::{elasticity, Tensor};

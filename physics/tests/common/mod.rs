@@ -1,6 +1,6 @@
 //! Small structured meshes, boundary extraction and dense/sparse solvers for the
 //! integration tests.
-#![allow(dead_code)]
+#![allow(dead_code, clippy::needless_range_loop)]
 
 use porofrac_physics::assembly::{FacetTopology, Topology};
 use porofrac_physics::fe::Shape;
@@ -144,7 +144,14 @@ pub fn cube(n: usize, shape: Shape, perturb: bool) -> Mesh {
             }
         }
     }
-    let perms = [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]];
+    let perms = [
+        [0, 1, 2],
+        [0, 2, 1],
+        [1, 0, 2],
+        [1, 2, 0],
+        [2, 0, 1],
+        [2, 1, 0],
+    ];
     let mut cells = Vec::new();
     for bk in 0..n {
         for bj in 0..n {
@@ -210,7 +217,11 @@ pub fn straighten(mesh: &mut Mesh) {
         let nodes = mesh.cell(c).to_vec();
         for (e, &[a, b]) in mesh.shape.edges().iter().enumerate() {
             let (xa, xb) = (mesh.coords[nodes[a]], mesh.coords[nodes[b]]);
-            mesh.coords[nodes[nv + e]] = [0.5 * (xa[0] + xb[0]), 0.5 * (xa[1] + xb[1]), 0.5 * (xa[2] + xb[2])];
+            mesh.coords[nodes[nv + e]] = [
+                0.5 * (xa[0] + xb[0]),
+                0.5 * (xa[1] + xb[1]),
+                0.5 * (xa[2] + xb[2]),
+            ];
         }
     }
 }
@@ -219,7 +230,8 @@ pub fn signed_volume(x: &[[f64; 3]]) -> f64 {
     let a = [x[1][0] - x[0][0], x[1][1] - x[0][1], x[1][2] - x[0][2]];
     let b = [x[2][0] - x[0][0], x[2][1] - x[0][1], x[2][2] - x[0][2]];
     let c = [x[3][0] - x[0][0], x[3][1] - x[0][1], x[3][2] - x[0][2]];
-    a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])
+    a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
+        + a[2] * (b[0] * c[1] - b[1] * c[0])
 }
 
 /// The facets that belong to one cell only, with that cell's centroid as inside point.
@@ -230,13 +242,20 @@ pub fn boundary_facets(mesh: &Mesh) -> Facets {
     for c in 0..mesh.num_cells() {
         let nodes = mesh.cell(c);
         for (f, local) in mesh.shape.facets().iter().enumerate() {
-            let mut key: Vec<usize> = local[..fshape.num_vertices()].iter().map(|&l| nodes[l]).collect();
+            let mut key: Vec<usize> = local[..fshape.num_vertices()]
+                .iter()
+                .map(|&l| nodes[l])
+                .collect();
             key.sort_unstable();
             let e = count.entry(key).or_insert((0, c, f));
             e.0 += 1;
         }
     }
-    let mut found: Vec<(usize, usize)> = count.values().filter(|v| v.0 == 1).map(|v| (v.1, v.2)).collect();
+    let mut found: Vec<(usize, usize)> = count
+        .values()
+        .filter(|v| v.0 == 1)
+        .map(|v| (v.1, v.2))
+        .collect();
     found.sort_unstable();
     let mut out = Facets {
         shape: fshape,
@@ -245,7 +264,8 @@ pub fn boundary_facets(mesh: &Mesh) -> Facets {
     };
     for (c, f) in found {
         let nodes = mesh.cell(c);
-        out.nodes.extend(mesh.shape.facets()[f].iter().map(|&l| nodes[l]));
+        out.nodes
+            .extend(mesh.shape.facets()[f].iter().map(|&l| nodes[l]));
         let mut x = [0.0; 3];
         for &n in &nodes[..nv] {
             for k in 0..3 {
@@ -290,12 +310,16 @@ impl Csr {
 
     pub fn mul(&self, x: &[f64], y: &mut [f64]) {
         for i in 0..self.n {
-            y[i] = (self.ptr[i]..self.ptr[i + 1]).map(|k| self.val[k] * x[self.col[k]]).sum();
+            y[i] = (self.ptr[i]..self.ptr[i + 1])
+                .map(|k| self.val[k] * x[self.col[k]])
+                .sum();
         }
     }
 
     pub fn diag(&self, i: usize) -> f64 {
-        (self.ptr[i]..self.ptr[i + 1]).find(|&k| self.col[k] == i).map_or(0.0, |k| self.val[k])
+        (self.ptr[i]..self.ptr[i + 1])
+            .find(|&k| self.col[k] == i)
+            .map_or(0.0, |k| self.val[k])
     }
 }
 
@@ -310,7 +334,9 @@ pub fn solve_free(k: &Csr, r: &[f64], fixed: &[bool]) -> Vec<f64> {
             }
         }
     };
-    let dinv: Vec<f64> = (0..n).map(|i| if fixed[i] { 0.0 } else { 1.0 / k.diag(i) }).collect();
+    let dinv: Vec<f64> = (0..n)
+        .map(|i| if fixed[i] { 0.0 } else { 1.0 / k.diag(i) })
+        .collect();
     let mut x = vec![0.0; n];
     let mut res: Vec<f64> = r.iter().map(|v| -v).collect();
     mask(&mut res);
@@ -349,7 +375,10 @@ pub fn solve_free(k: &Csr, r: &[f64], fixed: &[bool]) -> Vec<f64> {
 pub fn jacobi_eigenvalues(a: &[f64], n: usize) -> Vec<f64> {
     let mut m = a.to_vec();
     for _sweep in 0..100 {
-        let off: f64 = (0..n).flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j))).map(|(i, j)| m[i * n + j].powi(2)).sum();
+        let off: f64 = (0..n)
+            .flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j)))
+            .map(|(i, j)| m[i * n + j].powi(2))
+            .sum();
         let total: f64 = m.iter().map(|v| v * v).sum();
         if off <= 1e-30 * total {
             break;

@@ -1,0 +1,381 @@
+//! Linear elasticity driver: assemble, constrain, solve with PETSc, post-process and write.
+//!
+//! A linear problem solved the Newton way, as later nonlinear physics will be: with u0 carrying
+//! the Dirichlet values, solve J du = -R(u0) with du = 0 on constrained DOFs, then u = u0 + du.
+
+use crate::config::{BcKind, Case, Exact};
+use crate::discretization::Discretization;
+use crate::exact::Lame;
+use crate::output::{CellType, Writer};
+use crate::parallel::{agree, Fatal};
+use crate::solver;
+use crate::state::{LocalValues, MatSink, VecSink};
+use crate::summary::{ErrorReport, MeshReport, Report, SolverReport};
+use mpi::collective::SystemOperation;
+use mpi::topology::SimpleCommunicator;
+use mpi::traits::*;
+use petsc::{InsertMode, Ksp, Matrix, Petsc, Vector};
+use porofrac_mesh::{CellKind, Field as MeshField, Mesh, Support};
+use porofrac_physics::assembly::{
+    assemble_boundary_residual, assemble_jacobian, assemble_residual, l2_error, radial_xy, ByNode, CellSet,
+    FacetSet, FacetTopology, Field, L2Sums, Topology, VolumeTerm,
+};
+use porofrac_physics::fe::Shape;
+use porofrac_physics::kernels::elasticity::von_mises;
+use porofrac_physics::materials::Elastic;
+use porofrac_physics::terms::{cell_stress, BodyForce, Elasticity, Pressure, Traction};
+use std::path::Path;
+use std::time::Instant;
+
+/// The mesh's cells or facets seen through the physics crate's [`Topology`].
+struct MeshEntities<'a> {
+    mesh: &'a Mesh,
+    shape: Shape,
+    facets: bool,
+}
+
+impl<'a> MeshEntities<'a> {
+    fn cells(mesh: &'a Mesh) -> Self {
+        MeshEntities { mesh, shape: shape_of(mesh.cells.kind), facets: false }
+    }
+    fn facets(mesh: &'a Mesh) -> Self {
+        MeshEntities { mesh, shape: shape_of(mesh.facets.kind), facets: true }
+    }
+}
+
+fn shape_of(kind: CellKind) -> Shape {
+    Shape::from_gmsh_type(kind.gmsh_type()).expect("the mesh crate only reads shapes the physics crate has")
+}
+
+impl Topology for MeshEntities<'_> {
+    fn shape(&self, _e: usize) -> Shape {
+        self.shape
+    }
+    fn nodes(&self, e: usize) -> &[usize] {
+        if self.facets {
+            self.mesh.facets.nodes(e)
+        } else {
+            self.mesh.cells.nodes(e)
+        }
+    }
+}
+
+impl FacetTopology for MeshEntities<'_> {
+    /// The centroid of the cell the facet bounds: pressure and traction normals point out of it.
+    fn inside_point(&self, f: usize) -> Option<[f64; 3]> {
+        let vertices = self.mesh.cells.vertices(self.mesh.facet_cell[f]);
+        let mut c = [0.0; 3];
+        for &n in vertices {
+            for d in 0..3 {
+                c[d] += self.mesh.coords[n][d] / vertices.len() as f64;
+            }
+        }
+        Some(c)
+    }
+}
+
+/// Elastic material of every cell, from the case's `[[material]]` tables.
+fn cell_materials(case: &Case, mesh: &Mesh) -> Result<Vec<Elastic>, Fatal> {
+    let mut mats: Vec<Option<Elastic>> = vec![None; mesh.cells.len()];
+    for m in &case.materials {
+        let e = Elastic::from_young_poisson(m.youngs_modulus, m.poisson_ratio)
+            .map_err(|err| Fatal::input(case.error_at(&m.loc, err.to_string())))?;
+        match &m.group {
+            None => mats.iter_mut().for_each(|x| *x = Some(e)),
+            Some(g) => {
+                let group = mesh.group(g).expect("groups were checked against the mesh");
+                for &c in &group.entities {
+                    mats[c] = Some(e);
+                }
+            }
+        }
+    }
+    if let Some(c) = mats.iter().position(|m| m.is_none()) {
+        let regions: Vec<&str> =
+            mesh.groups.iter().filter(|g| g.dim == mesh.dim && g.entities.binary_search(&c).is_ok()).map(|g| g.name.as_str()).collect();
+        return Err(Fatal::input(format!(
+            "{}: cell {c} (in {}) has no [[material]]; give one for every region, or one without a group for all cells",
+            case.path.display(),
+            if regions.is_empty() { "no physical group".to_string() } else { format!("group {}", regions.join(", ")) }
+        )));
+    }
+    Ok(mats.into_iter().map(|m| m.unwrap()).collect())
+}
+
+/// Densities of the cells, kg/m^3.
+fn cell_densities(case: &Case, mesh: &Mesh) -> Vec<f64> {
+    let mut rho = vec![0.0; mesh.cells.len()];
+    for m in &case.materials {
+        match &m.group {
+            None => rho.iter_mut().for_each(|r| *r = m.density),
+            Some(g) => mesh.group(g).expect("checked").entities.iter().for_each(|&c| rho[c] = m.density),
+        }
+    }
+    rho
+}
+
+/// Owned constrained DOFs and their values from the displacement conditions.
+fn dirichlet(case: &Case, disc: &Discretization) -> (Vec<usize>, Vec<f64>) {
+    let owned = disc.dofs.owned_range(disc.rank);
+    let mut fixed: Vec<(usize, f64)> = Vec::new();
+    for bc in &case.bcs {
+        let BcKind::Displacement(components) = &bc.kind else { continue };
+        let group = disc.mesh.group(&bc.group).expect("checked");
+        for node in disc.mesh.group_nodes(group) {
+            for (c, value) in components.iter().enumerate().take(disc.mesh.dim) {
+                if let (Some(v), Some(dof)) = (value, disc.dofs.dof(0, node, c)) {
+                    if owned.contains(&dof) {
+                        fixed.push((dof, *v));
+                    }
+                }
+            }
+        }
+    }
+    // A DOF in several groups keeps the value of the last condition naming it.
+    fixed.reverse();
+    fixed.sort_by_key(|&(d, _)| d);
+    fixed.dedup_by_key(|&mut (d, _)| d);
+    fixed.into_iter().unzip()
+}
+
+struct Timer(Vec<(String, f64)>, Instant);
+
+impl Timer {
+    fn lap(&mut self, phase: &str) {
+        self.0.push((phase.to_string(), self.1.elapsed().as_secs_f64()));
+        self.1 = Instant::now();
+    }
+}
+
+/// Solves the case's elasticity problem on `mesh` and writes `<out>/<case>.h5/.xdmf`. Collective.
+pub fn run(world: &SimpleCommunicator, petsc: &Petsc, case: &Case, mesh: Mesh, out_dir: &Path) -> Result<Report, Fatal> {
+    let mut timer = Timer(Vec::new(), Instant::now());
+    let dim = mesh.dim;
+    let disc = Discretization::new(world, mesh, vec![MeshField::new("displacement", dim, Support::AllNodes)])?;
+    let (mesh, dofs, rank) = (&disc.mesh, &disc.dofs, disc.rank);
+    let materials = agree(world, cell_materials(case, mesh))?;
+    let density = cell_densities(case, mesh);
+    timer.lap("partition");
+
+    // Discretisation seen by the physics crate: the rank's own cells and boundary facets.
+    let owned_cells = disc.owned_cells();
+    let cells = MeshEntities::cells(mesh);
+    let facets = MeshEntities::facets(mesh);
+    let udofs = ByNode(|node, c| dofs.dof(0, node, c).expect("every node carries displacement"));
+    let fields = [Field::vector(dim, &udofs)];
+    let set = CellSet { coords: &mesh.coords, topology: &cells, cells: &owned_cells };
+    let elastic = Elasticity::new(|c| materials[c]);
+    let gravity = case.physics.gravity.clone().unwrap_or_default();
+    let g = [0, 1, 2].map(|d| gravity.get(d).copied().unwrap_or(0.0));
+    let weight = BodyForce::gravity(|c| density[c], g);
+    let mut volume_terms: Vec<&dyn VolumeTerm> = vec![&elastic];
+    if g.iter().any(|&x| x != 0.0) {
+        volume_terms.push(&weight);
+    }
+
+    // PETSc objects: matrix with exact preallocation, ghosted solution, residual.
+    let owned = dofs.owned_range(rank);
+    let (n_local, n_global) = (owned.len(), dofs.n_global());
+    let ghosts = dofs.ghost_dofs(mesh, &disc.cell_part, rank);
+    let (d_nnz, o_nnz) = dofs.preallocation(mesh, rank);
+    let mut jac = Matrix::new_aij(petsc, n_local, n_local, n_global, n_global, dim, &d_nnz, &o_nnz)?;
+    let mut u = Vector::new_ghost(petsc, n_local, n_global, &ghosts)?;
+    let mut residual = Vector::new_mpi(petsc, n_local, n_global)?;
+
+    // u0: the Dirichlet values on constrained DOFs, zero elsewhere.
+    let (fixed, fixed_values) = dirichlet(case, &disc);
+    u.set_values(&fixed, &fixed_values, InsertMode::Insert)?;
+    u.assemble()?;
+    u.ghost_update()?;
+    let u0 = LocalValues::new(&u, &ghosts)?;
+
+    // R(u0) and J.
+    let assembled = (|| -> Result<(), Fatal> {
+        let fail = |e: porofrac_physics::assembly::AssemblyError<petsc::Error>| Fatal::runtime(e);
+        assemble_residual(&set, &fields, &u0, &volume_terms, &mut VecSink(&mut residual)).map_err(fail)?;
+        for bc in &case.bcs {
+            let group = mesh.group(&bc.group).expect("checked");
+            let mine: Vec<usize> = group.entities.iter().copied().filter(|&f| disc.owns_facet(f)).collect();
+            let fset = FacetSet { coords: &mesh.coords, topology: &facets, facets: &mine };
+            match &bc.kind {
+                BcKind::Pressure(p) => {
+                    let term = Pressure::new(|_, _| *p);
+                    assemble_boundary_residual(&fset, &fields, &u0, &[&term], &mut VecSink(&mut residual))
+                }
+                BcKind::Traction(t) => {
+                    let t = [0, 1, 2].map(|d| t.get(d).copied().unwrap_or(0.0));
+                    let term = Traction::new(move |_, _| t);
+                    assemble_boundary_residual(&fset, &fields, &u0, &[&term], &mut VecSink(&mut residual))
+                }
+                BcKind::Displacement(_) => Ok(()),
+            }
+            .map_err(fail)?;
+        }
+        assemble_jacobian(&set, &fields, &u0, &volume_terms, &mut MatSink(&mut jac)).map_err(fail)?;
+        Ok(())
+    })();
+    agree(world, assembled)?;
+    residual.assemble()?;
+    jac.assemble()?;
+    let mallocs = jac.info()?.mallocs;
+
+    // J du = -R(u0), du = 0 on the constrained rows (symmetric elimination keeps CG applicable).
+    let mut rhs = residual;
+    rhs.scale(-1.0)?;
+    let zero = rhs.duplicate()?;
+    jac.zero_rows_columns(&fixed, 1.0, Some(&zero), Some(&mut rhs))?;
+    let coords = node_coordinates(petsc, &disc)?;
+    jac.set_near_null_space_rigid_body(&coords)?;
+    timer.lap("assembly");
+
+    solver::apply_options(case.solver.preset.as_str(), &case.petsc_options())?;
+    let mut ksp = Ksp::new(petsc)?;
+    ksp.set_operators(&jac)?;
+    ksp.set_from_options()?;
+    ksp.set_up()?;
+    timer.lap("solver_setup");
+    let mut du = rhs.duplicate()?;
+    ksp.solve(&rhs, &mut du)?;
+    let report = SolverReport {
+        ksp_type: ksp.ksp_type()?,
+        pc_type: ksp.pc_type()?,
+        iterations: ksp.iterations()?,
+        residual_norm: ksp.residual_norm()?,
+        converged_reason: ksp.converged_reason()?,
+        reason: ksp.reason_name()?,
+    };
+    timer.lap("solve");
+    if report.converged_reason < 0 {
+        return Err(Fatal::runtime(format!(
+            "the linear solver ({} + {}) did not converge: {} after {} iterations, residual {:.3e}",
+            report.ksp_type, report.pc_type, report.reason, report.iterations, report.residual_norm
+        )));
+    }
+    u.axpy(1.0, &du)?;
+    u.ghost_update()?;
+    let state = LocalValues::new(&u, &ghosts)?;
+
+    // Post-processing on the rank's own cells.
+    let stress = agree(world, cell_stress(&set, &fields, 0, &state, |c| materials[c]).map_err(Fatal::runtime))?;
+    let errors = match &case.exact {
+        Some(Exact::Lame(l)) => {
+            let m = &case.materials[0];
+            let lame = Lame {
+                a: l.inner_radius,
+                b: l.outer_radius,
+                p_i: l.inner_pressure,
+                p_o: l.outer_pressure,
+                young: m.youngs_modulus,
+                poisson: m.poisson_ratio,
+            };
+            let local = l2_error(&set, &fields[0], &state, |x| lame.displacement(*x), radial_xy);
+            let local = agree(world, local.map_err(Fatal::runtime))?;
+            let mut sums = [0.0; 4];
+            world.all_reduce_into(&local.to_array()[..], &mut sums[..], SystemOperation::sum());
+            let sums = L2Sums::from_array(sums);
+            Some(ErrorReport { displacement_l2_rel: sums.relative(), radial_displacement_l2_rel: sums.scalar_relative() })
+        }
+        None => None,
+    };
+    timer.lap("postprocess");
+
+    agree(world, write_output(world, case, &disc, &owned_cells, &state, &stress, out_dir))?;
+    timer.lap("output");
+    if rank == 0 {
+        let e = errors.as_ref().map(|e| format!(", radial displacement L2 error {:.3e}", e.radial_displacement_l2_rel));
+        println!(
+            "porofrac: {} DOFs on {} ranks, {} + {}: {} in {} iterations{}",
+            n_global,
+            disc.nranks,
+            report.ksp_type,
+            report.pc_type,
+            report.reason,
+            report.iterations,
+            e.unwrap_or_default()
+        );
+    }
+    Ok(Report {
+        dofs: n_global,
+        mesh: MeshReport { kind: mesh.cells.kind.name().to_string(), nodes: mesh.coords.len(), cells: mesh.cells.len() },
+        cells_assembled: owned_cells.len(),
+        assembly_mallocs: mallocs,
+        solver: report,
+        errors,
+        timings: timer.0,
+    })
+}
+
+/// Coordinates of the owned displacement DOFs' nodes, block size dim, in the matrix's row layout:
+/// what MatNullSpaceCreateRigidBody needs for the rigid-body modes.
+fn node_coordinates(petsc: &Petsc, disc: &Discretization) -> petsc::Result<Vector> {
+    let owned = disc.dofs.owned_range(disc.rank);
+    let mut v = Vector::new_mpi(petsc, owned.len(), disc.dofs.n_global())?;
+    v.set_block_size(disc.mesh.dim)?;
+    let (mut rows, mut vals) = (Vec::new(), Vec::new());
+    for &n in disc.dofs.owned_nodes(disc.rank) {
+        for c in 0..disc.mesh.dim {
+            rows.push(disc.dofs.dof(0, n, c).expect("displacement on every node"));
+            vals.push(disc.mesh.coords[n][c]);
+        }
+    }
+    v.set_values(&rows, &vals, InsertMode::Insert)?;
+    v.assemble()?;
+    Ok(v)
+}
+
+/// Writes displacement (nodes) and stress and von Mises (cells) as one time step at t = 0.
+fn write_output(
+    world: &SimpleCommunicator,
+    case: &Case,
+    disc: &Discretization,
+    owned_cells: &[usize],
+    state: &LocalValues,
+    stress: &[[[f64; 3]; 3]],
+    out_dir: &Path,
+) -> Result<(), Fatal> {
+    use porofrac_physics::assembly::DofValues;
+    let (mesh, rank) = (&disc.mesh, disc.rank);
+    let (new_of_old, offsets) = disc.dofs.output_node_numbering();
+    let my_nodes = disc.dofs.owned_nodes(rank);
+    debug_assert!(my_nodes.iter().enumerate().all(|(i, &n)| new_of_old[n] == offsets[rank] + i));
+    let coords: Vec<[f64; 3]> = my_nodes.iter().map(|&n| mesh.coords[n]).collect();
+    let conn: Vec<usize> = owned_cells.iter().flat_map(|&c| mesh.cells.nodes(c).iter().map(|&n| new_of_old[n])).collect();
+    let mut cell_offset = 0usize;
+    world.exclusive_scan_into(&owned_cells.len(), &mut cell_offset, SystemOperation::sum());
+    if rank == 0 {
+        cell_offset = 0; // MPI leaves rank 0's exclusive-scan result undefined
+    }
+    let cell_type = match mesh.cells.kind {
+        CellKind::Tri3 => CellType::Tri3,
+        CellKind::Tri6 => CellType::Tri6,
+        CellKind::Tet4 => CellType::Tet4,
+        CellKind::Tet10 => CellType::Tet10,
+        other => return Err(Fatal::input(format!("cannot write {} cells to XDMF", other.name()))),
+    };
+    let fail = |e: crate::output::OutputError| Fatal::runtime(e);
+    let mut w = Writer::create(
+        world,
+        out_dir,
+        &case.name,
+        cell_type,
+        mesh.coords.len(),
+        offsets[rank],
+        &coords,
+        mesh.cells.len(),
+        cell_offset,
+        &conn,
+    )
+    .map_err(fail)?;
+    let displacement: Vec<f64> = my_nodes
+        .iter()
+        .flat_map(|&n| (0..3).map(move |c| if c < mesh.dim { state.value(disc.dofs.dof(0, n, c).unwrap()) } else { 0.0 }))
+        .collect();
+    let sigma: Vec<f64> = stress.iter().flat_map(|s| s.iter().flatten().copied()).collect();
+    let vm: Vec<f64> = stress.iter().map(von_mises).collect();
+    w.begin_step(0.0).map_err(fail)?;
+    w.point_field("displacement", 3, &displacement).map_err(fail)?;
+    w.cell_field("stress", 9, &sigma).map_err(fail)?;
+    w.cell_field("von_mises", 1, &vm).map_err(fail)?;
+    w.end_step().map_err(fail)?;
+    w.close().map_err(fail)
+}

@@ -1,0 +1,114 @@
+//! `<out>/summary.json`: what a run did and how well (DESIGN.md s.7).
+
+use crate::config::Case;
+use crate::parallel::{agree, Fatal};
+use mpi::collective::SystemOperation;
+use mpi::topology::SimpleCommunicator;
+use mpi::traits::*;
+use serde::Serialize;
+use std::path::Path;
+
+/// Linear solver outcome.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct SolverReport {
+    /// KSP type used (after options).
+    pub ksp_type: String,
+    /// PC type used.
+    pub pc_type: String,
+    /// Krylov iterations.
+    pub iterations: usize,
+    /// Final residual norm as the KSP measured it.
+    pub residual_norm: f64,
+    /// KSPConvergedReason (positive: converged).
+    pub converged_reason: i32,
+    /// Its name, e.g. CONVERGED_RTOL.
+    pub reason: String,
+}
+
+/// Errors against the case's exact solution.
+#[derive(Clone, Debug, Serialize)]
+pub struct ErrorReport {
+    /// ||u_h - u||_L2 / ||u||_L2 of the displacement vector.
+    pub displacement_l2_rel: f64,
+    /// The same for the radial displacement u . x / |x| in the xy plane.
+    pub radial_displacement_l2_rel: f64,
+}
+
+/// Mesh size.
+#[derive(Clone, Debug, Serialize)]
+pub struct MeshReport {
+    /// Element kind, e.g. tri6.
+    pub kind: String,
+    /// Nodes.
+    pub nodes: usize,
+    /// Volume cells.
+    pub cells: usize,
+}
+
+/// Everything a run reports; the per-rank parts are gathered by [`write`].
+#[derive(Clone, Debug)]
+pub struct Report {
+    /// Global number of DOFs.
+    pub dofs: usize,
+    /// Mesh size.
+    pub mesh: MeshReport,
+    /// Cells this rank assembled.
+    pub cells_assembled: usize,
+    /// Mallocs during matrix assembly (0 when the preallocation is exact).
+    pub assembly_mallocs: u64,
+    /// Linear solver outcome.
+    pub solver: SolverReport,
+    /// Errors against the exact solution, when the case declares one.
+    pub errors: Option<ErrorReport>,
+    /// Wall time per phase on this rank, s.
+    pub timings: Vec<(String, f64)>,
+}
+
+#[derive(Serialize)]
+struct Summary<'a> {
+    case: &'a str,
+    ranks: usize,
+    dofs: usize,
+    mesh: &'a MeshReport,
+    cells_assembled_per_rank: Vec<u64>,
+    assembly_mallocs: u64,
+    solver: &'a SolverReport,
+    errors: &'a Option<ErrorReport>,
+    /// Wall time per phase, the maximum over ranks, s.
+    wall_time_s: serde_json::Map<String, serde_json::Value>,
+}
+
+/// Gathers the per-rank parts and writes `<out>/summary.json` on rank 0 (atomically: temporary
+/// file, then rename). Collective.
+pub fn write(world: &SimpleCommunicator, out_dir: &Path, case: &Case, report: &Report) -> Result<(), Fatal> {
+    let mut per_rank = vec![0u64; world.size() as usize];
+    world.all_gather_into(&(report.cells_assembled as u64), &mut per_rank[..]);
+    let mut wall_time_s = serde_json::Map::new();
+    for (name, t) in &report.timings {
+        let mut max = 0.0f64;
+        world.all_reduce_into(t, &mut max, SystemOperation::max());
+        wall_time_s.insert(name.clone(), serde_json::json!(max));
+    }
+    let result = if world.rank() == 0 {
+        let summary = Summary {
+            case: &case.name,
+            ranks: world.size() as usize,
+            dofs: report.dofs,
+            mesh: &report.mesh,
+            cells_assembled_per_rank: per_rank,
+            assembly_mallocs: report.assembly_mallocs,
+            solver: &report.solver,
+            errors: &report.errors,
+            wall_time_s,
+        };
+        let path = out_dir.join("summary.json");
+        let tmp = out_dir.join("summary.json.tmp");
+        let text = serde_json::to_string_pretty(&summary).expect("summary serialises");
+        std::fs::write(&tmp, text + "\n")
+            .and_then(|_| std::fs::rename(&tmp, &path))
+            .map_err(|e| Fatal::runtime(format!("cannot write {}: {e}", path.display())))
+    } else {
+        Ok(())
+    };
+    agree(world, result)
+}
