@@ -21,7 +21,7 @@
 //! ```
 
 use mpi::traits::*;
-use porofrac::output::{CellType, Writer};
+use porofrac::output::{CellType, OutputError, Writer};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -33,7 +33,12 @@ struct Mesh {
 }
 
 /// Adds one midside node per edge (numbered after the vertices, in order of first use).
-fn quadratic(vertices: Vec<[f64; 3]>, linear: &[Vec<usize>], edges: &[(usize, usize)], ct: CellType) -> Mesh {
+fn quadratic(
+    vertices: Vec<[f64; 3]>,
+    linear: &[Vec<usize>],
+    edges: &[(usize, usize)],
+    ct: CellType,
+) -> Mesh {
     let mut coords = vertices;
     let mut mid: HashMap<(usize, usize), usize> = HashMap::new();
     let mut cells = Vec::new();
@@ -43,13 +48,21 @@ fn quadratic(vertices: Vec<[f64; 3]>, linear: &[Vec<usize>], edges: &[(usize, us
             let key = (c[a].min(c[b]), c[a].max(c[b]));
             let id = *mid.entry(key).or_insert_with(|| {
                 let (p, q) = (coords[key.0], coords[key.1]);
-                coords.push([0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1]), 0.5 * (p[2] + q[2])]);
+                coords.push([
+                    0.5 * (p[0] + q[0]),
+                    0.5 * (p[1] + q[1]),
+                    0.5 * (p[2] + q[2]),
+                ]);
                 coords.len() - 1
             });
             cells.push(id);
         }
     }
-    Mesh { coords, cells, cell_type: ct }
+    Mesh {
+        coords,
+        cells,
+        cell_type: ct,
+    }
 }
 
 /// [0, 2] x [0, 1] in 4 x 3 squares, two tri6 each: 63 nodes, 24 cells, area 2.
@@ -81,11 +94,22 @@ fn tet10_box() -> Mesh {
     for k in 0..=n {
         for j in 0..=n {
             for i in 0..=n {
-                v.push([i as f64 / n as f64, 2.0 * j as f64 / n as f64, k as f64 / n as f64]);
+                v.push([
+                    i as f64 / n as f64,
+                    2.0 * j as f64 / n as f64,
+                    k as f64 / n as f64,
+                ]);
             }
         }
     }
-    let perms = [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]];
+    let perms = [
+        [0, 1, 2],
+        [0, 2, 1],
+        [1, 0, 2],
+        [1, 2, 0],
+        [2, 0, 1],
+        [2, 1, 0],
+    ];
     let mut tets = Vec::new();
     for k in 0..n {
         for j in 0..n {
@@ -117,7 +141,11 @@ fn tet10_box() -> Mesh {
 }
 
 fn displacement(p: [f64; 3], t: f64) -> [f64; 3] {
-    [p[0] + 2.0 * p[1], (p[2] + 1.0).ln() + t, t * p[0] * p[1] - p[2]]
+    [
+        p[0] + 2.0 * p[1],
+        (p[2] + 1.0).ln() + t,
+        t * p[0] * p[1] - p[2],
+    ]
 }
 
 fn pressure(p: [f64; 3], t: f64) -> f64 {
@@ -159,7 +187,12 @@ fn block(n: usize, rank: usize, size: usize, skip_middle: bool) -> (usize, usize
     (lo, n * (before + 1) / owners - lo)
 }
 
-fn write(world: &mpi::topology::SimpleCommunicator, dir: &Path, name: &str, m: &Mesh) {
+fn write(
+    world: &mpi::topology::SimpleCommunicator,
+    dir: &Path,
+    name: &str,
+    m: &Mesh,
+) -> Result<(), OutputError> {
     let (rank, size) = (world.rank() as usize, world.size() as usize);
     let npc = m.cell_type.nodes_per_cell();
     let (n, nc) = (m.coords.len(), m.cells.len() / npc);
@@ -176,23 +209,32 @@ fn write(world: &mpi::topology::SimpleCommunicator, dir: &Path, name: &str, m: &
         nc,
         c0,
         &m.cells[c0 * npc..(c0 + cn) * npc],
-    )
-    .unwrap_or_else(|e| panic!("rank {rank}: {e}"));
+    )?;
     let times = [0.0, 0.1, 0.2];
     for &t in &times {
-        w.begin_step(t).unwrap();
-        let u: Vec<f64> = m.coords[n0..n0 + nn].iter().flat_map(|&p| displacement(p, t)).collect();
-        w.point_field("displacement", 3, &u).unwrap();
-        let p: Vec<f64> = m.coords[n0..n0 + nn].iter().map(|&x| pressure(x, t)).collect();
-        w.point_field("pressure", 1, &p).unwrap();
+        w.begin_step(t)?;
+        let u: Vec<f64> = m.coords[n0..n0 + nn]
+            .iter()
+            .flat_map(|&p| displacement(p, t))
+            .collect();
+        w.point_field("displacement", 3, &u)?;
+        let p: Vec<f64> = m.coords[n0..n0 + nn]
+            .iter()
+            .map(|&x| pressure(x, t))
+            .collect();
+        w.point_field("pressure", 1, &p)?;
         let s: Vec<f64> = (c0..c0 + cn).flat_map(|c| stress(m, c, t)).collect();
-        w.cell_field("stress", 9, &s).unwrap();
+        w.cell_field("stress", 9, &s)?;
         let vm: Vec<f64> = (c0..c0 + cn).map(|c| von_mises(m, c, t)).collect();
-        w.cell_field("von_mises", 1, &vm).unwrap();
-        w.end_step().unwrap();
+        w.cell_field("von_mises", 1, &vm)?;
+        w.end_step()?;
     }
-    w.close().unwrap();
-    println!("rank {rank}/{size}: {name}: nodes {n0}..{} of {n}, cells {c0}..{} of {nc}", n0 + nn, c0 + cn);
+    w.close()?;
+    println!(
+        "rank {rank}/{size}: {name}: nodes {n0}..{} of {n}, cells {c0}..{} of {nc}",
+        n0 + nn,
+        c0 + cn
+    );
 
     if rank == 0 {
         let t = times[2];
@@ -223,17 +265,29 @@ fn write(world: &mpi::topology::SimpleCommunicator, dir: &Path, name: &str, m: &
         let path = dir.join(format!("{name}_expected.json"));
         std::fs::write(&path, serde_json::to_string_pretty(&expected).unwrap()).unwrap();
     }
+    Ok(())
 }
 
 /// Errors on one rank must surface on every rank (no deadlock) and leave the writer usable.
 fn fault_checks(world: &mpi::topology::SimpleCommunicator, dir: &Path) {
-    use porofrac::output::OutputError;
     let (rank, size) = (world.rank() as usize, world.size() as usize);
     let m = tri6_rectangle();
     let (n, nc) = (m.coords.len(), m.cells.len() / 6);
     let (n0, nn) = block(n, rank, size, false);
     let (c0, cn) = block(nc, rank, size, false);
-    let mut w = Writer::create(world, dir, "faults", m.cell_type, n, n0, &m.coords[n0..n0 + nn], nc, c0, &m.cells[c0 * 6..(c0 + cn) * 6]).unwrap();
+    let mut w = Writer::create(
+        world,
+        dir,
+        "faults",
+        m.cell_type,
+        n,
+        n0,
+        &m.coords[n0..n0 + nn],
+        nc,
+        c0,
+        &m.cells[c0 * 6..(c0 + cn) * 6],
+    )
+    .unwrap();
     w.begin_step(0.0).unwrap();
     // The last rank passes one value too few.
     let short = usize::from(rank + 1 == size);
@@ -259,7 +313,10 @@ fn fault_checks(world: &mpi::topology::SimpleCommunicator, dir: &Path) {
     }
     w.begin_step(1.0).unwrap();
     let err = w.end_step().unwrap_err();
-    assert!(err.to_string().contains("faults.xdmf.tmp"), "rank {rank}: {err}");
+    assert!(
+        err.to_string().contains("faults.xdmf.tmp"),
+        "rank {rank}: {err}"
+    );
     if rank == 0 {
         std::fs::remove_dir(&squatter).unwrap();
     }
@@ -276,7 +333,17 @@ fn main() {
         .nth(1)
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from("output_mpi"));
-    write(&world, &dir, "tri6", &tri6_rectangle());
-    write(&world, &dir, "tet10", &tet10_box());
+    let written = write(&world, &dir, "tri6", &tri6_rectangle())
+        .and_then(|()| write(&world, &dir, "tet10", &tet10_box()));
+    if let Err(e) = written {
+        // Every rank gets the error. After an HDF5 failure (e.g. disk full) parallel HDF5 cannot
+        // close the file consistently and MPI_Finalize would deadlock in HDF5's cleanup, so a
+        // multi-rank run reports and aborts (the .xdmf still lists the completed steps).
+        eprintln!("rank {}: {e}", world.rank());
+        if world.size() > 1 {
+            world.abort(1);
+        }
+        std::process::exit(1);
+    }
     fault_checks(&world, &dir);
 }

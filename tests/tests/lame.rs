@@ -8,21 +8,21 @@ fn radial_error(summary: &serde_json::Value) -> f64 {
     summary["errors"]["radial_displacement_l2_rel"].as_f64().expect("summary has no radial error")
 }
 
-/// Runs a case variant with the given gmsh size factor and a direct solver (so the solver error
-/// does not pollute the discretisation error); returns (cells, error).
-fn refine_run(case: &str, size_factor: f64, dim: i32) -> (f64, f64) {
+/// Runs a case variant with the given gmsh size factor on 2 ranks with a tight solver tolerance
+/// (rtol 1e-12, so the solver error stays far below the discretisation error); returns
+/// (DOFs, relative L2 error of u_r).
+fn refine_run(case: &str, size_factor: f64) -> (f64, f64) {
     let dir = tempfile::tempdir().unwrap();
     let line = format!("[mesh]\nsize_factor = {size_factor}\n");
-    let file = case_variant(case, dir.path(), &[("[mesh]\n", &line), ("preset = \"gamg\"", "preset = \"direct\"")]);
+    let file = case_variant(case, dir.path(), &[("[mesh]\n", &line)]);
     let out = dir.path().join("out");
-    mpirun(2, &["run", file.to_str().unwrap(), "--out", out.to_str().unwrap()], 600).ok();
+    mpirun(2, &["run", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "-ksp_rtol", "1e-12"], 600).ok();
     let s = summary(&out);
-    let cells = s["mesh"]["cells"].as_f64().unwrap();
-    let _ = dim;
-    (cells, radial_error(&s))
+    (s["dofs"].as_f64().unwrap(), radial_error(&s))
 }
 
-/// Observed orders between consecutive meshes, with h ~ cells^(-1/dim).
+/// Observed orders between consecutive meshes, with h ~ DOFs^(-1/dim) (unstructured meshes:
+/// the DOF count measures the resolution better than gmsh's target size).
 fn orders(runs: &[(f64, f64)], dim: f64) -> Vec<f64> {
     runs.windows(2)
         .map(|w| {
@@ -55,16 +55,17 @@ fn lame_3d_default_mesh_error_below_half_percent() {
 fn lame_2d_p2_converges_at_order_three() {
     // P2 isoparametric elements converge at order 3 in L2 (VERIFICATION.md); unstructured meshes
     // and the pre-asymptotic first mesh scatter the observed order, hence the 2.7 floor.
-    let runs: Vec<_> = [4.0, 2.0, 1.0, 0.5].iter().map(|&f| refine_run("lame-2d", f, 2)).collect();
+    let runs: Vec<_> = [4.0, 2.0, 1.0, 0.5].iter().map(|&f| refine_run("lame-2d", f)).collect();
     let p = orders(&runs, 2.0);
-    eprintln!("lame-2d (cells, error): {runs:?}, orders {p:?}");
+    eprintln!("lame-2d (DOFs, error): {runs:?}, orders {p:?}");
     assert!(p.iter().all(|&q| q >= 2.7), "observed orders {p:?} from {runs:?}");
 }
 
 #[test]
 fn lame_3d_p2_converges_at_order_three() {
-    let runs: Vec<_> = [2.0, 1.4, 1.0, 0.7].iter().map(|&f| refine_run("lame-3d", f, 3)).collect();
+    // Halving h three times; the finest mesh has about 110k DOFs.
+    let runs: Vec<_> = [2.0, 1.0, 0.5, 0.25].iter().map(|&f| refine_run("lame-3d", f)).collect();
     let p = orders(&runs, 3.0);
-    eprintln!("lame-3d (cells, error): {runs:?}, orders {p:?}");
+    eprintln!("lame-3d (DOFs, error): {runs:?}, orders {p:?}");
     assert!(p.iter().all(|&q| q >= 2.7), "observed orders {p:?} from {runs:?}");
 }

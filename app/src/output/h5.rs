@@ -53,8 +53,5 @@ pub(crate) fn write_rows<T: H5Type>(
 
 /// Writes the scalar `f64` attribute `name` on `group` (collective, same value on every rank).
 pub(crate) fn write_f64_attr(group: &Group, name: &str, value: f64) -> ::hdf5::Result<()> {
-    group
-        .new_attr::<f64>()
-        .create(name)?
-        .write_scalar(&value)
+    group.new_attr::<f64>().create(name)?.write_scalar(&value)
 }

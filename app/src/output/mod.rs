@@ -111,13 +111,16 @@ pub enum OutputError {
         source: std::io::Error,
     },
     /// An HDF5 call failed.
-    #[error("HDF5 error in {} while {what}: {source}", path.display())]
+    #[error("HDF5 error in {} while {what}: {detail}", path.display())]
     Hdf5 {
         /// The HDF5 file.
         path: PathBuf,
         /// What was being done, e.g. "writing /step_3/stress".
         what: String,
-        /// The HDF5 error stack.
+        /// Outermost and innermost frames of the HDF5 error stack (plus a hint for failed
+        /// file writes such as a full disk).
+        detail: String,
+        /// The HDF5 error.
         source: ::hdf5::Error,
     },
     /// The caller asked for something inconsistent (wrong lengths, bad names, order of calls).
@@ -238,7 +241,10 @@ fn agree<T>(
     if let Some(r) = (0..size).find(|&r| all[2 * r + 1] != key) {
         return Err(OutputError::Invalid {
             path: path.to_path_buf(),
-            msg: format!("{what}: arguments differ between rank {r} and rank {}", comm.rank()),
+            msg: format!(
+                "{what}: arguments differ between rank {r} and rank {}",
+                comm.rank()
+            ),
         });
     }
     Ok(value)
@@ -279,14 +285,21 @@ fn root_outcome(comm: &SimpleCommunicator, path: &Path, local: Result<()>) -> Re
 }
 
 /// Checks that the blocks `(offset, n_owned)` of all ranks tile `[0, n_global)` exactly.
-fn check_tiling(comm: &SimpleCommunicator, rows: Rows, what: &str) -> std::result::Result<(), String> {
+fn check_tiling(
+    comm: &SimpleCommunicator,
+    rows: Rows,
+    what: &str,
+) -> std::result::Result<(), String> {
     let size = comm.size() as usize;
-    let mine = [rows.offset as u64, rows.n_owned as u64, rows.n_global as u64];
+    let mine = [
+        rows.offset as u64,
+        rows.n_owned as u64,
+        rows.n_global as u64,
+    ];
     let mut all = vec![0u64; 3 * size];
     comm.all_gather_into(&mine[..], &mut all[..]);
-    let mut blocks: Vec<(u64, u64, usize)> = (0..size)
-        .map(|r| (all[3 * r], all[3 * r + 1], r))
-        .collect();
+    let mut blocks: Vec<(u64, u64, usize)> =
+        (0..size).map(|r| (all[3 * r], all[3 * r + 1], r)).collect();
     if let Some(r) = (0..size).find(|&r| all[3 * r + 2] != rows.n_global as u64) {
         return Err(format!(
             "global number of {what} is {} on rank {r} but {} on rank {}",
@@ -324,7 +337,10 @@ fn check_name(kind: &str, name: &str) -> std::result::Result<(), String> {
     if name.is_empty() || name == "." || name == ".." {
         return Err(format!("{kind} name {name:?} is empty or reserved"));
     }
-    if let Some(c) = name.chars().find(|c| matches!(c, '/' | '\\' | ':') || c.is_control()) {
+    if let Some(c) = name
+        .chars()
+        .find(|c| matches!(c, '/' | '\\' | ':') || c.is_control())
+    {
         return Err(format!("{kind} name {name:?} contains {c:?}"));
     }
     Ok(())
@@ -359,7 +375,13 @@ impl Writer {
             path: h5_path.clone(),
             msg,
         });
-        agree(comm, &h5_path, "checking the output name", fingerprint(name), local)?;
+        agree(
+            comm,
+            &h5_path,
+            "checking the output name",
+            fingerprint(name),
+            local,
+        )?;
         let (nodes, cells) = check_mesh(
             comm,
             &h5_path,
@@ -377,11 +399,8 @@ impl Writer {
         root_outcome(comm, &h5_path, prepared)?;
 
         let comm = comm.duplicate();
-        let file = h5::create_file(&comm, &h5_path).map_err(|source| OutputError::Hdf5 {
-            path: h5_path.clone(),
-            what: "creating the file (MPI-IO)".into(),
-            source,
-        });
+        let file = h5::create_file(&comm, &h5_path)
+            .map_err(|source| h5_error(&h5_path, "creating the file (MPI-IO)".into(), source));
         let file = agree(&comm, &h5_path, "creating the file", 0, file)?;
 
         let mut writer = Writer {
@@ -428,7 +447,10 @@ impl Writer {
     ) -> Result<()> {
         self.usable()?;
         let local = match &self.open {
-            Some(s) => Err(self.invalid(format!("new_mesh inside step {} (call end_step first)", s.index))),
+            Some(s) => Err(self.invalid(format!(
+                "new_mesh inside step {} (call end_step first)",
+                s.index
+            ))),
             None => Ok(()),
         };
         agree(&self.comm, &self.h5_path, "starting a new mesh", 0, local)?;
@@ -527,7 +549,9 @@ impl Writer {
         self.usable()?;
         self.open = None;
         let file = self.file.take().expect("file is open until close");
-        let closed = file.close().map_err(|source| self.h5_err("closing".into(), source));
+        let closed = file
+            .close()
+            .map_err(|source| self.h5_err("closing".into(), source));
         agree(&self.comm, &self.h5_path, "closing the file", 0, closed)
     }
 
@@ -574,28 +598,35 @@ impl Writer {
     }
 
     fn h5_err(&self, what: String, source: ::hdf5::Error) -> OutputError {
-        OutputError::Hdf5 {
-            path: self.h5_path.clone(),
-            what,
-            source,
-        }
+        h5_error(&self.h5_path, what, source)
     }
 
-    fn field(&mut self, center: Center, name: &str, ncomp: usize, owned_rows: &[f64]) -> Result<()> {
+    fn field(
+        &mut self,
+        center: Center,
+        name: &str,
+        ncomp: usize,
+        owned_rows: &[f64],
+    ) -> Result<()> {
         self.usable()?;
         let (rows, kind) = match center {
             Center::Node => (self.nodes, "point"),
             Center::Cell => (self.cells, "cell"),
         };
         let local = match &self.open {
-            None => Err(format!("{kind} field {name:?} outside a step (call begin_step first)")),
+            None => Err(format!(
+                "{kind} field {name:?} outside a step (call begin_step first)"
+            )),
             Some(step) => check_name("field", name).and_then(|()| {
                 if xdmf::attribute_type(ncomp).is_none() {
                     Err(format!(
                         "{kind} field {name:?} has {ncomp} components; expected 1, 3, 6 or 9"
                     ))
                 } else if step.fields.iter().any(|f| f.name == name) {
-                    Err(format!("field {name:?} written twice in step {}", step.index))
+                    Err(format!(
+                        "field {name:?} written twice in step {}",
+                        step.index
+                    ))
                 } else if owned_rows.len() != rows.n_owned * ncomp {
                     Err(format!(
                         "{kind} field {name:?}: {} values given, expected {} owned rows x {ncomp}",
@@ -614,9 +645,16 @@ impl Writer {
         agree(&self.comm, &self.h5_path, &what, key, local)?;
 
         let step = self.open.as_ref().expect("checked above");
-        let written = h5::write_rows(&step.group, name, rows.n_global, ncomp, rows.offset, owned_rows)
-            .map(|_| ())
-            .map_err(|source| self.h5_err(what.clone(), source));
+        let written = h5::write_rows(
+            &step.group,
+            name,
+            rows.n_global,
+            ncomp,
+            rows.offset,
+            owned_rows,
+        )
+        .map(|_| ())
+        .map_err(|source| self.h5_err(what.clone(), source));
         self.agree_h5(&what, written)?;
         let step = self.open.as_mut().expect("checked above");
         step.fields.push(FieldRef {
@@ -683,6 +721,38 @@ impl Writer {
             Ok(())
         };
         root_outcome(&self.comm, &self.xdmf_path, local)
+    }
+}
+
+/// An [`OutputError::Hdf5`] whose detail names the outermost and innermost frames of the HDF5
+/// error stack. HDF5's MPI-IO driver does not pass on the system error of a failed write (Open
+/// MPI prints it on stderr, e.g. "No space left on device"; `errno` is not reliable by then), so
+/// a failed driver write gets a hint instead.
+fn h5_error(path: &Path, what: String, source: ::hdf5::Error) -> OutputError {
+    let detail = match source.stack() {
+        Some(stack) if !stack.is_empty() => {
+            let outer = stack[0].description();
+            let inner = stack[stack.len() - 1].description();
+            let mut detail = if stack.len() == 1 {
+                outer.to_string()
+            } else {
+                format!("{outer} ... {inner}")
+            };
+            if inner.starts_with("H5FD") && inner.contains("write failed") {
+                detail.push_str(
+                    " (file system full, quota exceeded or I/O error; \
+                     the MPI-IO layer prints the system error on stderr)",
+                );
+            }
+            detail
+        }
+        _ => source.to_string(),
+    };
+    OutputError::Hdf5 {
+        path: path.to_path_buf(),
+        what,
+        detail,
+        source,
     }
 }
 

@@ -70,7 +70,9 @@ fn displacement(c: &[[f64; 3]], step: usize) -> Vec<f64> {
 }
 
 fn von_mises(n_cells: usize, step: usize) -> Vec<f64> {
-    (0..n_cells).map(|c| 1.0 + c as f64 + 10.0 * step as f64).collect()
+    (0..n_cells)
+        .map(|c| 1.0 + c as f64 + 10.0 * step as f64)
+        .collect()
 }
 
 fn stress(n_cells: usize, step: usize) -> Vec<f64> {
@@ -226,16 +228,24 @@ fn parse_xml(s: &str) -> Result<Vec<Elem>, String> {
         let tag = tag.trim_end_matches('/');
         let mut parts = tag.splitn(2, char::is_whitespace);
         let name = parts.next().unwrap_or_default().to_string();
-        if name.is_empty() || !name.chars().all(|c| c.is_alphanumeric() || "_:-.".contains(c)) {
+        if name.is_empty()
+            || !name
+                .chars()
+                .all(|c| c.is_alphanumeric() || "_:-.".contains(c))
+        {
             return Err(format!("bad element name {name:?}"));
         }
         let mut attrs = BTreeMap::new();
         let mut a = parts.next().unwrap_or_default().trim();
         while !a.is_empty() {
-            let eq = a.find('=').ok_or(format!("attribute without value in <{name}>"))?;
+            let eq = a
+                .find('=')
+                .ok_or(format!("attribute without value in <{name}>"))?;
             let key = a[..eq].trim().to_string();
             let v = a[eq + 1..].trim_start();
-            let v = v.strip_prefix('"').ok_or(format!("unquoted attribute {key}"))?;
+            let v = v
+                .strip_prefix('"')
+                .ok_or(format!("unquoted attribute {key}"))?;
             let close = v.find('"').ok_or(format!("unterminated attribute {key}"))?;
             let value = unescape(&v[..close])?;
             if value.contains('<') && v[..close].contains('<') {
@@ -276,18 +286,27 @@ fn check_xdmf(dir: &Path, text: &str, n_steps: usize) {
     assert_eq!(elems[0].attrs["Version"], "3.0");
     let grids: Vec<&Elem> = elems
         .iter()
-        .filter(|e| e.name == "Grid" && e.attrs.get("GridType").map(String::as_str) == Some("Uniform"))
+        .filter(|e| {
+            e.name == "Grid" && e.attrs.get("GridType").map(String::as_str) == Some("Uniform")
+        })
         .collect();
     assert_eq!(grids.len(), n_steps);
     let collection = elems
         .iter()
-        .find(|e| e.name == "Grid" && e.attrs.get("CollectionType").map(String::as_str) == Some("Temporal"))
+        .find(|e| {
+            e.name == "Grid"
+                && e.attrs.get("CollectionType").map(String::as_str) == Some("Temporal")
+        })
         .expect("temporal collection");
     assert_eq!(elems.iter().filter(|e| e.name == "Time").count(), n_steps);
     let _ = collection;
     let mut files: BTreeMap<String, ::hdf5::File> = BTreeMap::new();
     for item in elems.iter().filter(|e| e.name == "DataItem") {
-        let (file, path) = item.text.trim().split_once(':').expect("file:path reference");
+        let (file, path) = item
+            .text
+            .trim()
+            .split_once(':')
+            .expect("file:path reference");
         assert!(!file.contains('/'), "h5 reference {file} must be relative");
         let f = files
             .entry(file.to_string())
@@ -326,17 +345,40 @@ fn writer_round_trip_and_errors() {
 
     // A topology change: step 0 on a tri3 square, step 1 on a tet4.
     {
-        let sq = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]];
-        let tet = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
-        let mut w =
-            Writer::create(&world, &dir, "remesh", CellType::Tri3, 4, 0, &sq, 2, 0, &[0, 1, 2, 0, 2, 3])
-                .unwrap();
+        let sq = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+        ];
+        let tet = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0],
+        ];
+        let mut w = Writer::create(
+            &world,
+            &dir,
+            "remesh",
+            CellType::Tri3,
+            4,
+            0,
+            &sq,
+            2,
+            0,
+            &[0, 1, 2, 0, 2, 3],
+        )
+        .unwrap();
         w.begin_step(1.0).unwrap();
-        w.point_field("displacement", 3, &displacement(&sq, 0)).unwrap();
+        w.point_field("displacement", 3, &displacement(&sq, 0))
+            .unwrap();
         w.end_step().unwrap();
-        w.new_mesh(CellType::Tet4, 4, 0, &tet, 1, 0, &[0, 1, 2, 3]).unwrap();
+        w.new_mesh(CellType::Tet4, 4, 0, &tet, 1, 0, &[0, 1, 2, 3])
+            .unwrap();
         w.begin_step(2.0).unwrap();
-        w.point_field("displacement", 3, &displacement(&tet, 1)).unwrap();
+        w.point_field("displacement", 3, &displacement(&tet, 1))
+            .unwrap();
         w.cell_field("von_mises", 1, &[7.0]).unwrap();
         w.end_step().unwrap();
         let text = std::fs::read_to_string(w.xdmf_path()).unwrap();
@@ -354,25 +396,56 @@ fn writer_round_trip_and_errors() {
     let blocker = tmp.path().join("a_file");
     std::fs::write(&blocker, b"x").unwrap();
     let (c, e) = tri6_mesh();
-    let err = Writer::create(&world, &blocker.join("sub"), "x", CellType::Tri6, 9, 0, &c, 2, 0, &e)
-        .unwrap_err();
-    assert!(matches!(err, OutputError::Io { action: "create directory", .. }), "{err}");
+    let err = Writer::create(
+        &world,
+        &blocker.join("sub"),
+        "x",
+        CellType::Tri6,
+        9,
+        0,
+        &c,
+        2,
+        0,
+        &e,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            OutputError::Io {
+                action: "create directory",
+                ..
+            }
+        ),
+        "{err}"
+    );
     assert!(err.to_string().contains("a_file/sub"), "{err}");
 
-    let err = Writer::create(&world, &dir, "bad/name", CellType::Tri6, 9, 0, &c, 2, 0, &e).unwrap_err();
+    let err =
+        Writer::create(&world, &dir, "bad/name", CellType::Tri6, 9, 0, &c, 2, 0, &e).unwrap_err();
     assert!(matches!(err, OutputError::Invalid { .. }), "{err}");
     let err = Writer::create(&world, &dir, "x", CellType::Tri6, 10, 0, &c, 2, 0, &e).unwrap_err();
     assert!(err.to_string().contains("add up to 9"), "{err}");
-    let err = Writer::create(&world, &dir, "x", CellType::Tri6, 9, 0, &c, 2, 0, &e[..11]).unwrap_err();
+    let err =
+        Writer::create(&world, &dir, "x", CellType::Tri6, 9, 0, &c, 2, 0, &e[..11]).unwrap_err();
     assert!(err.to_string().contains("multiple of 6"), "{err}");
-    assert!(!dir.join("x.h5").exists(), "bad arguments must not create files");
+    assert!(
+        !dir.join("x.h5").exists(),
+        "bad arguments must not create files"
+    );
 
     let mut w = Writer::create(&world, &dir, "errors", CellType::Tri6, 9, 0, &c, 2, 0, &e).unwrap();
-    assert!(matches!(w.point_field("p", 1, &[0.0; 9]), Err(OutputError::Invalid { .. })));
+    assert!(matches!(
+        w.point_field("p", 1, &[0.0; 9]),
+        Err(OutputError::Invalid { .. })
+    ));
     assert!(matches!(w.end_step(), Err(OutputError::Invalid { .. })));
     w.begin_step(0.0).unwrap();
     let err = w.point_field("p", 1, &[0.0; 8]).unwrap_err();
-    assert!(err.to_string().contains("8 values given, expected 9"), "{err}");
+    assert!(
+        err.to_string().contains("8 values given, expected 9"),
+        "{err}"
+    );
     assert!(err.to_string().contains("errors.h5"), "{err}");
     assert!(w.point_field("p", 2, &[0.0; 18]).is_err());
     w.point_field("p", 1, &[0.0; 9]).unwrap();
@@ -388,7 +461,16 @@ fn writer_round_trip_and_errors() {
     w.begin_step(1.0).unwrap();
     w.cell_field("von_mises", 1, &[1.0, 2.0]).unwrap();
     let err = w.end_step().unwrap_err();
-    assert!(matches!(err, OutputError::Io { action: "create", .. }), "{err}");
+    assert!(
+        matches!(
+            err,
+            OutputError::Io {
+                action: "create",
+                ..
+            }
+        ),
+        "{err}"
+    );
     assert!(err.to_string().contains("errors.xdmf.tmp"), "{err}");
     let text = std::fs::read_to_string(dir.join("errors.xdmf")).unwrap();
     check_xdmf(&dir, &text, 1);

@@ -280,7 +280,9 @@ mod tests {
     #[test]
     fn renders_expected_elements() {
         let x = doc().render();
-        assert!(x.contains(r#"<Grid Name="a&amp;b" GridType="Collection" CollectionType="Temporal">"#));
+        assert!(
+            x.contains(r#"<Grid Name="a&amp;b" GridType="Collection" CollectionType="Temporal">"#)
+        );
         assert!(x.contains(r#"<Time Value="1e-7"/>"#));
         assert!(x.contains(r#"Dimensions="2 6" NumberType="Int" Precision="8" Format="HDF">a&amp;b.h5:/mesh/topology<"#));
         assert!(x.contains(r#"Dimensions="9" NumberType="Float" Precision="8" Format="HDF">a&amp;b.h5:/step_0/pressure<"#));
