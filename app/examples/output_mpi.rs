@@ -157,8 +157,8 @@ fn centroid(m: &Mesh, c: usize) -> [f64; 3] {
     let nv = if npc == 6 { 3 } else { 4 };
     let mut s = [0.0; 3];
     for &n in &m.cells[c * npc..c * npc + nv] {
-        for d in 0..3 {
-            s[d] += m.coords[n][d] / nv as f64;
+        for (sd, xd) in s.iter_mut().zip(m.coords[n]) {
+            *sd += xd / nv as f64;
         }
     }
     s

@@ -58,14 +58,20 @@ pub fn run(world: &SimpleCommunicator, case_file: &Path, out: Option<&Path>, pet
 /// `porofrac check CASE.toml [--ranks N]`: validates the case and the mesh, prints mesh
 /// statistics and the partition balance; solves nothing.
 pub fn check(world: &SimpleCommunicator, case_file: &Path, ranks: Option<usize>) -> Result<(), Fatal> {
-    let tmp = std::env::temp_dir().join(format!("porofrac-check-{}", std::process::id()));
+    // A .geo is meshed into a scratch folder named after rank 0's process, the same on all ranks.
+    let mut pid = std::process::id();
+    world.process_at_rank(0).broadcast_into(&mut pid);
+    let tmp = std::env::temp_dir().join(format!("porofrac-check-{pid}"));
     let (case, mesh, _) = load_case_and_mesh(world, case_file, Some(&tmp))?;
     let nparts = ranks.unwrap_or(world.size() as usize);
     let part = agree(world, porofrac_mesh::partition_cells(&mesh, nparts).map_err(Fatal::input))?;
     if world.rank() == 0 {
         println!("{}: case \"{}\" is valid", case.path.display(), case.name);
         println!("{}", mesh.stats());
-        println!("partition into {nparts} parts: {}", PartitionStats::new(&part, nparts));
+        println!("{}", PartitionStats::new(&part, nparts));
+    }
+    world.barrier();
+    if world.rank() == 0 {
         std::fs::remove_dir_all(&tmp).ok();
     }
     Ok(())

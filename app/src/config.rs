@@ -12,7 +12,7 @@
 //! h = 0.1
 //! [physics]
 //! model = "elasticity"
-//! plane = "strain"           # 2D only: "strain" (default) or "stress"
+//! plane = "strain"           # 2D only: "strain" (the default and, for now, the only choice)
 //! gravity = [0.0, -9.81]     # optional, m/s^2
 //! [[material]]
 //! group = "solid"            # physical group of the region ("*" or omitted: all cells)
@@ -202,8 +202,8 @@ impl Model {
 /// The 2D idealisation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Plane {
+    /// Plane strain: eps_zz = 0, sigma_zz = nu (sigma_xx + sigma_yy).
     Strain,
-    Stress,
 }
 
 impl Plane {
@@ -211,7 +211,6 @@ impl Plane {
     pub fn as_str(&self) -> &'static str {
         match self {
             Plane::Strain => "strain",
-            Plane::Stress => "stress",
         }
     }
 }
@@ -574,7 +573,7 @@ struct RawMesh {
 struct RawPhysics {
     /// `"elasticity"`.
     model: Spanned<String>,
-    /// 2D only: `"strain"` (default) or `"stress"`.
+    /// 2D only: `"strain"` (default; plane stress is not available yet).
     plane: Option<Spanned<String>>,
     /// Gravity vector, m/s^2, one component per mesh dimension.
     gravity: Option<Spanned<Vec<Spanned<Quantity>>>>,
@@ -986,7 +985,7 @@ fn tidy_serde_message(m: &str) -> String {
 // Validation
 
 const MODELS: [&str; 1] = ["elasticity"];
-const PLANES: [&str; 2] = ["strain", "stress"];
+const PLANES: [&str; 1] = ["strain"];
 const BC_TYPES: [&str; 3] = ["displacement", "pressure", "traction"];
 const PRESETS: [&str; 2] = ["gamg", "direct"];
 const EXACT_KINDS: [&str; 1] = ["lame"];
@@ -1218,9 +1217,8 @@ impl Source<'_> {
         let model = Model::Elasticity;
         let (plane, plane_loc) = match &p.plane {
             Some(s) => {
-                let i = self.choice(s, "[physics] plane", "plane", &PLANES)?;
-                let plane = if i == 0 { Plane::Strain } else { Plane::Stress };
-                (plane, Some(self.loc(&s.span(), "[physics] plane")))
+                self.choice(s, "[physics] plane", "plane", &PLANES)?;
+                (Plane::Strain, Some(self.loc(&s.span(), "[physics] plane")))
             }
             None => (Plane::Strain, None),
         };

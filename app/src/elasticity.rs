@@ -10,7 +10,7 @@ use crate::output::{CellType, Writer};
 use crate::parallel::{agree, Fatal};
 use crate::solver;
 use crate::state::{LocalValues, MatSink, VecSink};
-use crate::summary::{ErrorReport, MeshReport, Report, SolverReport};
+use crate::summary::{ErrorReport, MeshReport, Report, SolutionReport, SolverReport};
 use mpi::collective::SystemOperation;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
@@ -277,6 +277,10 @@ pub fn run(world: &SimpleCommunicator, petsc: &Petsc, case: &Case, mesh: Mesh, o
         }
         None => None,
     };
+    let vm_local = stress.iter().map(von_mises).fold(0.0, f64::max);
+    let mut von_mises_max = 0.0;
+    world.all_reduce_into(&vm_local, &mut von_mises_max, SystemOperation::max());
+    let solution = SolutionReport { displacement_max_abs: u.norm_inf()?, displacement_l2: u.norm2()?, von_mises_max };
     timer.lap("postprocess");
 
     agree(world, write_output(world, case, &disc, &owned_cells, &state, &stress, out_dir))?;
@@ -300,6 +304,7 @@ pub fn run(world: &SimpleCommunicator, petsc: &Petsc, case: &Case, mesh: Mesh, o
         cells_assembled: owned_cells.len(),
         assembly_mallocs: mallocs,
         solver: report,
+        solution,
         errors,
         timings: timer.0,
     })

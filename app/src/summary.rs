@@ -34,6 +34,17 @@ pub struct ErrorReport {
     pub radial_displacement_l2_rel: f64,
 }
 
+/// Size of the solution, for checks of what was written against what was computed.
+#[derive(Clone, Debug, Serialize)]
+pub struct SolutionReport {
+    /// Largest |u_i| over all displacement DOFs, m.
+    pub displacement_max_abs: f64,
+    /// Euclidean norm of the displacement DOF vector, m.
+    pub displacement_l2: f64,
+    /// Largest cell von Mises stress, Pa.
+    pub von_mises_max: f64,
+}
+
 /// Mesh size.
 #[derive(Clone, Debug, Serialize)]
 pub struct MeshReport {
@@ -50,7 +61,7 @@ pub struct MeshReport {
 pub struct Report {
     /// Global number of DOFs.
     pub dofs: usize,
-    /// Mesh size.
+        /// Mesh size.
     pub mesh: MeshReport,
     /// Cells this rank assembled.
     pub cells_assembled: usize,
@@ -58,6 +69,8 @@ pub struct Report {
     pub assembly_mallocs: u64,
     /// Linear solver outcome.
     pub solver: SolverReport,
+    /// Norms of the solution.
+    pub solution: SolutionReport,
     /// Errors against the exact solution, when the case declares one.
     pub errors: Option<ErrorReport>,
     /// Wall time per phase on this rank, s.
@@ -73,6 +86,7 @@ struct Summary<'a> {
     cells_assembled_per_rank: Vec<u64>,
     assembly_mallocs: u64,
     solver: &'a SolverReport,
+    solution: &'a SolutionReport,
     errors: &'a Option<ErrorReport>,
     /// Wall time per phase, the maximum over ranks, s.
     wall_time_s: serde_json::Map<String, serde_json::Value>,
@@ -98,6 +112,7 @@ pub fn write(world: &SimpleCommunicator, out_dir: &Path, case: &Case, report: &R
             cells_assembled_per_rank: per_rank,
             assembly_mallocs: report.assembly_mallocs,
             solver: &report.solver,
+            solution: &report.solution,
             errors: &report.errors,
             wall_time_s,
         };

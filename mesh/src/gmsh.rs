@@ -115,7 +115,7 @@ pub fn mesh_geo(
             if errors.is_empty() {
                 String::new()
             } else {
-                format!(":\n{}", errors.join("\n"))
+                format!("; {}", errors.join("; "))
             }
         ))
     } else if produced == 0 {

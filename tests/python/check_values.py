@@ -19,6 +19,9 @@ The first form checks the values listed in EXPECTED.json:
         "displacement": {"step": 0, "rows": [[i, ux, uy, uz], ...]},
         "von_mises": [{"step": -1, "rows": [[0, 1.5]], "rtol": 1e-6},
                       {"time": 0.5, "center": "cell", "grid": "bulk", "rows": [[1, 2.0]]}]
+      },
+      "norms": {                            # over all rows and components of a field
+        "displacement": {"step": 0, "max_abs": 7.6e-4, "l2": 1.2e-2}
       }
     }
 
@@ -28,8 +31,9 @@ inside a spatial collection, default the first) disambiguate; "rtol"/"atol" over
 defaults. A value passes when |got - expected| <= atol + rtol * |expected|.
 
 The second form compares two outputs (e.g. the same case on 1 and 3 ranks): same steps and
-times, same geometry and topology, same fields with values equal within --rtol/--atol (default
-1e-12 / 0).
+times, the same mesh up to the numbering of nodes and cells (matched by coordinates and centroids,
+since each rank writes its own rows), and the same fields: max|a - b| <= atol + rtol * max|b| per
+field (defaults 1e-12 / 0).
 
 When all steps share one mesh, the file is also opened with meshio's XDMF TimeSeriesReader and
 its step count and array names must agree with this script's own reading.
@@ -264,9 +268,25 @@ def check_expected(out, exp):
                 continue
             compare_rows(f"{name} (step {k}, t = {out.times[k]})", fields[matches[0]], spec["rows"],
                          float(spec.get("rtol", rtol)), float(spec.get("atol", atol)))
+    check_norms(out, exp.get("norms", {}), rtol)
+
+
+def canonical_order(points, cells):
+    """Node order by coordinates and cell order by centroid, plus the connectivity in canonical
+    node numbers: two runs on different numbers of ranks number nodes and cells differently (each
+    rank writes its own block of rows), but the same mesh gives the same canonical form."""
+    key = np.round(points, 10)
+    node_order = np.lexsort(key.T[::-1])
+    canonical = np.empty(len(points), dtype=np.int64)
+    canonical[node_order] = np.arange(len(points))
+    centroids = np.round(points[cells.astype(np.int64)].mean(axis=1), 10)
+    cell_order = np.lexsort(centroids.T[::-1])
+    return node_order, cell_order, np.sort(canonical[cells.astype(np.int64)][cell_order], axis=1)
 
 
 def check_same(a, b, rtol, atol):
+    """Same steps, mesh and fields; a field passes when max|x - y| <= atol + rtol * max|y| (normwise,
+    so values near zero are judged on the field's scale)."""
     if len(a.steps) != len(b.steps):
         fail(f"{a.path} has {len(a.steps)} steps, {b.path} has {len(b.steps)}")
     for k in range(min(len(a.steps), len(b.steps))):
@@ -275,22 +295,49 @@ def check_same(a, b, rtol, atol):
             fail(f"{where}: time {a.times[k]} vs {b.times[k]}")
         pa, ta, ca, _ = a.mesh(k)
         pb, tb, cb, _ = b.mesh(k)
-        if ta != tb or ca.shape != cb.shape or not np.array_equal(ca, cb):
-            fail(f"{where}: topology differs ({ta} {ca.shape} vs {tb} {cb.shape})")
-        if pa.shape != pb.shape or not np.allclose(pa, pb, rtol=rtol, atol=atol):
+        if ta != tb or ca.shape != cb.shape or pa.shape != pb.shape:
+            fail(f"{where}: meshes differ ({ta} {pa.shape} {ca.shape} vs {tb} {pb.shape} {cb.shape})")
+            continue
+        na, cella, conna = canonical_order(pa, ca)
+        nb, cellb, connb = canonical_order(pb, cb)
+        if not np.allclose(pa[na], pb[nb], rtol=0, atol=1e-9 * max(1.0, np.abs(pa).max())):
             fail(f"{where}: geometry differs")
+            continue
+        if not np.array_equal(conna, connb):
+            fail(f"{where}: topology differs")
+            continue
         fa, fb = a.fields(k), b.fields(k)
         if sorted(fa) != sorted(fb):
             fail(f"{where}: fields {sorted(fa)} vs {sorted(fb)}")
         for key in sorted(set(fa) & set(fb)):
-            x, y = as_rows(fa[key]), as_rows(fb[key])
+            order_a, order_b = (na, nb) if key[1] == "node" else (cella, cellb)
+            x, y = as_rows(fa[key])[order_a], as_rows(fb[key])[order_b]
             if x.shape != y.shape:
                 fail(f"{where}: {key[0]} has shape {x.shape} vs {y.shape}")
                 continue
-            diff = np.abs(x - y) > atol + rtol * np.abs(y)
-            if diff.any():
-                i = int(np.argwhere(diff)[0][0])
-                fail(f"{where}: {key[0]} ({key[1]}): {int(diff.any(axis=1).sum())} rows differ, first row {i}: {x[i].tolist()} vs {y[i].tolist()}")
+            diff, scale = np.abs(x - y).max(), np.abs(y).max()
+            print(f"check_values: {where} {key[0]} ({key[1]}): max difference {diff:.3e}, relative {diff / max(scale, 1e-300):.3e}")
+            if diff > atol + rtol * scale:
+                fail(f"{where}: {key[0]} ({key[1]}): max difference {diff:.3e} exceeds {atol} + {rtol} * {scale:.3e}")
+
+
+def check_norms(out, norms, rtol):
+    """norms: {field: {"step": k, "max_abs": v, "l2": v}}: the largest absolute value and the
+    Euclidean norm over all rows and components, as the solver computed them."""
+    for name, spec in norms.items():
+        k = pick_step(out, spec, name)
+        fields = out.fields(k, spec.get("grid"))
+        matches = [key for key in fields if key[0] == name]
+        if len(matches) != 1:
+            fail(f"{name}: {len(matches)} arrays of that name in step {k}")
+            continue
+        data = as_rows(fields[matches[0]])
+        got = {"max_abs": float(np.abs(data).max()), "l2": float(np.sqrt((data * data).sum()))}
+        for what in ("max_abs", "l2"):
+            if what in spec:
+                want = float(spec[what])
+                if not abs(got[what] - want) <= float(spec.get("rtol", rtol)) * abs(want):
+                    fail(f"{name} (step {k}): {what} {got[what]!r} in the file, the solver computed {want!r}")
 
 
 def check_meshio(out):

@@ -30,10 +30,13 @@ fn check_case(case_name: &str) {
         assert!(per_rank.iter().all(|&c| c > 0), "a rank assembled no cells: {per_rank:?}");
         assert_eq!(per_rank.iter().sum::<u64>(), total, "{per_rank:?} does not add up to {total}");
     }
-    let h5 = |out: &std::path::PathBuf| out.join(format!("{case_name}.h5")).to_str().unwrap().to_string();
+    // Nodes and cells are matched by coordinates (each rank count numbers them differently); every
+    // field (displacement, stress, von Mises) must agree to max|a - b| <= 1e-8 max|b|.
+    let xdmf = |out: &std::path::PathBuf| out.join(format!("{case_name}.xdmf")).to_str().unwrap().to_string();
     for other in &outs[1..] {
-        command(PYTHON, &[script("compare_runs.py").to_str().unwrap(), &h5(&outs[0]), &h5(other), "--rtol", "1e-8"], 120)
-            .ok();
+        let r = command(PYTHON, &[script("check_values.py").to_str().unwrap(), &xdmf(other), &xdmf(&outs[0]), "--rtol", "1e-8"], 120);
+        eprintln!("{}", r.stdout);
+        r.ok();
     }
 }
 

@@ -18,7 +18,7 @@ n = "3 mm"
 
 [physics]
 model = "elasticity"
-plane = "stress"
+plane = "strain"
 gravity = [0.0, "-9.81 m/s^2"]
 
 [[material]]
@@ -159,7 +159,7 @@ fn full_case_resolves_to_si() {
     assert_eq!(case.mesh.loc.key, "[mesh] file");
 
     assert_eq!(case.physics.model, Model::Elasticity);
-    assert_eq!(case.physics.plane, Plane::Stress);
+    assert_eq!(case.physics.plane, Plane::Strain);
     assert_eq!(case.physics.gravity, Some(vec![0.0, -9.81]));
 
     assert_eq!(case.materials.len(), 1);

@@ -35,6 +35,16 @@
 //! safe way to set the MPI-IO transfer mode, so the data transfer itself is independent
 //! (`H5FD_MPIO_INDEPENDENT`) while all metadata operations are collective.
 //!
+//! # Errors
+//!
+//! Every [`OutputError`] names the file and what failed. A failed `.xdmf` rewrite (e.g. disk
+//! full) leaves the previous `.xdmf` in place and the writer usable. A failed HDF5 operation is
+//! reported on every rank (the failing rank's own error, [`OutputError::OtherRank`] elsewhere)
+//! and breaks the writer ([`Writer::is_broken`]): parallel HDF5 cannot close such a file
+//! consistently, so the handles are leaked and HDF5 would deadlock in `MPI_Finalize`. A
+//! multi-rank run should then report the error and call `MPI_Abort` (`world.abort(1)`), as
+//! `app/examples/output_mpi.rs` does.
+//!
 //! # Room for later
 //!
 //! A topology change (crack growth) is [`Writer::new_mesh`]: later steps reference
@@ -579,6 +589,12 @@ impl Writer {
     /// Path of the XDMF index.
     pub fn xdmf_path(&self) -> &Path {
         &self.xdmf_path
+    }
+
+    /// True after an HDF5 failure: the file can neither be written nor closed any more, and a
+    /// multi-rank run should abort instead of finalising MPI (see the module documentation).
+    pub fn is_broken(&self) -> bool {
+        self.poisoned
     }
 
     /// Number of completed steps.

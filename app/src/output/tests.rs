@@ -480,6 +480,7 @@ fn writer_round_trip_and_errors() {
     w.end_step().unwrap();
     let text = std::fs::read_to_string(dir.join("errors.xdmf")).unwrap();
     check_xdmf(&dir, &text, 3);
+    assert!(!w.is_broken());
     w.close().unwrap();
 }
 
