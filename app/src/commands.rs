@@ -20,22 +20,46 @@ fn load_case_and_mesh(
     let case = agree(world, Case::load(case_file).map_err(Fatal::input))?;
     let out_dir = case.output_dir(out);
     let made = if world.rank() == 0 {
-        std::fs::create_dir_all(&out_dir)
-            .map_err(|e| Fatal::input(format!("cannot create the output folder {}: {e}", out_dir.display())))
+        std::fs::create_dir_all(&out_dir).map_err(|e| {
+            Fatal::input(format!(
+                "cannot create the output folder {}: {e}",
+                out_dir.display()
+            ))
+        })
     } else {
         Ok(())
     };
     agree(world, made)?;
     let m = &case.mesh;
-    let mesh = load_mesh(world, &m.file, m.order, m.size_factor, &m.parameters, &out_dir, &case.name)
-        .map_err(|f| Fatal { message: f.message.map(|msg| case.error_at(&m.loc, msg).to_string()), ..f })?;
-    let groups: Vec<(String, usize)> = mesh.groups.iter().map(|g| (g.name.clone(), g.dim)).collect();
+    let mesh = load_mesh(
+        world,
+        &m.file,
+        m.order,
+        m.size_factor,
+        &m.parameters,
+        &out_dir,
+        &case.name,
+    )
+    .map_err(|f| Fatal {
+        message: f.message.map(|msg| case.error_at(&m.loc, msg).to_string()),
+        ..f
+    })?;
+    let groups: Vec<(String, usize)> = mesh
+        .groups
+        .iter()
+        .map(|g| (g.name.clone(), g.dim))
+        .collect();
     agree(world, case.check_groups(&groups).map_err(Fatal::input))?;
     Ok((case, mesh, out_dir))
 }
 
 /// `porofrac run CASE.toml [--out DIR] [PETSc options...]`.
-pub fn run(world: &SimpleCommunicator, case_file: &Path, out: Option<&Path>, petsc_args: &[String]) -> Result<(), Fatal> {
+pub fn run(
+    world: &SimpleCommunicator,
+    case_file: &Path,
+    out: Option<&Path>,
+    petsc_args: &[String],
+) -> Result<(), Fatal> {
     let start = Instant::now();
     let mut args = vec!["porofrac".to_string()];
     args.extend(petsc_args.iter().cloned());
@@ -45,11 +69,16 @@ pub fn run(world: &SimpleCommunicator, case_file: &Path, out: Option<&Path>, pet
     let result = elasticity::run(world, &petsc, &case, mesh, &out_dir);
     let mut report = agree(world, result)?;
     report.timings.insert(0, ("mesh".into(), t_mesh));
-    report.timings.push(("total".into(), start.elapsed().as_secs_f64()));
+    report
+        .timings
+        .push(("total".into(), start.elapsed().as_secs_f64()));
     let written = summary::write(world, &out_dir, &case, &report);
     agree(world, written)?;
     if world.rank() == 0 {
-        println!("porofrac: wrote {}", out_dir.join(format!("{}.xdmf", case.name)).display());
+        println!(
+            "porofrac: wrote {}",
+            out_dir.join(format!("{}.xdmf", case.name)).display()
+        );
     }
     drop(petsc);
     Ok(())
@@ -57,14 +86,21 @@ pub fn run(world: &SimpleCommunicator, case_file: &Path, out: Option<&Path>, pet
 
 /// `porofrac check CASE.toml [--ranks N]`: validates the case and the mesh, prints mesh
 /// statistics and the partition balance; solves nothing.
-pub fn check(world: &SimpleCommunicator, case_file: &Path, ranks: Option<usize>) -> Result<(), Fatal> {
+pub fn check(
+    world: &SimpleCommunicator,
+    case_file: &Path,
+    ranks: Option<usize>,
+) -> Result<(), Fatal> {
     // A .geo is meshed into a scratch folder named after rank 0's process, the same on all ranks.
     let mut pid = std::process::id();
     world.process_at_rank(0).broadcast_into(&mut pid);
     let tmp = std::env::temp_dir().join(format!("porofrac-check-{pid}"));
     let (case, mesh, _) = load_case_and_mesh(world, case_file, Some(&tmp))?;
     let nparts = ranks.unwrap_or(world.size() as usize);
-    let part = agree(world, porofrac_mesh::partition_cells(&mesh, nparts).map_err(Fatal::input))?;
+    let part = agree(
+        world,
+        porofrac_mesh::partition_cells(&mesh, nparts).map_err(Fatal::input),
+    )?;
     if world.rank() == 0 {
         println!("{}: case \"{}\" is valid", case.path.display(), case.name);
         println!("{}", mesh.stats());
@@ -79,7 +115,10 @@ pub fn check(world: &SimpleCommunicator, case_file: &Path, ranks: Option<usize>)
 
 /// `porofrac info`: versions of PETSc, MPI, HDF5 and gmsh, and the solver packages.
 pub fn info(world: &SimpleCommunicator) -> Result<(), Fatal> {
-    let petsc = agree(world, Petsc::init(world, &["porofrac".to_string()]).map_err(Fatal::runtime))?;
+    let petsc = agree(
+        world,
+        Petsc::init(world, &["porofrac".to_string()]).map_err(Fatal::runtime),
+    )?;
     if world.rank() == 0 {
         let (h5_major, h5_minor, h5_release) = hdf5::library_version();
         let mpi_lib = mpi::environment::library_version().unwrap_or_default();
@@ -91,10 +130,17 @@ pub fn info(world: &SimpleCommunicator) -> Result<(), Fatal> {
         };
         println!("porofrac {}", env!("CARGO_PKG_VERSION"));
         println!("PETSc    {}", Petsc::version());
-        println!("MPI      {mpi_major}.{mpi_minor}: {}", mpi_lib.lines().next().unwrap_or("").trim());
+        println!(
+            "MPI      {mpi_major}.{mpi_minor}: {}",
+            mpi_lib.lines().next().unwrap_or("").trim()
+        );
         println!("HDF5     {h5_major}.{h5_minor}.{h5_release} (parallel)");
         println!("gmsh     {}", gmsh_version.trim());
-        println!("solvers  GAMG: yes (built into PETSc), hypre: {}, MUMPS: {}", yes_no("hypre"), yes_no("mumps"));
+        println!(
+            "solvers  GAMG: yes (built into PETSc), hypre: {}, MUMPS: {}",
+            yes_no("hypre"),
+            yes_no("mumps")
+        );
     }
     drop(petsc);
     Ok(())

@@ -27,12 +27,20 @@ impl Discretization {
         let nranks = world.size() as usize;
         let cell_part = agree(world, partition_cells(&mesh, nranks).map_err(Fatal::input))?;
         let dofs = DofMap::new(&mesh, &cell_part, nranks, fields);
-        Ok(Discretization { mesh, cell_part, dofs, rank: world.rank() as usize, nranks })
+        Ok(Discretization {
+            mesh,
+            cell_part,
+            dofs,
+            rank: world.rank() as usize,
+            nranks,
+        })
     }
 
     /// Indices of the cells this rank assembles.
     pub fn owned_cells(&self) -> Vec<usize> {
-        (0..self.mesh.cells.len()).filter(|&c| self.cell_part[c] == self.rank).collect()
+        (0..self.mesh.cells.len())
+            .filter(|&c| self.cell_part[c] == self.rank)
+            .collect()
     }
 
     /// Whether this rank assembles facet `f` (it owns the cell the facet belongs to).
@@ -53,7 +61,11 @@ pub fn load_mesh(
     name: &str,
 ) -> Result<Mesh, Fatal> {
     let is_geo = file.extension().is_some_and(|e| e == "geo");
-    let msh = if is_geo { out_dir.join(format!("{name}.msh")) } else { file.to_path_buf() };
+    let msh = if is_geo {
+        out_dir.join(format!("{name}.msh"))
+    } else {
+        file.to_path_buf()
+    };
     if is_geo {
         let meshed = if world.rank() == 0 {
             gmsh::mesh_geo(file, &msh, order, size_factor, parameters).map_err(Fatal::input)

@@ -17,8 +17,8 @@ use mpi::traits::*;
 use petsc::{InsertMode, Ksp, Matrix, Petsc, Vector};
 use porofrac_mesh::{CellKind, Field as MeshField, Mesh, Support};
 use porofrac_physics::assembly::{
-    assemble_boundary_residual, assemble_jacobian, assemble_residual, l2_error, radial_xy, ByNode, CellSet,
-    FacetSet, FacetTopology, Field, L2Sums, Topology, VolumeTerm,
+    assemble_boundary_residual, assemble_jacobian, assemble_residual, l2_error, radial_xy, ByNode,
+    CellSet, FacetSet, FacetTopology, Field, L2Sums, Topology, VolumeTerm,
 };
 use porofrac_physics::fe::Shape;
 use porofrac_physics::kernels::elasticity::von_mises;
@@ -36,15 +36,24 @@ struct MeshEntities<'a> {
 
 impl<'a> MeshEntities<'a> {
     fn cells(mesh: &'a Mesh) -> Self {
-        MeshEntities { mesh, shape: shape_of(mesh.cells.kind), facets: false }
+        MeshEntities {
+            mesh,
+            shape: shape_of(mesh.cells.kind),
+            facets: false,
+        }
     }
     fn facets(mesh: &'a Mesh) -> Self {
-        MeshEntities { mesh, shape: shape_of(mesh.facets.kind), facets: true }
+        MeshEntities {
+            mesh,
+            shape: shape_of(mesh.facets.kind),
+            facets: true,
+        }
     }
 }
 
 fn shape_of(kind: CellKind) -> Shape {
-    Shape::from_gmsh_type(kind.gmsh_type()).expect("the mesh crate only reads shapes the physics crate has")
+    Shape::from_gmsh_type(kind.gmsh_type())
+        .expect("the mesh crate only reads shapes the physics crate has")
 }
 
 impl Topology for MeshEntities<'_> {
@@ -66,8 +75,8 @@ impl FacetTopology for MeshEntities<'_> {
         let vertices = self.mesh.cells.vertices(self.mesh.facet_cell[f]);
         let mut c = [0.0; 3];
         for &n in vertices {
-            for d in 0..3 {
-                c[d] += self.mesh.coords[n][d] / vertices.len() as f64;
+            for (cd, xd) in c.iter_mut().zip(self.mesh.coords[n]) {
+                *cd += xd / vertices.len() as f64;
             }
         }
         Some(c)
@@ -91,8 +100,12 @@ fn cell_materials(case: &Case, mesh: &Mesh) -> Result<Vec<Elastic>, Fatal> {
         }
     }
     if let Some(c) = mats.iter().position(|m| m.is_none()) {
-        let regions: Vec<&str> =
-            mesh.groups.iter().filter(|g| g.dim == mesh.dim && g.entities.binary_search(&c).is_ok()).map(|g| g.name.as_str()).collect();
+        let regions: Vec<&str> = mesh
+            .groups
+            .iter()
+            .filter(|g| g.dim == mesh.dim && g.entities.binary_search(&c).is_ok())
+            .map(|g| g.name.as_str())
+            .collect();
         return Err(Fatal::input(format!(
             "{}: cell {c} (in {}) has no [[material]]; give one for every region, or one without a group for all cells",
             case.path.display(),
@@ -108,7 +121,12 @@ fn cell_densities(case: &Case, mesh: &Mesh) -> Vec<f64> {
     for m in &case.materials {
         match &m.group {
             None => rho.iter_mut().for_each(|r| *r = m.density),
-            Some(g) => mesh.group(g).expect("checked").entities.iter().for_each(|&c| rho[c] = m.density),
+            Some(g) => mesh
+                .group(g)
+                .expect("checked")
+                .entities
+                .iter()
+                .for_each(|&c| rho[c] = m.density),
         }
     }
     rho
@@ -119,7 +137,9 @@ fn dirichlet(case: &Case, disc: &Discretization) -> (Vec<usize>, Vec<f64>) {
     let owned = disc.dofs.owned_range(disc.rank);
     let mut fixed: Vec<(usize, f64)> = Vec::new();
     for bc in &case.bcs {
-        let BcKind::Displacement(components) = &bc.kind else { continue };
+        let BcKind::Displacement(components) = &bc.kind else {
+            continue;
+        };
         let group = disc.mesh.group(&bc.group).expect("checked");
         for node in disc.mesh.group_nodes(group) {
             for (c, value) in components.iter().enumerate().take(disc.mesh.dim) {
@@ -142,16 +162,27 @@ struct Timer(Vec<(String, f64)>, Instant);
 
 impl Timer {
     fn lap(&mut self, phase: &str) {
-        self.0.push((phase.to_string(), self.1.elapsed().as_secs_f64()));
+        self.0
+            .push((phase.to_string(), self.1.elapsed().as_secs_f64()));
         self.1 = Instant::now();
     }
 }
 
 /// Solves the case's elasticity problem on `mesh` and writes `<out>/<case>.h5/.xdmf`. Collective.
-pub fn run(world: &SimpleCommunicator, petsc: &Petsc, case: &Case, mesh: Mesh, out_dir: &Path) -> Result<Report, Fatal> {
+pub fn run(
+    world: &SimpleCommunicator,
+    petsc: &Petsc,
+    case: &Case,
+    mesh: Mesh,
+    out_dir: &Path,
+) -> Result<Report, Fatal> {
     let mut timer = Timer(Vec::new(), Instant::now());
     let dim = mesh.dim;
-    let disc = Discretization::new(world, mesh, vec![MeshField::new("displacement", dim, Support::AllNodes)])?;
+    let disc = Discretization::new(
+        world,
+        mesh,
+        vec![MeshField::new("displacement", dim, Support::AllNodes)],
+    )?;
     let (mesh, dofs, rank) = (&disc.mesh, &disc.dofs, disc.rank);
     let materials = agree(world, cell_materials(case, mesh))?;
     let density = cell_densities(case, mesh);
@@ -161,9 +192,16 @@ pub fn run(world: &SimpleCommunicator, petsc: &Petsc, case: &Case, mesh: Mesh, o
     let owned_cells = disc.owned_cells();
     let cells = MeshEntities::cells(mesh);
     let facets = MeshEntities::facets(mesh);
-    let udofs = ByNode(|node, c| dofs.dof(0, node, c).expect("every node carries displacement"));
+    let udofs = ByNode(|node, c| {
+        dofs.dof(0, node, c)
+            .expect("every node carries displacement")
+    });
     let fields = [Field::vector(dim, &udofs)];
-    let set = CellSet { coords: &mesh.coords, topology: &cells, cells: &owned_cells };
+    let set = CellSet {
+        coords: &mesh.coords,
+        topology: &cells,
+        cells: &owned_cells,
+    };
     let elastic = Elasticity::new(|c| materials[c]);
     let gravity = case.physics.gravity.clone().unwrap_or_default();
     let g = [0, 1, 2].map(|d| gravity.get(d).copied().unwrap_or(0.0));
@@ -178,7 +216,9 @@ pub fn run(world: &SimpleCommunicator, petsc: &Petsc, case: &Case, mesh: Mesh, o
     let (n_local, n_global) = (owned.len(), dofs.n_global());
     let ghosts = dofs.ghost_dofs(mesh, &disc.cell_part, rank);
     let (d_nnz, o_nnz) = dofs.preallocation(mesh, rank);
-    let mut jac = Matrix::new_aij(petsc, n_local, n_local, n_global, n_global, dim, &d_nnz, &o_nnz)?;
+    let mut jac = Matrix::new_aij(
+        petsc, n_local, n_local, n_global, n_global, dim, &d_nnz, &o_nnz,
+    )?;
     let mut u = Vector::new_ghost(petsc, n_local, n_global, &ghosts)?;
     let mut residual = Vector::new_mpi(petsc, n_local, n_global)?;
 
@@ -192,26 +232,55 @@ pub fn run(world: &SimpleCommunicator, petsc: &Petsc, case: &Case, mesh: Mesh, o
     // R(u0) and J.
     let assembled = (|| -> Result<(), Fatal> {
         let fail = |e: porofrac_physics::assembly::AssemblyError<petsc::Error>| Fatal::runtime(e);
-        assemble_residual(&set, &fields, &u0, &volume_terms, &mut VecSink(&mut residual)).map_err(fail)?;
+        assemble_residual(
+            &set,
+            &fields,
+            &u0,
+            &volume_terms,
+            &mut VecSink(&mut residual),
+        )
+        .map_err(fail)?;
         for bc in &case.bcs {
             let group = mesh.group(&bc.group).expect("checked");
-            let mine: Vec<usize> = group.entities.iter().copied().filter(|&f| disc.owns_facet(f)).collect();
-            let fset = FacetSet { coords: &mesh.coords, topology: &facets, facets: &mine };
+            let mine: Vec<usize> = group
+                .entities
+                .iter()
+                .copied()
+                .filter(|&f| disc.owns_facet(f))
+                .collect();
+            let fset = FacetSet {
+                coords: &mesh.coords,
+                topology: &facets,
+                facets: &mine,
+            };
             match &bc.kind {
                 BcKind::Pressure(p) => {
                     let term = Pressure::new(|_, _| *p);
-                    assemble_boundary_residual(&fset, &fields, &u0, &[&term], &mut VecSink(&mut residual))
+                    assemble_boundary_residual(
+                        &fset,
+                        &fields,
+                        &u0,
+                        &[&term],
+                        &mut VecSink(&mut residual),
+                    )
                 }
                 BcKind::Traction(t) => {
                     let t = [0, 1, 2].map(|d| t.get(d).copied().unwrap_or(0.0));
                     let term = Traction::new(move |_, _| t);
-                    assemble_boundary_residual(&fset, &fields, &u0, &[&term], &mut VecSink(&mut residual))
+                    assemble_boundary_residual(
+                        &fset,
+                        &fields,
+                        &u0,
+                        &[&term],
+                        &mut VecSink(&mut residual),
+                    )
                 }
                 BcKind::Displacement(_) => Ok(()),
             }
             .map_err(fail)?;
         }
-        assemble_jacobian(&set, &fields, &u0, &volume_terms, &mut MatSink(&mut jac)).map_err(fail)?;
+        assemble_jacobian(&set, &fields, &u0, &volume_terms, &mut MatSink(&mut jac))
+            .map_err(fail)?;
         Ok(())
     })();
     agree(world, assembled)?;
@@ -256,7 +325,10 @@ pub fn run(world: &SimpleCommunicator, petsc: &Petsc, case: &Case, mesh: Mesh, o
     let state = LocalValues::new(&u, &ghosts)?;
 
     // Post-processing on the rank's own cells.
-    let stress = agree(world, cell_stress(&set, &fields, 0, &state, |c| materials[c]).map_err(Fatal::runtime))?;
+    let stress = agree(
+        world,
+        cell_stress(&set, &fields, 0, &state, |c| materials[c]).map_err(Fatal::runtime),
+    )?;
     let errors = match &case.exact {
         Some(Exact::Lame(l)) => {
             let m = &case.materials[0];
@@ -268,25 +340,46 @@ pub fn run(world: &SimpleCommunicator, petsc: &Petsc, case: &Case, mesh: Mesh, o
                 young: m.youngs_modulus,
                 poisson: m.poisson_ratio,
             };
-            let local = l2_error(&set, &fields[0], &state, |x| lame.displacement(*x), radial_xy);
+            let local = l2_error(
+                &set,
+                &fields[0],
+                &state,
+                |x| lame.displacement(*x),
+                radial_xy,
+            );
             let local = agree(world, local.map_err(Fatal::runtime))?;
             let mut sums = [0.0; 4];
             world.all_reduce_into(&local.to_array()[..], &mut sums[..], SystemOperation::sum());
             let sums = L2Sums::from_array(sums);
-            Some(ErrorReport { displacement_l2_rel: sums.relative(), radial_displacement_l2_rel: sums.scalar_relative() })
+            Some(ErrorReport {
+                displacement_l2_rel: sums.relative(),
+                radial_displacement_l2_rel: sums.scalar_relative(),
+            })
         }
         None => None,
     };
     let vm_local = stress.iter().map(von_mises).fold(0.0, f64::max);
     let mut von_mises_max = 0.0;
     world.all_reduce_into(&vm_local, &mut von_mises_max, SystemOperation::max());
-    let solution = SolutionReport { displacement_max_abs: u.norm_inf()?, displacement_l2: u.norm2()?, von_mises_max };
+    let solution = SolutionReport {
+        displacement_max_abs: u.norm_inf()?,
+        displacement_l2: u.norm2()?,
+        von_mises_max,
+    };
     timer.lap("postprocess");
 
-    agree(world, write_output(world, case, &disc, &owned_cells, &state, &stress, out_dir))?;
+    agree(
+        world,
+        write_output(world, case, &disc, &owned_cells, &state, &stress, out_dir),
+    )?;
     timer.lap("output");
     if rank == 0 {
-        let e = errors.as_ref().map(|e| format!(", radial displacement L2 error {:.3e}", e.radial_displacement_l2_rel));
+        let e = errors.as_ref().map(|e| {
+            format!(
+                ", radial displacement L2 error {:.3e}",
+                e.radial_displacement_l2_rel
+            )
+        });
         println!(
             "porofrac: {} DOFs on {} ranks, {} + {}: {} in {} iterations{}",
             n_global,
@@ -300,7 +393,11 @@ pub fn run(world: &SimpleCommunicator, petsc: &Petsc, case: &Case, mesh: Mesh, o
     }
     Ok(Report {
         dofs: n_global,
-        mesh: MeshReport { kind: mesh.cells.kind.name().to_string(), nodes: mesh.coords.len(), cells: mesh.cells.len() },
+        mesh: MeshReport {
+            kind: mesh.cells.kind.name().to_string(),
+            nodes: mesh.coords.len(),
+            cells: mesh.cells.len(),
+        },
         cells_assembled: owned_cells.len(),
         assembly_mallocs: mallocs,
         solver: report,
@@ -342,9 +439,15 @@ fn write_output(
     let (mesh, rank) = (&disc.mesh, disc.rank);
     let (new_of_old, offsets) = disc.dofs.output_node_numbering();
     let my_nodes = disc.dofs.owned_nodes(rank);
-    debug_assert!(my_nodes.iter().enumerate().all(|(i, &n)| new_of_old[n] == offsets[rank] + i));
+    debug_assert!(my_nodes
+        .iter()
+        .enumerate()
+        .all(|(i, &n)| new_of_old[n] == offsets[rank] + i));
     let coords: Vec<[f64; 3]> = my_nodes.iter().map(|&n| mesh.coords[n]).collect();
-    let conn: Vec<usize> = owned_cells.iter().flat_map(|&c| mesh.cells.nodes(c).iter().map(|&n| new_of_old[n])).collect();
+    let conn: Vec<usize> = owned_cells
+        .iter()
+        .flat_map(|&c| mesh.cells.nodes(c).iter().map(|&n| new_of_old[n]))
+        .collect();
     let mut cell_offset = 0usize;
     world.exclusive_scan_into(&owned_cells.len(), &mut cell_offset, SystemOperation::sum());
     if rank == 0 {
@@ -355,7 +458,12 @@ fn write_output(
         CellKind::Tri6 => CellType::Tri6,
         CellKind::Tet4 => CellType::Tet4,
         CellKind::Tet10 => CellType::Tet10,
-        other => return Err(Fatal::input(format!("cannot write {} cells to XDMF", other.name()))),
+        other => {
+            return Err(Fatal::input(format!(
+                "cannot write {} cells to XDMF",
+                other.name()
+            )))
+        }
     };
     let fail = |e: crate::output::OutputError| Fatal::runtime(e);
     let mut w = Writer::create(
@@ -373,12 +481,24 @@ fn write_output(
     .map_err(fail)?;
     let displacement: Vec<f64> = my_nodes
         .iter()
-        .flat_map(|&n| (0..3).map(move |c| if c < mesh.dim { state.value(disc.dofs.dof(0, n, c).unwrap()) } else { 0.0 }))
+        .flat_map(|&n| {
+            (0..3).map(move |c| {
+                if c < mesh.dim {
+                    state.value(disc.dofs.dof(0, n, c).unwrap())
+                } else {
+                    0.0
+                }
+            })
+        })
         .collect();
-    let sigma: Vec<f64> = stress.iter().flat_map(|s| s.iter().flatten().copied()).collect();
+    let sigma: Vec<f64> = stress
+        .iter()
+        .flat_map(|s| s.iter().flatten().copied())
+        .collect();
     let vm: Vec<f64> = stress.iter().map(von_mises).collect();
     w.begin_step(0.0).map_err(fail)?;
-    w.point_field("displacement", 3, &displacement).map_err(fail)?;
+    w.point_field("displacement", 3, &displacement)
+        .map_err(fail)?;
     w.cell_field("stress", 9, &sigma).map_err(fail)?;
     w.cell_field("von_mises", 1, &vm).map_err(fail)?;
     w.end_step().map_err(fail)?;

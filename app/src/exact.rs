@@ -23,12 +23,14 @@ pub struct Lame {
 impl Lame {
     /// A = (p_i a^2 - p_o b^2)/(b^2 - a^2), Pa.
     fn coef_a(&self) -> f64 {
-        (self.p_i * self.a * self.a - self.p_o * self.b * self.b) / (self.b * self.b - self.a * self.a)
+        (self.p_i * self.a * self.a - self.p_o * self.b * self.b)
+            / (self.b * self.b - self.a * self.a)
     }
 
     /// B = (p_i - p_o) a^2 b^2/(b^2 - a^2), Pa m^2.
     fn coef_b(&self) -> f64 {
-        (self.p_i - self.p_o) * self.a * self.a * self.b * self.b / (self.b * self.b - self.a * self.a)
+        (self.p_i - self.p_o) * self.a * self.a * self.b * self.b
+            / (self.b * self.b - self.a * self.a)
     }
 
     /// Radial displacement at radius r (m): u_r = (1+nu)/E [ (1-2nu) A r + B/r ].
@@ -56,7 +58,14 @@ mod tests {
     use super::*;
 
     fn cylinder() -> Lame {
-        Lame { a: 1.0, b: 2.0, p_i: 10e6, p_o: 1e6, young: 24e9, poisson: 0.2 }
+        Lame {
+            a: 1.0,
+            b: 2.0,
+            p_i: 10e6,
+            p_o: 1e6,
+            young: 24e9,
+            poisson: 0.2,
+        }
     }
 
     #[test]

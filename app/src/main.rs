@@ -22,7 +22,11 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// PETSc options, passed to PetscInitialize (e.g. -ksp_monitor -log_view).
-        #[arg(trailing_var_arg = true, allow_hyphen_values = true, value_name = "PETSC_OPTIONS")]
+        #[arg(
+            trailing_var_arg = true,
+            allow_hyphen_values = true,
+            value_name = "PETSC_OPTIONS"
+        )]
         petsc: Vec<String>,
     },
     /// Validate the case and its mesh, print mesh statistics and partition balance; solves nothing.
@@ -47,7 +51,9 @@ fn main() -> ExitCode {
     porofrac::parallel::abort_all_ranks_on_panic();
     let world = universe.world();
     let result = match cli.command {
-        Command::Run { case, out, petsc } => porofrac::commands::run(&world, &case, out.as_deref(), &petsc),
+        Command::Run { case, out, petsc } => {
+            porofrac::commands::run(&world, &case, out.as_deref(), &petsc)
+        }
         Command::Check { case, ranks } => porofrac::commands::check(&world, &case, ranks),
         Command::Info => porofrac::commands::info(&world),
     };

@@ -26,12 +26,18 @@ pub struct Fatal {
 impl Fatal {
     /// Bad input (exit 2).
     pub fn input(msg: impl fmt::Display) -> Self {
-        Fatal { code: EXIT_INPUT, message: Some(msg.to_string()) }
+        Fatal {
+            code: EXIT_INPUT,
+            message: Some(msg.to_string()),
+        }
     }
 
     /// Failure while running (exit 1).
     pub fn runtime(msg: impl fmt::Display) -> Self {
-        Fatal { code: EXIT_RUNTIME, message: Some(msg.to_string()) }
+        Fatal {
+            code: EXIT_RUNTIME,
+            message: Some(msg.to_string()),
+        }
     }
 }
 

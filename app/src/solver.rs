@@ -7,7 +7,11 @@ use petsc::options;
 pub fn preset_options(preset: &str) -> &'static [(&'static str, &'static str)] {
     match preset {
         // MUMPS LU: small problems and tests.
-        "direct" => &[("ksp_type", "preonly"), ("pc_type", "lu"), ("pc_factor_mat_solver_type", "mumps")],
+        "direct" => &[
+            ("ksp_type", "preonly"),
+            ("pc_type", "lu"),
+            ("pc_factor_mat_solver_type", "mumps"),
+        ],
         // CG + smoothed-aggregation GAMG; the rigid-body near-null space is attached to the matrix.
         // The relative tolerance applies to the true (unpreconditioned) residual.
         _ => &[
@@ -24,8 +28,10 @@ pub fn preset_options(preset: &str) -> &'static [(&'static str, &'static str)] {
 /// PETSc's database, except those given on the command line (already in the database from
 /// PetscInitialize), which win.
 pub fn apply_options(preset: &str, case_options: &[(String, Option<String>)]) -> petsc::Result<()> {
-    let mut merged: Vec<(String, Option<String>)> =
-        preset_options(preset).iter().map(|(k, v)| (format!("-{k}"), Some(v.to_string()))).collect();
+    let mut merged: Vec<(String, Option<String>)> = preset_options(preset)
+        .iter()
+        .map(|(k, v)| (format!("-{k}"), Some(v.to_string())))
+        .collect();
     for (k, v) in case_options {
         match merged.iter_mut().find(|(mk, _)| mk == k) {
             Some(entry) => entry.1 = v.clone(),

@@ -17,7 +17,11 @@ impl LocalValues {
     pub fn new(v: &Vector, ghosts: &[usize]) -> petsc::Result<Self> {
         let (start, _) = v.ownership_range()?;
         let values = v.with_local_form(|a| a.to_vec())?;
-        Ok(LocalValues { start, values, ghosts: ghosts.to_vec() })
+        Ok(LocalValues {
+            start,
+            values,
+            ghosts: ghosts.to_vec(),
+        })
     }
 }
 
@@ -27,7 +31,10 @@ impl DofValues for LocalValues {
         if (self.start..self.start + n_owned).contains(&dof) {
             self.values[dof - self.start]
         } else {
-            let i = self.ghosts.binary_search(&dof).unwrap_or_else(|_| panic!("DOF {dof} is neither owned nor a ghost"));
+            let i = self
+                .ghosts
+                .binary_search(&dof)
+                .unwrap_or_else(|_| panic!("DOF {dof} is neither owned nor a ghost"));
             self.values[n_owned + i]
         }
     }

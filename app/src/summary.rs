@@ -61,7 +61,7 @@ pub struct MeshReport {
 pub struct Report {
     /// Global number of DOFs.
     pub dofs: usize,
-        /// Mesh size.
+    /// Mesh size.
     pub mesh: MeshReport,
     /// Cells this rank assembled.
     pub cells_assembled: usize,
@@ -94,7 +94,12 @@ struct Summary<'a> {
 
 /// Gathers the per-rank parts and writes `<out>/summary.json` on rank 0 (atomically: temporary
 /// file, then rename). Collective.
-pub fn write(world: &SimpleCommunicator, out_dir: &Path, case: &Case, report: &Report) -> Result<(), Fatal> {
+pub fn write(
+    world: &SimpleCommunicator,
+    out_dir: &Path,
+    case: &Case,
+    report: &Report,
+) -> Result<(), Fatal> {
     let mut per_rank = vec![0u64; world.size() as usize];
     world.all_gather_into(&(report.cells_assembled as u64), &mut per_rank[..]);
     let mut wall_time_s = serde_json::Map::new();

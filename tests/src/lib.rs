@@ -4,12 +4,15 @@
 //! Run through `ci/test`, which builds the binary first (`cargo build --release -p porofrac`).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 /// The workspace root.
 pub fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
 }
 
 /// The porofrac binary of the same profile as this test (target/release or target/debug).
@@ -18,7 +21,11 @@ pub fn porofrac() -> PathBuf {
     // target/<profile>/deps/<test>-<hash>
     let profile_dir = exe.parent().unwrap().parent().unwrap();
     let bin = profile_dir.join("porofrac");
-    assert!(bin.exists(), "{} is missing: build it first (cargo build -p porofrac)", bin.display());
+    assert!(
+        bin.exists(),
+        "{} is missing: build it first (cargo build -p porofrac)",
+        bin.display()
+    );
     bin
 }
 
@@ -40,15 +47,25 @@ pub struct Run {
 impl Run {
     /// Panics with the run's output unless it exited 0.
     pub fn ok(self) -> Run {
-        assert_eq!(self.code, Some(0), "porofrac failed:\nstdout:\n{}\nstderr:\n{}", self.stdout, self.stderr);
+        assert_eq!(
+            self.code,
+            Some(0),
+            "porofrac failed:\nstdout:\n{}\nstderr:\n{}",
+            self.stdout,
+            self.stderr
+        );
         self
     }
 }
 
 fn run_with_timeout(mut cmd: Command, timeout: Duration) -> Run {
-    cmd.stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped());
-    cmd.env("OMPI_ALLOW_RUN_AS_ROOT", "1").env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1");
-    cmd.env("OMPI_MCA_btl", "self,vader,tcp").env("OMPI_MCA_btl_base_warn_component_unused", "0");
+    cmd.stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    cmd.env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1");
+    cmd.env("OMPI_MCA_btl", "self,vader,tcp")
+        .env("OMPI_MCA_btl_base_warn_component_unused", "0");
     let mut child = cmd.spawn().expect("cannot start the command");
     // Read the pipes on threads so a chatty child cannot block on a full pipe.
     let mut out = child.stdout.take().unwrap();
@@ -75,14 +92,20 @@ fn run_with_timeout(mut cmd: Command, timeout: Duration) -> Run {
         }
         std::thread::sleep(Duration::from_millis(20));
     };
-    Run { code, stdout: t_out.join().unwrap(), stderr: t_err.join().unwrap() }
+    Run {
+        code,
+        stdout: t_out.join().unwrap(),
+        stderr: t_err.join().unwrap(),
+    }
 }
 
 /// Runs `porofrac <args>` on `ranks` MPI ranks (`mpirun -n ranks --oversubscribe`), killing it
 /// after `timeout_s` seconds (a hang shows up as `code == None`).
 pub fn mpirun(ranks: usize, args: &[&str], timeout_s: u64) -> Run {
     let mut cmd = Command::new("mpirun");
-    cmd.args(["-n", &ranks.to_string(), "--oversubscribe"]).arg(porofrac()).args(args);
+    cmd.args(["-n", &ranks.to_string(), "--oversubscribe"])
+        .arg(porofrac())
+        .args(args);
     run_with_timeout(cmd, Duration::from_secs(timeout_s))
 }
 
@@ -108,7 +131,11 @@ pub fn case_variant(name: &str, dir: &Path, edits: &[(&str, &str)]) -> PathBuf {
         if let Some(start) = text.find(&format!(".{ext}\"")) {
             let open = text[..start].rfind('"').unwrap();
             let file = text[open + 1..start + ext.len() + 1].to_string();
-            text = text.replacen(&format!("\"{file}\""), &format!("\"{}\"", folder.join(&file).display()), 1);
+            text = text.replacen(
+                &format!("\"{file}\""),
+                &format!("\"{}\"", folder.join(&file).display()),
+                1,
+            );
         }
     }
     let path = dir.join("case.toml");

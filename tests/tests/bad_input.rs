@@ -9,14 +9,46 @@ use std::path::Path;
 /// contains every string of `expect`.
 fn assert_input_error(case_file: &Path, expect: &[&str]) {
     let out = case_file.parent().unwrap().join("out");
-    let r = mpirun(2, &["run", case_file.to_str().unwrap(), "--out", out.to_str().unwrap()], 120);
-    assert!(r.code.is_some(), "porofrac hung (killed after the timeout)\nstderr:\n{}", r.stderr);
-    assert_eq!(r.code, Some(2), "exit code\nstdout:\n{}\nstderr:\n{}", r.stdout, r.stderr);
+    let r = mpirun(
+        2,
+        &[
+            "run",
+            case_file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        120,
+    );
+    assert!(
+        r.code.is_some(),
+        "porofrac hung (killed after the timeout)\nstderr:\n{}",
+        r.stderr
+    );
+    assert_eq!(
+        r.code,
+        Some(2),
+        "exit code\nstdout:\n{}\nstderr:\n{}",
+        r.stdout,
+        r.stderr
+    );
     for bad in ["panicked", "RUST_BACKTRACE", "stack backtrace", "MPI_ABORT"] {
-        assert!(!r.stderr.contains(bad), "stderr shows {bad:?}:\n{}", r.stderr);
+        assert!(
+            !r.stderr.contains(bad),
+            "stderr shows {bad:?}:\n{}",
+            r.stderr
+        );
     }
-    let errors: Vec<&str> = r.stderr.lines().filter(|l| l.starts_with("porofrac: error:")).collect();
-    assert_eq!(errors.len(), 1, "expected exactly one error message (from one rank):\n{}", r.stderr);
+    let errors: Vec<&str> = r
+        .stderr
+        .lines()
+        .filter(|l| l.starts_with("porofrac: error:"))
+        .collect();
+    assert_eq!(
+        errors.len(),
+        1,
+        "expected exactly one error message (from one rank):\n{}",
+        r.stderr
+    );
     for e in expect {
         assert!(errors[0].contains(e), "message lacks {e:?}:\n{}", errors[0]);
     }
@@ -36,7 +68,13 @@ fn malformed_toml_names_file_and_line() {
 #[test]
 fn unknown_key_is_named() {
     let d = tempfile::tempdir().unwrap();
-    let f = variant(d.path(), &[("poisson_ratio = 0.2", "poisson_ratio = 0.2\npoison_ratio = 0.2")]);
+    let f = variant(
+        d.path(),
+        &[(
+            "poisson_ratio = 0.2",
+            "poisson_ratio = 0.2\npoison_ratio = 0.2",
+        )],
+    );
     assert_input_error(&f, &["case.toml:", "poison_ratio"]);
 }
 
@@ -50,7 +88,10 @@ fn wrong_type_is_named() {
 #[test]
 fn missing_mesh_file_is_named() {
     let d = tempfile::tempdir().unwrap();
-    let f = variant(d.path(), &[("file = \"annulus.geo\"", "file = \"no-such-mesh.msh\"")]);
+    let f = variant(
+        d.path(),
+        &[("file = \"annulus.geo\"", "file = \"no-such-mesh.msh\"")],
+    );
     assert_input_error(&f, &["case.toml:", "no-such-mesh.msh"]);
 }
 
@@ -58,8 +99,18 @@ fn missing_mesh_file_is_named() {
 fn geo_rejected_by_gmsh_shows_gmsh_error() {
     let d = tempfile::tempdir().unwrap();
     let geo = d.path().join("broken.geo");
-    std::fs::write(&geo, "Point(1) = {0, 0, 0, 0.1};\nLine(1) = {1, 2};\nPlane Surface(1) = {7};\n").unwrap();
-    let f = variant(d.path(), &[("file = \"annulus.geo\"", &format!("file = \"{}\"", geo.display()))]);
+    std::fs::write(
+        &geo,
+        "Point(1) = {0, 0, 0, 0.1};\nLine(1) = {1, 2};\nPlane Surface(1) = {7};\n",
+    )
+    .unwrap();
+    let f = variant(
+        d.path(),
+        &[(
+            "file = \"annulus.geo\"",
+            &format!("file = \"{}\"", geo.display()),
+        )],
+    );
     assert_input_error(&f, &["broken.geo"]);
 }
 

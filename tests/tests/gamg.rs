@@ -9,17 +9,34 @@ fn lame_3d_100k_dofs_cg_gamg_within_40_iterations() {
     let file = case_variant(
         "lame-3d",
         dir.path(),
-        &[("[mesh]\n", "[mesh]\nsize_factor = 0.25\n"), ("ksp_rtol = 1e-10", "ksp_rtol = 1e-8")],
+        &[
+            ("[mesh]\n", "[mesh]\nsize_factor = 0.25\n"),
+            ("ksp_rtol = 1e-10", "ksp_rtol = 1e-8"),
+        ],
     );
     let out = dir.path().join("out");
-    mpirun(2, &["run", file.to_str().unwrap(), "--out", out.to_str().unwrap()], 900).ok();
+    mpirun(
+        2,
+        &[
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        900,
+    )
+    .ok();
     let s = summary(&out);
     let dofs = s["dofs"].as_u64().unwrap();
     let its = s["solver"]["iterations"].as_u64().unwrap();
     assert!(dofs >= 100_000, "only {dofs} DOFs");
     assert_eq!(s["solver"]["ksp_type"], "cg");
     assert_eq!(s["solver"]["pc_type"], "gamg");
-    assert!(s["solver"]["converged_reason"].as_i64().unwrap() > 0, "{}", s["solver"]);
+    assert!(
+        s["solver"]["converged_reason"].as_i64().unwrap() > 0,
+        "{}",
+        s["solver"]
+    );
     assert!(its <= 40, "{its} CG iterations on {dofs} DOFs");
     // The solution must still be right: the discretisation error, not the solver, dominates.
     let e = s["errors"]["radial_displacement_l2_rel"].as_f64().unwrap();

@@ -5,7 +5,9 @@
 use porofrac_tests::*;
 
 fn radial_error(summary: &serde_json::Value) -> f64 {
-    summary["errors"]["radial_displacement_l2_rel"].as_f64().expect("summary has no radial error")
+    summary["errors"]["radial_displacement_l2_rel"]
+        .as_f64()
+        .expect("summary has no radial error")
 }
 
 /// Runs a case variant with the given gmsh size factor on 2 ranks with a tight solver tolerance
@@ -16,7 +18,19 @@ fn refine_run(case: &str, size_factor: f64) -> (f64, f64) {
     let line = format!("[mesh]\nsize_factor = {size_factor}\n");
     let file = case_variant(case, dir.path(), &[("[mesh]\n", &line)]);
     let out = dir.path().join("out");
-    mpirun(2, &["run", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "-ksp_rtol", "1e-12"], 600).ok();
+    mpirun(
+        2,
+        &[
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "-ksp_rtol",
+            "1e-12",
+        ],
+        600,
+    )
+    .ok();
     let s = summary(&out);
     (s["dofs"].as_f64().unwrap(), radial_error(&s))
 }
@@ -37,7 +51,17 @@ fn orders(runs: &[(f64, f64)], dim: f64) -> Vec<f64> {
 fn lame_2d_default_mesh_error_below_half_percent() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    mpirun(2, &["run", case("lame-2d").to_str().unwrap(), "--out", out.to_str().unwrap()], 300).ok();
+    mpirun(
+        2,
+        &[
+            "run",
+            case("lame-2d").to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        300,
+    )
+    .ok();
     let e = radial_error(&summary(&out));
     assert!(e < 5e-3, "relative L2 error of u_r = {e}");
 }
@@ -46,7 +70,17 @@ fn lame_2d_default_mesh_error_below_half_percent() {
 fn lame_3d_default_mesh_error_below_half_percent() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    mpirun(2, &["run", case("lame-3d").to_str().unwrap(), "--out", out.to_str().unwrap()], 300).ok();
+    mpirun(
+        2,
+        &[
+            "run",
+            case("lame-3d").to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        300,
+    )
+    .ok();
     let e = radial_error(&summary(&out));
     assert!(e < 5e-3, "relative L2 error of u_r = {e}");
 }
@@ -55,17 +89,29 @@ fn lame_3d_default_mesh_error_below_half_percent() {
 fn lame_2d_p2_converges_at_order_three() {
     // P2 isoparametric elements converge at order 3 in L2 (VERIFICATION.md); unstructured meshes
     // and the pre-asymptotic first mesh scatter the observed order, hence the 2.7 floor.
-    let runs: Vec<_> = [4.0, 2.0, 1.0, 0.5].iter().map(|&f| refine_run("lame-2d", f)).collect();
+    let runs: Vec<_> = [4.0, 2.0, 1.0, 0.5]
+        .iter()
+        .map(|&f| refine_run("lame-2d", f))
+        .collect();
     let p = orders(&runs, 2.0);
     eprintln!("lame-2d (DOFs, error): {runs:?}, orders {p:?}");
-    assert!(p.iter().all(|&q| q >= 2.7), "observed orders {p:?} from {runs:?}");
+    assert!(
+        p.iter().all(|&q| q >= 2.7),
+        "observed orders {p:?} from {runs:?}"
+    );
 }
 
 #[test]
 fn lame_3d_p2_converges_at_order_three() {
     // Halving h three times; the finest mesh has about 110k DOFs.
-    let runs: Vec<_> = [2.0, 1.0, 0.5, 0.25].iter().map(|&f| refine_run("lame-3d", f)).collect();
+    let runs: Vec<_> = [2.0, 1.0, 0.5, 0.25]
+        .iter()
+        .map(|&f| refine_run("lame-3d", f))
+        .collect();
     let p = orders(&runs, 3.0);
     eprintln!("lame-3d (DOFs, error): {runs:?}, orders {p:?}");
-    assert!(p.iter().all(|&q| q >= 2.7), "observed orders {p:?} from {runs:?}");
+    assert!(
+        p.iter().all(|&q| q >= 2.7),
+        "observed orders {p:?} from {runs:?}"
+    );
 }

@@ -9,7 +9,17 @@ use std::f64::consts::PI;
 fn run_case(name: &str) -> (tempfile::TempDir, std::path::PathBuf, serde_json::Value) {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    mpirun(2, &["run", case(name).to_str().unwrap(), "--out", out.to_str().unwrap()], 300).ok();
+    mpirun(
+        2,
+        &[
+            "run",
+            case(name).to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        300,
+    )
+    .ok();
     let s = summary(&out);
     (dir, out, s)
 }
@@ -50,7 +60,10 @@ fn open_in_paraview(name: &str, measure: f64, rtol: f64) {
     );
     eprintln!("{}{}", r.stdout, r.stderr);
     r.ok();
-    assert!(std::fs::metadata(&png).unwrap().len() > 1000, "ParaView rendered no image");
+    assert!(
+        std::fs::metadata(&png).unwrap().len() > 1000,
+        "ParaView rendered no image"
+    );
 }
 
 #[test]
@@ -89,7 +102,15 @@ fn values_read_back(name: &str) {
     });
     let json = dir.path().join("expected.json");
     std::fs::write(&json, expected.to_string()).unwrap();
-    let r = command(PYTHON, &[script("check_values.py").to_str().unwrap(), xdmf.to_str().unwrap(), json.to_str().unwrap()], 120);
+    let r = command(
+        PYTHON,
+        &[
+            script("check_values.py").to_str().unwrap(),
+            xdmf.to_str().unwrap(),
+            json.to_str().unwrap(),
+        ],
+        120,
+    );
     eprintln!("{}{}", r.stdout, r.stderr);
     r.ok();
 }

@@ -10,7 +10,14 @@ fn run_on(ranks: usize, case_name: &str, dir: &std::path::Path) -> std::path::Pa
     // far below the 1e-8 the requirement allows.
     mpirun(
         ranks,
-        &["run", case(case_name).to_str().unwrap(), "--out", out.to_str().unwrap(), "-ksp_rtol", "1e-12"],
+        &[
+            "run",
+            case(case_name).to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "-ksp_rtol",
+            "1e-12",
+        ],
         600,
     )
     .ok();
@@ -24,17 +31,43 @@ fn check_case(case_name: &str) {
         let s = summary(out);
         assert_eq!(s["ranks"].as_u64(), Some(n as u64));
         let total = s["mesh"]["cells"].as_u64().unwrap();
-        let per_rank: Vec<u64> =
-            s["cells_assembled_per_rank"].as_array().unwrap().iter().map(|v| v.as_u64().unwrap()).collect();
+        let per_rank: Vec<u64> = s["cells_assembled_per_rank"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_u64().unwrap())
+            .collect();
         assert_eq!(per_rank.len(), n, "{per_rank:?}");
-        assert!(per_rank.iter().all(|&c| c > 0), "a rank assembled no cells: {per_rank:?}");
-        assert_eq!(per_rank.iter().sum::<u64>(), total, "{per_rank:?} does not add up to {total}");
+        assert!(
+            per_rank.iter().all(|&c| c > 0),
+            "a rank assembled no cells: {per_rank:?}"
+        );
+        assert_eq!(
+            per_rank.iter().sum::<u64>(),
+            total,
+            "{per_rank:?} does not add up to {total}"
+        );
     }
     // Nodes and cells are matched by coordinates (each rank count numbers them differently); every
     // field (displacement, stress, von Mises) must agree to max|a - b| <= 1e-8 max|b|.
-    let xdmf = |out: &std::path::PathBuf| out.join(format!("{case_name}.xdmf")).to_str().unwrap().to_string();
+    let xdmf = |out: &std::path::PathBuf| {
+        out.join(format!("{case_name}.xdmf"))
+            .to_str()
+            .unwrap()
+            .to_string()
+    };
     for other in &outs[1..] {
-        let r = command(PYTHON, &[script("check_values.py").to_str().unwrap(), &xdmf(other), &xdmf(&outs[0]), "--rtol", "1e-8"], 120);
+        let r = command(
+            PYTHON,
+            &[
+                script("check_values.py").to_str().unwrap(),
+                &xdmf(other),
+                &xdmf(&outs[0]),
+                "--rtol",
+                "1e-8",
+            ],
+            120,
+        );
         eprintln!("{}", r.stdout);
         r.ok();
     }
