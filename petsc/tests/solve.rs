@@ -4,8 +4,9 @@
 //! initialises MPI and PETSc once and runs every check, then prints `N passed, M failed` on rank 0
 //! and exits non-zero if any check failed on any rank.
 //!
-//! One rank:   `cargo test -p petsc --test solve`
-//! Several:    `cargo test -p petsc --test solve --no-run` prints the binary
+//! `cargo test -p petsc --test solve` runs the checks on 2 and 3 ranks (the binary starts itself
+//! under `mpirun`), then on one rank.
+//! By hand:    `cargo test -p petsc --test solve --no-run` prints the binary
 //!             (`target/debug/deps/solve-<hash>`), then
 //!             `OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun -n 2 target/debug/deps/solve-<hash>`
 //!             (add `--oversubscribe` for `-n 3` on a 2-core machine). Extra single-dash arguments
@@ -638,6 +639,20 @@ fn add_laplacian(
 }
 
 fn main() {
+    if !porofrac_tests::under_mpirun() {
+        for ranks in [2, 3] {
+            let run = porofrac_tests::relaunch_under_mpirun(ranks, &[], 300);
+            print!("{}", run.stdout);
+            eprint!("{}", run.stderr);
+            if run.code != Some(0) {
+                eprintln!(
+                    "solve: the checks failed on {ranks} ranks (exit {:?})",
+                    run.code
+                );
+                std::process::exit(1);
+            }
+        }
+    }
     let universe = mpi::initialize().expect("MPI initialisation failed");
     let world = universe.world();
     // PETSc gets the program name and single-dash options; libtest-style `--flags` are dropped.

@@ -163,3 +163,18 @@ pub fn command(program: &str, args: &[&str], timeout_s: u64) -> Run {
     cmd.args(args);
     run_with_timeout(cmd, Duration::from_secs(timeout_s))
 }
+
+/// For `harness = false` MPI test binaries: true when this process was started by mpirun.
+pub fn under_mpirun() -> bool {
+    std::env::var_os("OMPI_COMM_WORLD_SIZE").is_some()
+}
+
+/// Runs the current test binary again under `mpirun -n ranks --oversubscribe` with `args`
+/// (the multi-rank half of a `harness = false` MPI test).
+pub fn relaunch_under_mpirun(ranks: usize, args: &[&str], timeout_s: u64) -> Run {
+    let mut cmd = Command::new("mpirun");
+    cmd.args(["-n", &ranks.to_string(), "--oversubscribe"])
+        .arg(std::env::current_exe().unwrap())
+        .args(args);
+    run_with_timeout(cmd, Duration::from_secs(timeout_s))
+}

@@ -115,3 +115,43 @@ fn lame_3d_p2_converges_at_order_three() {
         "observed orders {p:?} from {runs:?}"
     );
 }
+
+#[test]
+fn lame_2d_p1_converges_at_order_two() {
+    // Linear triangles (order = 1): L2 order 2; 1.8 leaves room for unstructured meshes.
+    let runs: Vec<_> = [2.0, 1.0, 0.5]
+        .iter()
+        .map(|&f| {
+            let dir = tempfile::tempdir().unwrap();
+            let line = format!("[mesh]\nsize_factor = {f}\n");
+            let file = case_variant(
+                "lame-2d",
+                dir.path(),
+                &[("[mesh]\n", &line), ("order = 2", "order = 1")],
+            );
+            let out = dir.path().join("out");
+            mpirun(
+                2,
+                &[
+                    "run",
+                    file.to_str().unwrap(),
+                    "--out",
+                    out.to_str().unwrap(),
+                    "-ksp_rtol",
+                    "1e-12",
+                ],
+                600,
+            )
+            .ok();
+            let s = summary(&out);
+            assert_eq!(s["mesh"]["kind"], "tri3");
+            (s["dofs"].as_f64().unwrap(), radial_error(&s))
+        })
+        .collect();
+    let p = orders(&runs, 2.0);
+    eprintln!("lame-2d P1 (DOFs, error): {runs:?}, orders {p:?}");
+    assert!(
+        p.iter().all(|&q| q >= 1.8),
+        "observed orders {p:?} from {runs:?}"
+    );
+}

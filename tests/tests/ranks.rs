@@ -1,6 +1,7 @@
 //! Requirement: results do not depend on the number of ranks (DESIGN.md s.5). The same case on 1, 2
 //! and 3 ranks gives the same displacement to a relative 1e-8 with a tight solver tolerance, and
-//! every rank assembles a non-empty share of the cells, the shares adding up to the total.
+//! every rank assembles a non-empty share of the cells, the shares adding up to the total (and
+//! the matrix preallocation is exact on every partition).
 
 use porofrac_tests::*;
 

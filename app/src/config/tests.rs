@@ -536,7 +536,7 @@ fn dimension_checks() {
     let case = load(FULL).unwrap();
     let e = case.check_dimension(3).unwrap_err();
     assert_eq!(e.line, Some(line_of(FULL, "plane =")), "{e}");
-    let text = full_with("plane = \"stress\"\n", "");
+    let text = full_with("plane = \"strain\"\n", "");
     let case = load(&text).unwrap();
     let e = case.check_dimension(3).unwrap_err();
     assert_eq!(e.line, Some(line_of(&text, "gravity")), "{e}");
@@ -570,7 +570,7 @@ fn choices_list_the_allowed() {
         "[[bc]] type",
         &["\"displacement\", \"pressure\", \"traction\""],
     );
-    let text = full_with("plane = \"stress\"", "plane = \"axi\"");
+    let text = full_with("plane = \"strain\"", "plane = \"axi\"");
     expect_error(
         &text,
         line_of(&text, "plane"),
