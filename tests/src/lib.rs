@@ -178,3 +178,38 @@ pub fn relaunch_under_mpirun(ranks: usize, args: &[&str], timeout_s: u64) -> Run
         .args(args);
     run_with_timeout(cmd, Duration::from_secs(timeout_s))
 }
+
+/// A successful run of a case variant.
+pub struct CaseRun {
+    /// Temporary folder holding the case variant and its output (removed on drop).
+    pub dir: tempfile::TempDir,
+    /// The output folder.
+    pub out: PathBuf,
+    /// What porofrac printed.
+    pub run: Run,
+    /// `<out>/summary.json`.
+    pub summary: serde_json::Value,
+}
+
+/// Runs case `name` with `edits` to its case.toml (see [`case_variant`]) on `ranks` MPI ranks with
+/// extra command-line `args`; panics unless porofrac exits 0.
+pub fn run_case(name: &str, edits: &[(&str, &str)], ranks: usize, args: &[&str]) -> CaseRun {
+    let dir = tempfile::tempdir().unwrap();
+    let file = case_variant(name, dir.path(), edits);
+    let out = dir.path().join("out");
+    let mut all = vec![
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    all.extend_from_slice(args);
+    let run = mpirun(ranks, &all, 900).ok();
+    let summary = summary(&out);
+    CaseRun {
+        dir,
+        out,
+        run,
+        summary,
+    }
+}

@@ -47,19 +47,8 @@ fn check_prints_mesh_and_partition_and_solves_nothing() {
 
 /// Runs lame-2d (with `edits` to its case file and `args` on the command line) on 2 ranks.
 fn run_lame_2d(edits: &[(&str, &str)], args: &[&str]) -> (Run, serde_json::Value) {
-    let dir = tempfile::tempdir().unwrap();
-    let file = case_variant("lame-2d", dir.path(), edits);
-    let out = dir.path().join("out");
-    let mut all = vec![
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ];
-    all.extend_from_slice(args);
-    let r = mpirun(2, &all, 120).ok();
-    let s = summary(&out);
-    (r, s)
+    let r = run_case("lame-2d", edits, 2, args);
+    (r.run, r.summary)
 }
 
 #[test]

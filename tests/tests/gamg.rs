@@ -5,28 +5,11 @@ use porofrac_tests::*;
 
 #[test]
 fn lame_3d_100k_dofs_cg_gamg_within_40_iterations() {
-    let dir = tempfile::tempdir().unwrap();
-    let file = case_variant(
-        "lame-3d",
-        dir.path(),
-        &[
-            ("[mesh]\n", "[mesh]\nsize_factor = 0.25\n"),
-            ("ksp_rtol = 1e-10", "ksp_rtol = 1e-8"),
-        ],
-    );
-    let out = dir.path().join("out");
-    mpirun(
-        2,
-        &[
-            "run",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        900,
-    )
-    .ok();
-    let s = summary(&out);
+    let edits = [
+        ("[mesh]\n", "[mesh]\nsize_factor = 0.25\n"),
+        ("ksp_rtol = 1e-10", "ksp_rtol = 1e-8"),
+    ];
+    let s = run_case("lame-3d", &edits, 2, &[]).summary;
     let dofs = s["dofs"].as_u64().unwrap();
     let its = s["solver"]["iterations"].as_u64().unwrap();
     assert!(dofs >= 100_000, "only {dofs} DOFs");

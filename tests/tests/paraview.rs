@@ -5,29 +5,11 @@
 use porofrac_tests::*;
 use std::f64::consts::PI;
 
-/// Runs a case on 2 ranks into a temporary folder; returns the folder and the summary.
-fn run_case(name: &str) -> (tempfile::TempDir, std::path::PathBuf, serde_json::Value) {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("out");
-    mpirun(
-        2,
-        &[
-            "run",
-            case(name).to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        300,
-    )
-    .ok();
-    let s = summary(&out);
-    (dir, out, s)
-}
-
 /// `measure` is the exact area (2D) or volume (3D) of the domain; `rtol` how close the P2 geometry
 /// is expected to get to it.
 fn open_in_paraview(name: &str, measure: f64, rtol: f64) {
-    let (_dir, out, s) = run_case(name);
+    let run = run_case(name, &[], 2, &[]);
+    let (out, s) = (&run.out, &run.summary);
     let xdmf = out.join(format!("{name}.xdmf"));
     let png = out.join(format!("{name}.png"));
     let points = s["mesh"]["nodes"].to_string();
@@ -81,7 +63,8 @@ fn lame_3d_opens_in_paraview() {
 }
 
 fn values_read_back(name: &str) {
-    let (dir, out, s) = run_case(name);
+    let run = run_case(name, &[], 2, &[]);
+    let (dir, out, s) = (run.dir.path(), &run.out, &run.summary);
     let xdmf = out.join(format!("{name}.xdmf"));
     // What the solver computed (PETSc norms of the solution vector, max over cells): the file must
     // hold the same to round-off.
@@ -100,7 +83,7 @@ fn values_read_back(name: &str) {
             "von_mises": {"step": 0, "max_abs": s["solution"]["von_mises_max"]}
         }
     });
-    let json = dir.path().join("expected.json");
+    let json = dir.join("expected.json");
     std::fs::write(&json, expected.to_string()).unwrap();
     let r = command(
         PYTHON,

@@ -5,31 +5,14 @@
 
 use porofrac_tests::*;
 
-fn run_on(ranks: usize, case_name: &str, dir: &std::path::Path) -> std::path::PathBuf {
-    let out = dir.join(format!("out{ranks}"));
+fn check_case(case_name: &str) {
     // rtol 1e-12 on the true residual: solver differences between partitions stay near 1e-12,
     // far below the 1e-8 the requirement allows.
-    mpirun(
-        ranks,
-        &[
-            "run",
-            case(case_name).to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "-ksp_rtol",
-            "1e-12",
-        ],
-        600,
-    )
-    .ok();
-    out
-}
-
-fn check_case(case_name: &str) {
-    let dir = tempfile::tempdir().unwrap();
-    let outs: Vec<_> = (1..=3).map(|n| run_on(n, case_name, dir.path())).collect();
-    for (n, out) in (1..=3).zip(&outs) {
-        let s = summary(out);
+    let runs: Vec<CaseRun> = (1..=3)
+        .map(|n| run_case(case_name, &[], n, &["-ksp_rtol", "1e-12"]))
+        .collect();
+    for (n, r) in (1..=3).zip(&runs) {
+        let s = &r.summary;
         assert_eq!(s["ranks"].as_u64(), Some(n as u64));
         let total = s["mesh"]["cells"].as_u64().unwrap();
         let per_rank: Vec<u64> = s["cells_assembled_per_rank"]
@@ -48,22 +31,25 @@ fn check_case(case_name: &str) {
             total,
             "{per_rank:?} does not add up to {total}"
         );
+        // Exact preallocation: assembly never had to allocate.
+        assert_eq!(s["assembly_mallocs"].as_u64(), Some(0));
     }
     // Nodes and cells are matched by coordinates (each rank count numbers them differently); every
     // field (displacement, stress, von Mises) must agree to max|a - b| <= 1e-8 max|b|.
-    let xdmf = |out: &std::path::PathBuf| {
-        out.join(format!("{case_name}.xdmf"))
+    let xdmf = |r: &CaseRun| {
+        r.out
+            .join(format!("{case_name}.xdmf"))
             .to_str()
             .unwrap()
             .to_string()
     };
-    for other in &outs[1..] {
+    for other in &runs[1..] {
         let r = command(
             PYTHON,
             &[
                 script("check_values.py").to_str().unwrap(),
                 &xdmf(other),
-                &xdmf(&outs[0]),
+                &xdmf(&runs[0]),
                 "--rtol",
                 "1e-8",
             ],
