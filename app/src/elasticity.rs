@@ -20,7 +20,6 @@ use porofrac_physics::assembly::{
     assemble_boundary_residual, assemble_jacobian, assemble_residual, l2_error, radial_xy, ByNode,
     CellSet, FacetSet, FacetTopology, Field, L2Sums, Topology, VolumeTerm,
 };
-use porofrac_physics::fe::Shape;
 use porofrac_physics::kernels::elasticity::von_mises;
 use porofrac_physics::materials::Elastic;
 use porofrac_physics::terms::{cell_stress, BodyForce, Elasticity, Pressure, Traction};
@@ -30,7 +29,7 @@ use std::time::Instant;
 /// The mesh's cells or facets seen through the physics crate's [`Topology`].
 struct MeshEntities<'a> {
     mesh: &'a Mesh,
-    shape: Shape,
+    kind: CellKind,
     facets: bool,
 }
 
@@ -38,27 +37,22 @@ impl<'a> MeshEntities<'a> {
     fn cells(mesh: &'a Mesh) -> Self {
         MeshEntities {
             mesh,
-            shape: shape_of(mesh.cells.kind),
+            kind: mesh.cells.kind,
             facets: false,
         }
     }
     fn facets(mesh: &'a Mesh) -> Self {
         MeshEntities {
             mesh,
-            shape: shape_of(mesh.facets.kind),
+            kind: mesh.facets.kind,
             facets: true,
         }
     }
 }
 
-fn shape_of(kind: CellKind) -> Shape {
-    Shape::from_gmsh_type(kind.gmsh_type())
-        .expect("the mesh crate only reads shapes the physics crate has")
-}
-
 impl Topology for MeshEntities<'_> {
-    fn shape(&self, _e: usize) -> Shape {
-        self.shape
+    fn kind(&self, _e: usize) -> CellKind {
+        self.kind
     }
     fn nodes(&self, e: usize) -> &[usize] {
         if self.facets {

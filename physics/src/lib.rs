@@ -4,8 +4,8 @@
 //! SI units throughout: coordinates in m, stresses and moduli in Pa, force densities in
 //! N/m^3, tractions in Pa. Tension is positive.
 //!
-//! - [`fe`]: shapes (gmsh node order), quadrature, isoparametric tabulation of cells
-//!   and facets.
+//! - [`fe`]: shape functions on the cell kinds of `porofrac-mesh` (gmsh node order),
+//!   quadrature, isoparametric tabulation of cells and facets.
 //! - [`kernels`]: pointwise residual (f0, f1) and Jacobian (g0..g3) functions, one file
 //!   per PDE term.
 //! - [`materials`]: constitutive parameters with validation.
@@ -16,8 +16,9 @@
 //!   [`assembly::BoundaryTerm`] (elasticity, body force, traction, pressure) and stress
 //!   post-processing.
 //!
-//! No dependency on PETSc, MPI or the mesh crate: the app adapts them to the traits of
-//! [`assembly`].
+//! Element topology (node order, edges, facets) is `porofrac-mesh`'s [`fe::CellKind`].
+//! No dependency on PETSc or MPI, and no use of the mesh itself: the app adapts its mesh,
+//! DOF map and PETSc objects to the traits of [`assembly`].
 
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]

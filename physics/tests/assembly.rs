@@ -9,7 +9,7 @@ use porofrac_physics::assembly::{
     assemble_jacobian, assemble_residual, AssemblyError, ByNode, CellSet, Couplings, DenseMatrix,
     Field, Interleaved, MatrixSink, Point, PointJacobian, PointResidual, VolumeTerm,
 };
-use porofrac_physics::fe::{FeError, Shape};
+use porofrac_physics::fe::{CellKind, FeError};
 use porofrac_physics::materials::Elastic;
 use porofrac_physics::terms::{BodyForce, Elasticity};
 
@@ -49,13 +49,9 @@ fn check_jv(set: &CellSet<'_>, fields: &[Field<'_>], terms: &[&dyn VolumeTerm], 
 
 #[test]
 fn jacobian_is_derivative_of_residual() {
-    let mesh = cube(1, Shape::Tet10, true);
+    let mesh = cube(1, CellKind::Tet10, true);
     let ids = mesh.cell_ids();
-    let set = CellSet {
-        coords: &mesh.coords,
-        topology: &mesh,
-        cells: &ids,
-    };
+    let set = mesh.cell_set(&ids);
     let fields = [Field::vector(3, &Interleaved)];
     let elastic = Elasticity::new(mat);
     let body = BodyForce::gravity(|_| 2000.0, [0.0, 0.0, -9.81]);
@@ -74,8 +70,8 @@ impl VolumeTerm for ToyBiot {
     fn test_field(&self) -> usize {
         1
     }
-    fn quadrature_degree(&self, shape: Shape) -> usize {
-        2 * shape.order()
+    fn quadrature_degree(&self, kind: CellKind) -> usize {
+        2 * kind.order()
     }
     fn residual(&self, _cell: usize, p: &Point<'_>, r: &mut PointResidual) {
         let (u, pr) = (&p.fields[0], &p.fields[1]);
@@ -119,8 +115,8 @@ struct ToyCoupling {
 }
 
 impl VolumeTerm for ToyCoupling {
-    fn quadrature_degree(&self, shape: Shape) -> usize {
-        2 * shape.order()
+    fn quadrature_degree(&self, kind: CellKind) -> usize {
+        2 * kind.order()
     }
     fn residual(&self, _cell: usize, p: &Point<'_>, r: &mut PointResidual) {
         for i in 0..p.dim {
@@ -148,15 +144,14 @@ impl VolumeTerm for ToyCoupling {
 
 #[test]
 fn taylor_hood_pair_blocks() {
-    for mesh in [square(2, Shape::Tri6, true), cube(1, Shape::Tet10, true)] {
-        let dim = mesh.shape.dim();
+    for mesh in [
+        square(2, CellKind::Tri6, true),
+        cube(1, CellKind::Tet10, true),
+    ] {
+        let dim = mesh.kind.dim();
         let nn = mesh.coords.len();
         let ids = mesh.cell_ids();
-        let set = CellSet {
-            coords: &mesh.coords,
-            topology: &mesh,
-            cells: &ids,
-        };
+        let set = mesh.cell_set(&ids);
         // u: DOFs 0..dim*nn interleaved; p: DOF dim*nn + node (mid-edge nodes unused).
         let pdofs = ByNode(move |node: usize, _c: usize| dim * nn + node);
         let fields = [
@@ -191,7 +186,7 @@ fn taylor_hood_pair_blocks() {
             &mut s,
         )
         .unwrap();
-        let (nu, np) = (mesh.shape.num_nodes() * dim, dim + 1);
+        let (nu, np) = (mesh.kind.n_nodes() * dim, dim + 1);
         let mut kinds = s.0.clone();
         kinds.sort_unstable();
         kinds.dedup();
@@ -204,13 +199,9 @@ fn taylor_hood_pair_blocks() {
 
 #[test]
 fn sink_errors_and_bad_cells_are_reported() {
-    let mesh = square(2, Shape::Tri3, false);
+    let mesh = square(2, CellKind::Tri3, false);
     let ids = mesh.cell_ids();
-    let set = CellSet {
-        coords: &mesh.coords,
-        topology: &mesh,
-        cells: &ids,
-    };
+    let set = mesh.cell_set(&ids);
     let fields = [Field::vector(2, &Interleaved)];
     let elastic = Elasticity::new(mat);
     let u = vec![0.0; 2 * mesh.coords.len()];
@@ -228,13 +219,9 @@ fn sink_errors_and_bad_cells_are_reported() {
     }
 
     // Cell 5 inverted.
-    let mut bad = square(2, Shape::Tri3, false);
+    let mut bad = square(2, CellKind::Tri3, false);
     bad.cells.swap(5 * 3 + 1, 5 * 3 + 2);
-    let set_bad = CellSet {
-        coords: &bad.coords,
-        topology: &bad,
-        cells: &ids,
-    };
+    let set_bad = bad.cell_set(&ids);
     let mut r = vec![0.0; u.len()];
     let err = assemble_residual(&set_bad, &fields, &u, &[&elastic], &mut r).unwrap_err();
     assert!(

@@ -7,10 +7,10 @@ mod common;
 
 use common::{solve_free, square, Csr};
 use porofrac_physics::assembly::{
-    assemble_jacobian, assemble_residual, l2_error, radial_xy, CellSet, Field, Interleaved, L2Sums,
+    assemble_jacobian, assemble_residual, l2_error, radial_xy, Field, Interleaved, L2Sums,
     Triplets, VolumeTerm,
 };
-use porofrac_physics::fe::Shape;
+use porofrac_physics::fe::CellKind;
 use porofrac_physics::materials::Elastic;
 use porofrac_physics::terms::{BodyForce, Elasticity};
 use std::f64::consts::PI;
@@ -38,7 +38,7 @@ fn interpolant_converges_at_order_3() {
     let ns = [2, 4, 8, 16];
     let (mut e, mut es) = (Vec::new(), Vec::new());
     for &n in &ns {
-        let mesh = square(n, Shape::Tri6, false);
+        let mesh = square(n, CellKind::Tri6, false);
         let mut u = vec![0.0; 2 * mesh.coords.len()];
         for (i, x) in mesh.coords.iter().enumerate() {
             let v = smooth(x);
@@ -46,16 +46,12 @@ fn interpolant_converges_at_order_3() {
             u[2 * i + 1] = v[1];
         }
         let ids = mesh.cell_ids();
-        let set = CellSet {
-            coords: &mesh.coords,
-            topology: &mesh,
-            cells: &ids,
-        };
+        let set = mesh.cell_set(&ids);
         // Split the cells in two "ranks" and reduce the sums, as the app does.
         let (a, b) = ids.split_at(ids.len() / 3);
         let field = Field::vector(2, &Interleaved);
         let part = |cells: &[usize]| {
-            l2_error(&CellSet { cells, ..set }, &field, &u, smooth, radial_xy).unwrap()
+            l2_error(&mesh.cell_set(cells), &field, &u, smooth, radial_xy).unwrap()
         };
         let sums: L2Sums = part(a) + part(b);
         let whole = l2_error(&set, &field, &u, smooth, radial_xy).unwrap();
@@ -94,14 +90,10 @@ fn manufactured_solution_converges_at_order_3() {
     let ns = [4, 8, 16];
     let mut e = Vec::new();
     for &n in &ns {
-        let mesh = square(n, Shape::Tri6, true);
+        let mesh = square(n, CellKind::Tri6, true);
         let ndof = 2 * mesh.coords.len();
         let ids = mesh.cell_ids();
-        let set = CellSet {
-            coords: &mesh.coords,
-            topology: &mesh,
-            cells: &ids,
-        };
+        let set = mesh.cell_set(&ids);
         let fields = [Field::vector(2, &Interleaved)];
         let elastic = Elasticity::new(|_| mat);
         let body = BodyForce::density(force);
@@ -124,13 +116,9 @@ fn manufactured_solution_converges_at_order_3() {
 #[test]
 fn gravity_constructor_and_quadrature_override() {
     // BodyForce::gravity: total residual of -rho g over the unit square is -rho g * 1.
-    let mesh = square(3, Shape::Tri6, true);
+    let mesh = square(3, CellKind::Tri6, true);
     let ids = mesh.cell_ids();
-    let set = CellSet {
-        coords: &mesh.coords,
-        topology: &mesh,
-        cells: &ids,
-    };
+    let set = mesh.cell_set(&ids);
     let fields = [Field::vector(2, &Interleaved)];
     let plain = BodyForce::gravity(|_| 2500.0, [0.0, -9.81, 0.0]);
     let fine = BodyForce::gravity(|_| 2500.0, [0.0, -9.81, 0.0]).with_quadrature_degree(6);

@@ -7,9 +7,9 @@ mod common;
 
 use common::{cube, solve_free, square, Csr, Mesh};
 use porofrac_physics::assembly::{
-    assemble_jacobian, assemble_residual, CellSet, Field, Interleaved, Triplets, VolumeTerm,
+    assemble_jacobian, assemble_residual, Field, Interleaved, Triplets, VolumeTerm,
 };
-use porofrac_physics::fe::Shape;
+use porofrac_physics::fe::CellKind;
 use porofrac_physics::kernels::elasticity::stress;
 use porofrac_physics::materials::Elastic;
 use porofrac_physics::terms::{cell_stress, Elasticity};
@@ -39,14 +39,10 @@ fn materials(_cell: usize) -> Elastic {
 }
 
 fn patch(mesh: &Mesh) {
-    let dim = mesh.shape.dim();
+    let dim = mesh.kind.dim();
     let nn = mesh.coords.len();
     let ids = mesh.cell_ids();
-    let set = CellSet {
-        coords: &mesh.coords,
-        topology: mesh,
-        cells: &ids,
-    };
+    let set = mesh.cell_set(&ids);
     let dofs = Interleaved;
     let fields = [Field::vector(dim, &dofs)];
     let mut u = vec![0.0; nn * dim];
@@ -73,7 +69,7 @@ fn patch(mesh: &Mesh) {
     assert!(
         worst < 1e-10,
         "{:?}: interior residual {worst:e} (relative)",
-        mesh.shape
+        mesh.kind
     );
     // Boundary reactions balance (no loads): sum of all residuals is zero.
     for c in 0..dim {
@@ -92,7 +88,7 @@ fn patch(mesh: &Mesh) {
                 assert!(
                     (s[i][j] - exact[i][j]).abs() < 1e-10 * smax,
                     "{:?} sigma_{i}{j}",
-                    mesh.shape
+                    mesh.kind
                 );
             }
         }
@@ -114,26 +110,26 @@ fn patch(mesh: &Mesh) {
         assert!(
             (u0[d] + du[d] - u[d]).abs() < 1e-9 * umax,
             "{:?} dof {d}",
-            mesh.shape
+            mesh.kind
         );
     }
 }
 
 #[test]
 fn patch_tri3() {
-    patch(&square(4, Shape::Tri3, true));
+    patch(&square(4, CellKind::Tri3, true));
 }
 
 #[test]
 fn patch_tri6() {
-    patch(&square(3, Shape::Tri6, true));
+    patch(&square(3, CellKind::Tri6, true));
 }
 
 #[test]
 fn patch_tri6_curved_edges() {
     // Isoparametric Tri6 with curved interior edges: the P2 map still contains linear
     // fields, and the degree-2 rule integrates cof(J) grad N exactly in 2D.
-    let mut mesh = square(3, Shape::Tri6, true);
+    let mut mesh = square(3, CellKind::Tri6, true);
     let m = 7;
     for j in 1..m - 1 {
         for i in 1..m - 1 {
@@ -149,10 +145,10 @@ fn patch_tri6_curved_edges() {
 
 #[test]
 fn patch_tet4() {
-    patch(&cube(3, Shape::Tet4, true));
+    patch(&cube(3, CellKind::Tet4, true));
 }
 
 #[test]
 fn patch_tet10() {
-    patch(&cube(2, Shape::Tet10, true));
+    patch(&cube(2, CellKind::Tet10, true));
 }

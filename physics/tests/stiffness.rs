@@ -8,15 +8,14 @@ use common::jacobi_eigenvalues;
 use porofrac_physics::assembly::{
     assemble_jacobian, CellSet, DenseMatrix, Field, Interleaved, UniformCells, Zero,
 };
-use porofrac_physics::fe::Shape;
+use porofrac_physics::fe::{reference_nodes, CellKind};
 use porofrac_physics::materials::Elastic;
 use porofrac_physics::terms::Elasticity;
 
-/// A distorted element of `shape` (positive orientation), straight-sided.
-fn element(shape: Shape) -> Vec<[f64; 3]> {
+/// A distorted element of `kind` (positive orientation), straight-sided.
+fn element(kind: CellKind) -> Vec<[f64; 3]> {
     let a = [[1.2, 0.3, -0.1], [-0.2, 0.9, 0.25], [0.15, -0.1, 1.4]];
-    let mut x: Vec<[f64; 3]> = shape
-        .reference_nodes()
+    let mut x: Vec<[f64; 3]> = reference_nodes(kind)
         .iter()
         .map(|r| {
             let mut p = [0.5, -0.3, 0.2];
@@ -28,7 +27,7 @@ fn element(shape: Shape) -> Vec<[f64; 3]> {
             p
         })
         .collect();
-    if shape.dim() == 2 {
+    if kind.dim() == 2 {
         for p in x.iter_mut() {
             p[2] = 0.0;
         }
@@ -36,11 +35,11 @@ fn element(shape: Shape) -> Vec<[f64; 3]> {
     x
 }
 
-fn stiffness(shape: Shape) -> (DenseMatrix, Vec<[f64; 3]>) {
-    let coords = element(shape);
-    let nodes: Vec<usize> = (0..shape.num_nodes()).collect();
+fn stiffness(kind: CellKind) -> (DenseMatrix, Vec<[f64; 3]>) {
+    let coords = element(kind);
+    let nodes: Vec<usize> = (0..kind.n_nodes()).collect();
     let topo = UniformCells {
-        shape,
+        kind,
         nodes: &nodes,
     };
     let set = CellSet {
@@ -48,10 +47,10 @@ fn stiffness(shape: Shape) -> (DenseMatrix, Vec<[f64; 3]>) {
         topology: &topo,
         cells: &[0],
     };
-    let dim = shape.dim();
+    let dim = kind.dim();
     let fields = [Field::vector(dim, &Interleaved)];
     let elastic = Elasticity::new(|_| Elastic::from_young_poisson(1.0, 0.3).unwrap());
-    let n = shape.num_nodes() * dim;
+    let n = kind.n_nodes() * dim;
     let mut k = DenseMatrix::zeros(n, n);
     assemble_jacobian(&set, &fields, &Zero, &[&elastic], &mut k).unwrap();
     (k, coords)
@@ -85,16 +84,16 @@ fn rigid_modes(dim: usize, x: &[[f64; 3]]) -> Vec<Vec<f64>> {
     modes
 }
 
-fn check(shape: Shape) {
-    let dim = shape.dim();
-    let (k, x) = stiffness(shape);
+fn check(kind: CellKind) {
+    let dim = kind.dim();
+    let (k, x) = stiffness(kind);
     let n = k.nrows;
     let kmax = k.data.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     for i in 0..n {
         for j in 0..n {
             assert!(
                 (k.get(i, j) - k.get(j, i)).abs() <= 1e-14 * kmax,
-                "{shape:?} not symmetric"
+                "{kind:?} not symmetric"
             );
         }
     }
@@ -103,7 +102,7 @@ fn check(shape: Shape) {
         let rn = r.iter().map(|v| v * v).sum::<f64>().sqrt();
         for i in 0..n {
             let kr: f64 = (0..n).map(|j| k.get(i, j) * r[j]).sum();
-            assert!(kr.abs() < 1e-12 * kmax * rn, "{shape:?}: K r != 0");
+            assert!(kr.abs() < 1e-12 * kmax * rn, "{kind:?}: K r != 0");
         }
     }
     // Spectrum: exactly the rigid modes are zero, the rest clearly positive.
@@ -116,35 +115,35 @@ fn check(shape: Shape) {
     );
     let rigid = if dim == 2 { 3 } else { 6 };
     let zeros = ev.iter().filter(|&&l| l.abs() < 1e-10 * lmax).count();
-    assert_eq!(zeros, rigid, "{shape:?} eigenvalues {ev:?}");
+    assert_eq!(zeros, rigid, "{kind:?} eigenvalues {ev:?}");
     assert!(
         ev[0] > -1e-10 * lmax,
-        "{shape:?}: negative eigenvalue {}",
+        "{kind:?}: negative eigenvalue {}",
         ev[0]
     );
     assert!(
         ev[rigid] > 1e-4 * lmax,
-        "{shape:?}: smallest deformation mode {:e}",
+        "{kind:?}: smallest deformation mode {:e}",
         ev[rigid] / lmax
     );
     println!(
-        "{shape:?}: {n} x {n}, {zeros} zero eigenvalues (|l| < 1e-10 lmax), smallest nonzero / largest = {:.3e}",
+        "{kind:?}: {n} x {n}, {zeros} zero eigenvalues (|l| < 1e-10 lmax), smallest nonzero / largest = {:.3e}",
         ev[rigid] / lmax
     );
 }
 
 #[test]
 fn tri6_stiffness() {
-    check(Shape::Tri6);
+    check(CellKind::Tri6);
 }
 
 #[test]
 fn tet10_stiffness() {
-    check(Shape::Tet10);
+    check(CellKind::Tet10);
 }
 
 #[test]
 fn p1_stiffness() {
-    check(Shape::Tri3);
-    check(Shape::Tet4);
+    check(CellKind::Tri3);
+    check(CellKind::Tet4);
 }

@@ -8,7 +8,7 @@ use common::{boundary_facets, cube, square, Facets, Mesh};
 use porofrac_physics::assembly::{
     assemble_boundary_residual, BoundaryTerm, FacetSet, Field, Interleaved, UniformCells, Zero,
 };
-use porofrac_physics::fe::Shape;
+use porofrac_physics::fe::CellKind;
 use porofrac_physics::terms::{Pressure, Traction};
 
 /// Residual of `term` over `facets`, summed per component.
@@ -18,7 +18,7 @@ fn net(
     ids: &[usize],
     term: &dyn BoundaryTerm,
 ) -> ([f64; 3], Vec<f64>) {
-    let dim = mesh.shape.dim();
+    let dim = mesh.kind.dim();
     let set = FacetSet {
         coords: &mesh.coords,
         topology: facets,
@@ -36,7 +36,7 @@ fn net(
 
 /// A smooth non-affine map that curves the boundary of the unit square / cube.
 fn warp(mesh: &mut Mesh) {
-    let dim = mesh.shape.dim();
+    let dim = mesh.kind.dim();
     for x in mesh.coords.iter_mut() {
         let (a, b, c) = (x[0], x[1], x[2]);
         x[0] = a + 0.1 * (b * 2.0).sin() + 0.05 * c * c;
@@ -52,10 +52,10 @@ fn closed_boundary_has_zero_net_force() {
     let p = 3.5e6;
     // Curved P2 boundaries (the isoparametric facets are curved) and straight P1 ones.
     for (mut mesh, warped) in [
-        (square(4, Shape::Tri6, true), true),
-        (square(4, Shape::Tri3, true), true),
-        (cube(2, Shape::Tet10, true), true),
-        (cube(2, Shape::Tet4, false), false),
+        (square(4, CellKind::Tri6, true), true),
+        (square(4, CellKind::Tri3, true), true),
+        (cube(2, CellKind::Tet10, true), true),
+        (cube(2, CellKind::Tet4, false), false),
     ] {
         if warped {
             warp(&mut mesh);
@@ -67,7 +67,7 @@ fn closed_boundary_has_zero_net_force() {
         let scale = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         assert!(scale > 0.0);
         for c in 0..3 {
-            assert!(s[c].abs() < 1e-12 * p, "{:?}: net force {s:?}", mesh.shape);
+            assert!(s[c].abs() < 1e-12 * p, "{:?}: net force {s:?}", mesh.kind);
         }
         // A linearly varying pressure p0 x gives int p n = p0 e_x |volume| (divergence
         // theorem); checked on the unit cube.
@@ -87,14 +87,14 @@ fn pressure_on_a_square_side() {
     // Side x = 1 of the unit square: R = int v . (p n) sums to p * length along +x, i.e.
     // the load -p n L pushes into the body.
     let p = 2e6;
-    for shape in [Shape::Tri3, Shape::Tri6] {
-        let mesh = square(5, shape, false);
+    for kind in [CellKind::Tri3, CellKind::Tri6] {
+        let mesh = square(5, kind, false);
         let all = boundary_facets(&mesh);
         let ids: Vec<usize> = all
             .ids()
             .into_iter()
             .filter(|&f| {
-                all.nodes[f * all.shape.num_nodes()..(f + 1) * all.shape.num_nodes()]
+                all.nodes[f * all.kind.n_nodes()..(f + 1) * all.kind.n_nodes()]
                     .iter()
                     .all(|&n| (mesh.coords[n][0] - 1.0).abs() < 1e-12)
             })
@@ -103,7 +103,7 @@ fn pressure_on_a_square_side() {
         let (s, _) = net(&mesh, &all, &ids, &Pressure::new(|_, _| p));
         assert!(
             (s[0] - p * 1.0).abs() < 1e-9 * p && s[1].abs() < 1e-9 * p,
-            "{shape:?}: {s:?}"
+            "{kind:?}: {s:?}"
         );
         // The same as a traction vector t = -p n.
         let (t, _) = net(&mesh, &all, &ids, &Traction::new(|_, _| [-p, 0.0, 0.0]));
@@ -127,12 +127,12 @@ fn consistent_p2_loads_and_orientation() {
         (vec![1, 0, 2], false),
     ] {
         let facets = Facets {
-            shape: Shape::Line3,
+            kind: CellKind::Line3,
             nodes: nodes.clone(),
             inside: vec![[1.0, 1.0, 0.0]],
         };
         let plain = UniformCells {
-            shape: Shape::Line3,
+            kind: CellKind::Line3,
             nodes: &nodes,
         };
         let term = Pressure::new(|_, _| p);
@@ -171,13 +171,13 @@ fn consistent_p2_loads_and_orientation() {
 
 #[test]
 fn facets_from_cells_point_outward() {
-    // Facets taken straight from Shape::facets of positively oriented cells need no
+    // Facets taken straight from CellKind::facets of positively oriented cells need no
     // inside point: the net pressure force on the closed boundary is zero and each
     // facet's load points into the body.
-    let mesh = cube(1, Shape::Tet10, false);
+    let mesh = cube(1, CellKind::Tet10, false);
     let with_inside = boundary_facets(&mesh);
     let plain = UniformCells {
-        shape: with_inside.shape,
+        kind: with_inside.kind,
         nodes: &with_inside.nodes,
     };
     let ids = with_inside.ids();

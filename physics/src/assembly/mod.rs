@@ -7,7 +7,7 @@
 //! `J = dR/du`, so a linear problem is solved by `J du = -R(u0)`.
 //!
 //! The caller supplies:
-//! - node coordinates `&[[f64; 3]]` (m) and a [`Topology`] (shape and gmsh-ordered node
+//! - node coordinates `&[[f64; 3]]` (m) and a [`Topology`] (kind and gmsh-ordered node
 //!   list of each cell or facet), bundled with the entity numbers to loop over in a
 //!   [`CellSet`] or [`FacetSet`];
 //! - one [`Field`] per unknown field (displacement, later pressure and temperature): its
@@ -20,7 +20,8 @@
 //!   constrained DOFs to PETSc's negative "ignore" index).
 
 mod boundary;
-mod cell;
+mod driver;
+mod eval;
 mod post;
 mod volume;
 
@@ -33,14 +34,14 @@ pub use volume::{
     PointResidual, VolumeTerm,
 };
 
-use crate::fe::{FeError, Shape};
+use crate::fe::{CellKind, FeError};
 use std::convert::Infallible;
 use std::fmt;
 
-/// Shapes and node lists of mesh entities (cells or facets).
+/// Kinds and node lists of mesh entities (cells or facets).
 pub trait Topology {
-    /// Shape of entity `e`.
-    fn shape(&self, e: usize) -> Shape;
+    /// Kind of entity `e`.
+    fn kind(&self, e: usize) -> CellKind;
     /// Node numbers of entity `e` (indices into the coordinate array), gmsh order.
     fn nodes(&self, e: usize) -> &[usize];
 }
@@ -50,7 +51,7 @@ pub trait FacetTopology: Topology {
     /// A point inside the cell that facet `f` bounds (m), used to orient the normal
     /// outward. `None` keeps the facet's natural normal (see
     /// [`crate::fe::FacetTabulation`]), outward when the facet was taken from
-    /// [`Shape::facets`] of a positively oriented cell.
+    /// [`CellKind::facets`] of a positively oriented cell.
     fn inside_point(&self, f: usize) -> Option<[f64; 3]> {
         let _ = f;
         None
@@ -102,11 +103,11 @@ pub enum Basis {
 }
 
 impl Basis {
-    /// The field's shape on an entity of geometry shape `geometry`.
-    pub fn shape_on(self, geometry: Shape) -> Shape {
+    /// The field's kind on an entity of geometry kind `geometry`.
+    pub fn kind_on(self, geometry: CellKind) -> CellKind {
         match self {
             Basis::Geometry => geometry,
-            Basis::Vertices => geometry.vertex_shape(),
+            Basis::Vertices => geometry.linear(),
         }
     }
 }
@@ -147,7 +148,7 @@ impl<'a> Field<'a> {
 pub struct CellSet<'a> {
     /// Node coordinates (m).
     pub coords: &'a [[f64; 3]],
-    /// Cell shapes and nodes.
+    /// Cell kinds and nodes.
     pub topology: &'a dyn Topology,
     /// Cells to loop over.
     pub cells: &'a [usize],
@@ -158,17 +159,17 @@ pub struct CellSet<'a> {
 pub struct FacetSet<'a> {
     /// Node coordinates (m).
     pub coords: &'a [[f64; 3]],
-    /// Facet shapes, nodes and orientation.
+    /// Facet kinds, nodes and orientation.
     pub topology: &'a dyn FacetTopology,
     /// Facets to loop over.
     pub facets: &'a [usize],
 }
 
-/// Entities of one shape with a flat node array (`nodes.len() = n * shape.num_nodes()`).
+/// Entities of one kind with a flat node array (`nodes.len() = n * kind.n_nodes()`).
 #[derive(Copy, Clone, Debug)]
 pub struct UniformCells<'a> {
-    /// Shape of every entity.
-    pub shape: Shape,
+    /// Kind of every entity.
+    pub kind: CellKind,
     /// Flat node lists.
     pub nodes: &'a [usize],
 }
@@ -176,7 +177,7 @@ pub struct UniformCells<'a> {
 impl UniformCells<'_> {
     /// Number of entities.
     pub fn len(&self) -> usize {
-        self.nodes.len() / self.shape.num_nodes()
+        self.nodes.len() / self.kind.n_nodes()
     }
     /// True if there is none.
     pub fn is_empty(&self) -> bool {
@@ -185,11 +186,11 @@ impl UniformCells<'_> {
 }
 
 impl Topology for UniformCells<'_> {
-    fn shape(&self, _e: usize) -> Shape {
-        self.shape
+    fn kind(&self, _e: usize) -> CellKind {
+        self.kind
     }
     fn nodes(&self, e: usize) -> &[usize] {
-        let n = self.shape.num_nodes();
+        let n = self.kind.n_nodes();
         &self.nodes[e * n..(e + 1) * n]
     }
 }

@@ -1,22 +1,22 @@
 //! Post-processing integrals over cells: cell averages of pointwise quantities and L2
 //! error sums (local to the rank; the app reduces them over ranks).
 
-use super::cell::CellEval;
+use super::eval::{CellEval, EntityEval};
 use super::{check_fields, AssemblyError, CellSet, DofValues, Field, Point};
-use crate::fe::Shape;
+use crate::fe::CellKind;
 use std::convert::Infallible;
 
 /// Error of the post-processing loops (geometry or set-up; there is no sink).
 pub type PostError = AssemblyError<Infallible>;
 
 /// Volume average over each cell of `set` of a pointwise quantity `f(cell, point)`:
-/// `int_cell f / |cell|`, by the quadrature of degree `degree(shape)` (the JxW-weighted
+/// `int_cell f / |cell|`, by the quadrature of degree `degree(kind)` (the JxW-weighted
 /// mean over the cell's quadrature points). One entry per cell, in `set.cells` order.
 pub fn cell_averages<const N: usize, V, F>(
     set: &CellSet<'_>,
     fields: &[Field<'_>],
     state: &V,
-    degree: &dyn Fn(Shape) -> usize,
+    degree: &dyn Fn(CellKind) -> usize,
     mut f: F,
 ) -> Result<Vec<[f64; N]>, PostError>
 where
@@ -30,7 +30,7 @@ where
         ev.load(cell, degree, state)?;
         let mut acc = [0.0; N];
         let mut vol = 0.0;
-        for q in 0..ev.tab().num_points() {
+        for q in 0..ev.num_points() {
             ev.eval_point(q);
             let jxw = ev.tab().jxw(q);
             let v = f(cell, &ev.point(q));
@@ -49,8 +49,8 @@ where
 
 /// Quadrature degree of the error integrals: 2 order + 2 (P1: 4, P2: 6), above the
 /// assembly degrees.
-pub fn error_quadrature_degree(shape: Shape) -> usize {
-    2 * shape.order() + 2
+pub fn error_quadrature_degree(kind: CellKind) -> usize {
+    2 * kind.order() + 2
 }
 
 /// Local sums of L2 error integrals (in the field's unit squared times m^dim). Add them
@@ -142,12 +142,12 @@ where
     let mut sums = L2Sums::default();
     for &cell in set.cells {
         ev.load(cell, &error_quadrature_degree, state)?;
-        for q in 0..ev.tab().num_points() {
+        for q in 0..ev.num_points() {
             ev.eval_point(q);
             let jxw = ev.tab().jxw(q);
             let x = ev.tab().x(q);
             let mut uh = [0.0; 3];
-            uh[..nc].copy_from_slice(&ev.fp[0].value[..nc]);
+            uh[..nc].copy_from_slice(&ev.g.fp[0].value[..nc]);
             let mut u = exact(&x);
             for c in u.iter_mut().skip(nc) {
                 *c = 0.0;

@@ -1,8 +1,9 @@
 //! Volume terms and the cell loops for residual vectors and Jacobian matrices.
 
-use super::cell::CellEval;
-use super::{check_fields, AssemblyError, CellSet, DofValues, Field, MatrixSink, VectorSink};
-use crate::fe::{Shape, MAX_NODES};
+use super::driver::{element_loop, Plan};
+use super::eval::CellEval;
+use super::{AssemblyError, CellSet, DofValues, Field, MatrixSink, VectorSink};
+use crate::fe::{CellKind, MAX_NODES};
 use crate::kernels::{Tangent, Tensor, Vector};
 
 /// A field's value and gradient at a quadrature point.
@@ -105,9 +106,9 @@ pub trait VolumeTerm {
     fn test_field(&self) -> usize {
         0
     }
-    /// Quadrature degree wanted on cells of `shape`; a call uses the largest over its
+    /// Quadrature degree wanted on cells of `kind`; a call uses the largest over its
     /// terms.
-    fn quadrature_degree(&self, shape: Shape) -> usize;
+    fn quadrature_degree(&self, kind: CellKind) -> usize;
     /// Add this term's f0 / f1 at point `p` of `cell`.
     fn residual(&self, cell: usize, p: &Point<'_>, r: &mut PointResidual);
     /// Which Jacobian kernels depend on trial field `trial`. Default none.
@@ -119,18 +120,6 @@ pub trait VolumeTerm {
     fn jacobian(&self, cell: usize, trial: usize, p: &Point<'_>, j: &mut PointJacobian) {
         let _ = (cell, trial, p, j);
     }
-}
-
-fn check_terms<E>(terms: &[&dyn VolumeTerm], nfields: usize) -> Result<(), AssemblyError<E>> {
-    for (k, t) in terms.iter().enumerate() {
-        if t.test_field() >= nfields {
-            return Err(AssemblyError::Setup(format!(
-                "volume term {k} tests field {} but only {nfields} fields were given",
-                t.test_field()
-            )));
-        }
-    }
-    Ok(())
 }
 
 /// Add the residual of `terms` over the cells of `set` into `sink`, evaluating `fields`
@@ -146,72 +135,32 @@ where
     V: DofValues + ?Sized,
     S: VectorSink + ?Sized,
 {
-    check_fields(fields)?;
-    check_terms(terms, fields.len())?;
-    let by_field: Vec<Vec<&dyn VolumeTerm>> = (0..fields.len())
-        .map(|i| {
-            terms
-                .iter()
-                .copied()
-                .filter(|t| t.test_field() == i)
-                .collect()
-        })
-        .collect();
-    let active: Vec<usize> = (0..fields.len())
-        .filter(|&i| !by_field[i].is_empty())
-        .collect();
-    let degree = |s: Shape| {
-        terms
-            .iter()
-            .map(|t| t.quadrature_degree(s))
-            .max()
-            .unwrap_or(1)
-    };
-    let mut ev = CellEval::new(*set, fields);
-    let mut re: Vec<Vec<f64>> = vec![Vec::new(); fields.len()];
-    for &cell in set.cells {
-        ev.load(cell, &degree, state)?;
-        for &i in &active {
-            re[i].clear();
-            re[i].resize(ev.dofs[i].len(), 0.0);
+    let plan = Plan::residual("volume", fields, terms)?;
+    let at_point = |cell: usize, q: usize, ev: &CellEval<'_>, k: usize, out: &mut [f64]| {
+        let b = &plan.blocks[k];
+        let p = ev.point(q);
+        let mut r = PointResidual::default();
+        for t in &b.terms {
+            t.residual(cell, &p, &mut r);
         }
-        let dim = ev.tab().dim();
-        for q in 0..ev.tab().num_points() {
-            ev.eval_point(q);
-            let p = ev.point(q);
-            let jxw = ev.tab().jxw(q);
-            for &i in &active {
-                let mut r = PointResidual::default();
-                for t in &by_field[i] {
-                    t.residual(cell, &p, &mut r);
+        let jxw = ev.tab().jxw(q);
+        let ft = ev.ftab(b.test);
+        let (n, g) = (ft.values(q), ft.grads(q));
+        let nc = fields[b.test].ncomp;
+        for a in 0..n.len() {
+            for c in 0..nc {
+                let mut v = n[a] * r.f0[c];
+                for d in 0..p.dim {
+                    v += g[a][d] * r.f1[c][d];
                 }
-                let ft = ev.ftab(i);
-                let (n, g) = (ft.values(q), ft.grads(q));
-                let nc = fields[i].ncomp;
-                let out = &mut re[i];
-                for a in 0..n.len() {
-                    for c in 0..nc {
-                        let mut v = n[a] * r.f0[c];
-                        for d in 0..dim {
-                            v += g[a][d] * r.f1[c][d];
-                        }
-                        out[a * nc + c] += jxw * v;
-                    }
-                }
+                out[a * nc + c] += jxw * v;
             }
         }
-        for &i in &active {
-            sink.add(&ev.dofs[i], &re[i]).map_err(AssemblyError::Sink)?;
-        }
-    }
-    Ok(())
-}
-
-struct Block<'t> {
-    test: usize,
-    trial: usize,
-    couplings: Couplings,
-    terms: Vec<&'t dyn VolumeTerm>,
+    };
+    let mut ev = CellEval::new(*set, fields);
+    element_loop(&mut ev, set.cells, state, &plan, at_point, |rows, _, v| {
+        sink.add(rows, v)
+    })
 }
 
 /// Add the Jacobian dR/du of `terms` over the cells of `set` into `sink`, linearised at
@@ -228,73 +177,41 @@ where
     V: DofValues + ?Sized,
     S: MatrixSink + ?Sized,
 {
-    check_fields(fields)?;
-    check_terms(terms, fields.len())?;
-    let mut blocks: Vec<Block<'_>> = Vec::new();
-    for i in 0..fields.len() {
-        for j in 0..fields.len() {
-            let ts: Vec<&dyn VolumeTerm> = terms
+    let plan = Plan::jacobian("volume", fields, terms, |t, j| t.couplings(j).any())?;
+    // (trial field, union of the couplings of the block's terms) per block.
+    let blocks: Vec<(usize, Couplings)> = plan
+        .blocks
+        .iter()
+        .map(|b| {
+            let j = b.trial.expect("Jacobian blocks have a trial field");
+            let cp = b
+                .terms
                 .iter()
-                .copied()
-                .filter(|t| t.test_field() == i && t.couplings(j).any())
-                .collect();
-            if !ts.is_empty() {
-                let couplings = ts.iter().fold(Couplings::NONE, |c, t| c.or(t.couplings(j)));
-                blocks.push(Block {
-                    test: i,
-                    trial: j,
-                    couplings,
-                    terms: ts,
-                });
-            }
+                .fold(Couplings::NONE, |c, t| c.or(t.couplings(j)));
+            (j, cp)
+        })
+        .collect();
+    let at_point = |cell: usize, q: usize, ev: &CellEval<'_>, k: usize, ke: &mut [f64]| {
+        let (i, (j, cp)) = (plan.blocks[k].test, blocks[k]);
+        let p = ev.point(q);
+        let mut pj = PointJacobian::default();
+        for t in &plan.blocks[k].terms {
+            t.jacobian(cell, j, &p, &mut pj);
         }
-    }
-    let degree = |s: Shape| {
-        terms
-            .iter()
-            .map(|t| t.quadrature_degree(s))
-            .max()
-            .unwrap_or(1)
+        let (fi, fj) = (ev.ftab(i), ev.ftab(j));
+        let test = (fi.values(q), fi.grads(q), fields[i].ncomp);
+        let trial = (fj.values(q), fj.grads(q), fields[j].ncomp);
+        add_block(ke, ev.tab().jxw(q), p.dim, &pj, cp, test, trial);
     };
     let mut ev = CellEval::new(*set, fields);
-    let mut ke: Vec<Vec<f64>> = vec![Vec::new(); blocks.len()];
-    for &cell in set.cells {
-        ev.load(cell, &degree, state)?;
-        for (k, b) in blocks.iter().enumerate() {
-            ke[k].clear();
-            ke[k].resize(ev.dofs[b.test].len() * ev.dofs[b.trial].len(), 0.0);
-        }
-        let dim = ev.tab().dim();
-        for q in 0..ev.tab().num_points() {
-            ev.eval_point(q);
-            let p = ev.point(q);
-            let jxw = ev.tab().jxw(q);
-            for (k, b) in blocks.iter().enumerate() {
-                let mut pj = PointJacobian::default();
-                for t in &b.terms {
-                    t.jacobian(cell, b.trial, &p, &mut pj);
-                }
-                let (fi, fj) = (ev.ftab(b.test), ev.ftab(b.trial));
-                let (na, ga) = (fi.values(q), fi.grads(q));
-                let (nb, gb) = (fj.values(q), fj.grads(q));
-                let (nci, ncj) = (fields[b.test].ncomp, fields[b.trial].ncomp);
-                add_block(
-                    &mut ke[k],
-                    jxw,
-                    dim,
-                    &pj,
-                    b.couplings,
-                    (na, ga, nci),
-                    (nb, gb, ncj),
-                );
-            }
-        }
-        for (k, b) in blocks.iter().enumerate() {
-            sink.add(&ev.dofs[b.test], &ev.dofs[b.trial], &ke[k])
-                .map_err(AssemblyError::Sink)?;
-        }
-    }
-    Ok(())
+    element_loop(
+        &mut ev,
+        set.cells,
+        state,
+        &plan,
+        at_point,
+        |rows, cols, v| sink.add(rows, cols, v),
+    )
 }
 
 type Basis<'b> = (&'b [f64], &'b [[f64; 3]], usize);

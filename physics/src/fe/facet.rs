@@ -1,18 +1,18 @@
 //! Facet (boundary and interface) tabulation: lines in 2D, triangles in 3D.
 
-use super::{FeError, QuadratureRule, Shape};
+use super::{shape_gradients, shape_values, CellKind, FeError, QuadratureRule};
 
 /// A facet tabulated at quadrature points: physical coordinates (m), weight times
 /// surface measure (m in 2D, m^2 in 3D), unit normal, basis values.
 ///
 /// The natural normal is the 2D tangent dx/ds rotated clockwise, n = (t_y, -t_x)/|t|,
 /// and in 3D the right-hand rule on the facet's vertex order,
-/// n = (dx/dxi1 x dx/dxi2)/|.|. The facets in [`Shape::facets`] of a positively
+/// n = (dx/dxi1 x dx/dxi2)/|.|. The facets in [`CellKind::facets`] of a positively
 /// oriented cell thus have outward normals; [`FacetTabulation::orient_outward`] fixes
 /// any other facet given a point inside its cell.
 #[derive(Clone, Debug)]
 pub struct FacetTabulation {
-    shape: Shape,
+    kind: CellKind,
     rule: QuadratureRule,
     n: Vec<f64>,
     dn: Vec<[f64; 3]>,
@@ -25,30 +25,30 @@ pub struct FacetTabulation {
 }
 
 impl FacetTabulation {
-    /// Tabulation of facet shape `shape` (Line2/Line3 in 2D, Tri3/Tri6 in 3D) with a rule
+    /// Tabulation of facet kind `kind` (Line2/Line3 in 2D, Tri3/Tri6 in 3D) with a rule
     /// exact for `degree`.
-    pub fn new(shape: Shape, degree: usize) -> Result<FacetTabulation, FeError> {
-        if shape.dim() > 2 {
-            return Err(FeError::UnsupportedShape {
-                shape,
+    pub fn new(kind: CellKind, degree: usize) -> Result<FacetTabulation, FeError> {
+        if !(1..=2).contains(&kind.dim()) {
+            return Err(FeError::UnsupportedKind {
+                kind,
                 role: "a facet (line in 2D, triangle in 3D)",
             });
         }
-        let rule = QuadratureRule::for_shape(shape, degree);
-        let nn = shape.num_nodes();
+        let rule = QuadratureRule::for_kind(kind, degree);
+        let nn = kind.n_nodes();
         let nq = rule.len();
-        let vs = shape.vertex_shape();
-        let nv = vs.num_nodes();
+        let vk = kind.linear();
+        let nv = vk.n_nodes();
         let mut n = vec![0.0; nq * nn];
         let mut dn = vec![[0.0; 3]; nq * nn];
         let mut vn = vec![0.0; nq * nv];
         for (q, xi) in rule.points.iter().enumerate() {
-            shape.eval(xi, &mut n[q * nn..(q + 1) * nn]);
-            shape.eval_grad(xi, &mut dn[q * nn..(q + 1) * nn]);
-            vs.eval(xi, &mut vn[q * nv..(q + 1) * nv]);
+            shape_values(kind, xi, &mut n[q * nn..(q + 1) * nn]);
+            shape_gradients(kind, xi, &mut dn[q * nn..(q + 1) * nn]);
+            shape_values(vk, xi, &mut vn[q * nv..(q + 1) * nv]);
         }
         Ok(FacetTabulation {
-            shape,
+            kind,
             n,
             dn,
             vn,
@@ -62,7 +62,7 @@ impl FacetTabulation {
 
     /// Spatial dimension of the problem the facet lives in (2 for lines, 3 for triangles).
     pub fn space_dim(&self) -> usize {
-        self.shape.dim() + 1
+        self.kind.dim() + 1
     }
 
     /// Map facet `facet` (number used in errors) with nodes gathered from `coords`.
@@ -72,14 +72,7 @@ impl FacetTabulation {
         nodes: &[usize],
         coords: &[[f64; 3]],
     ) -> Result<(), FeError> {
-        if nodes.len() != self.shape.num_nodes() {
-            return Err(FeError::NodeCount {
-                entity: facet,
-                shape: self.shape,
-                expected: self.shape.num_nodes(),
-                got: nodes.len(),
-            });
-        }
+        FeError::check_node_count(facet, self.kind, nodes.len())?;
         for (dst, &n) in self.node_x.iter_mut().zip(nodes) {
             *dst = coords[n];
         }
@@ -88,20 +81,13 @@ impl FacetTabulation {
 
     /// Map facet `facet` given its node coordinates (m).
     pub fn reinit(&mut self, facet: usize, node_coords: &[[f64; 3]]) -> Result<(), FeError> {
-        if node_coords.len() != self.shape.num_nodes() {
-            return Err(FeError::NodeCount {
-                entity: facet,
-                shape: self.shape,
-                expected: self.shape.num_nodes(),
-                got: node_coords.len(),
-            });
-        }
+        FeError::check_node_count(facet, self.kind, node_coords.len())?;
         self.node_x.copy_from_slice(node_coords);
         self.update(facet)
     }
 
     fn update(&mut self, facet: usize) -> Result<(), FeError> {
-        let nn = self.shape.num_nodes();
+        let nn = self.kind.n_nodes();
         let sd = self.space_dim();
         for q in 0..self.rule.len() {
             let n = &self.n[q * nn..(q + 1) * nn];
@@ -129,7 +115,7 @@ impl FacetTabulation {
             if m.is_nan() || m <= 0.0 {
                 return Err(FeError::DegenerateFacet {
                     facet,
-                    shape: self.shape,
+                    kind: self.kind,
                     point: q,
                 });
             }
@@ -167,9 +153,9 @@ impl FacetTabulation {
         }
     }
 
-    /// Facet shape.
-    pub fn shape(&self) -> Shape {
-        self.shape
+    /// Facet kind.
+    pub fn kind(&self) -> CellKind {
+        self.kind
     }
     /// The quadrature rule.
     pub fn rule(&self) -> &QuadratureRule {
@@ -193,12 +179,12 @@ impl FacetTabulation {
     }
     /// Basis values at point `q`.
     pub fn values(&self, q: usize) -> &[f64] {
-        let nn = self.shape.num_nodes();
+        let nn = self.kind.n_nodes();
         &self.n[q * nn..(q + 1) * nn]
     }
     /// Vertex (P1) basis values at point `q`, for P1 fields on a P2 facet.
     pub fn vertex_values(&self, q: usize) -> &[f64] {
-        let nv = self.shape.num_vertices();
+        let nv = self.kind.n_vertices();
         &self.vn[q * nv..(q + 1) * nv]
     }
     /// Length (2D) or area (3D) by quadrature (m or m^2).
@@ -210,11 +196,11 @@ impl FacetTabulation {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fe::Tabulation;
+    use crate::fe::{reference_nodes, Tabulation};
 
     #[test]
     fn line_measure_and_normal() {
-        let mut f = FacetTabulation::new(Shape::Line3, 2).unwrap();
+        let mut f = FacetTabulation::new(CellKind::Line3, 2).unwrap();
         let nodes = [[1.0, 1.0, 0.0], [4.0, 5.0, 0.0], [2.5, 3.0, 0.0]];
         f.reinit(0, &nodes).unwrap();
         assert!((f.measure() - 5.0).abs() < 1e-14);
@@ -226,7 +212,7 @@ mod tests {
         assert!(f.orient_outward([10.0, 0.0, 0.0]));
         assert!((f.normal(0)[0] + 0.8).abs() < 1e-14);
         // Curved Line3: a parabolic arc; length by a fine rule matches the closed form.
-        let mut f = FacetTabulation::new(Shape::Line3, 20).unwrap();
+        let mut f = FacetTabulation::new(CellKind::Line3, 20).unwrap();
         f.reinit(1, &[[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [1.0, 0.5, 0.0]])
             .unwrap();
         // y = x(2-x)/2, ds = sqrt(1 + (1-x)^2) dx on [0, 2]: 2 * (sqrt2 + asinh 1)/2.
@@ -236,7 +222,7 @@ mod tests {
 
     #[test]
     fn triangle_measure_and_normal() {
-        let mut f = FacetTabulation::new(Shape::Tri6, 2).unwrap();
+        let mut f = FacetTabulation::new(CellKind::Tri6, 2).unwrap();
         let v = [[0.0, 0.0, 1.0], [2.0, 0.0, 1.0], [0.0, 3.0, 1.0]];
         let mid = |a: usize, b: usize| {
             [
@@ -255,15 +241,20 @@ mod tests {
             .reinit(9, &[v[0], v[0], v[0], v[0], v[0], v[0]])
             .unwrap_err();
         assert!(e.to_string().contains("facet 9"));
-        assert!(FacetTabulation::new(Shape::Tet4, 1).is_err());
+        assert!(FacetTabulation::new(CellKind::Tet4, 1).is_err());
     }
 
     #[test]
     fn cell_facets_are_outward_and_close() {
         // Sum of n dA over the facets of a cell is zero, and every natural normal points
         // away from the centroid.
-        for shape in [Shape::Tri3, Shape::Tri6, Shape::Tet4, Shape::Tet10] {
-            let mut nodes = shape.reference_nodes();
+        for kind in [
+            CellKind::Tri3,
+            CellKind::Tri6,
+            CellKind::Tet4,
+            CellKind::Tet10,
+        ] {
+            let mut nodes = reference_nodes(kind);
             for x in nodes.iter_mut() {
                 *x = [
                     1.3 * x[0] + 0.2 * x[1],
@@ -271,23 +262,23 @@ mod tests {
                     1.1 * x[2] + 0.3 * x[0],
                 ];
             }
-            if shape.dim() == 2 {
+            if kind.dim() == 2 {
                 for x in nodes.iter_mut() {
                     x[2] = 0.0;
                 }
             }
-            let mut cell = Tabulation::new(shape, 1).unwrap();
+            let mut cell = Tabulation::new(kind, 1).unwrap();
             cell.reinit(0, &nodes).unwrap();
             let c = cell.centroid();
-            let fs = shape.facet_shape().unwrap();
-            let mut ft = FacetTabulation::new(fs, 2).unwrap();
+            let fk = kind.facet_kind().unwrap();
+            let mut ft = FacetTabulation::new(fk, 2).unwrap();
             let mut total = [0.0; 3];
-            for local in shape.facets() {
+            for local in kind.facets() {
                 ft.reinit_gather(0, local, &nodes).unwrap();
                 let mut fixed = ft.clone();
                 assert!(
                     !fixed.orient_outward(c),
-                    "{shape:?} facet {local:?} points inward"
+                    "{kind:?} facet {local:?} points inward"
                 );
                 for q in 0..ft.num_points() {
                     for k in 0..3 {
@@ -295,10 +286,7 @@ mod tests {
                     }
                 }
             }
-            assert!(
-                total.iter().all(|t| t.abs() < 1e-14),
-                "{shape:?}: {total:?}"
-            );
+            assert!(total.iter().all(|t| t.abs() < 1e-14), "{kind:?}: {total:?}");
         }
     }
 }

@@ -1,16 +1,16 @@
-//! Quadrature rules on the reference line `[0,1]`, triangle and tetrahedron.
+//! Quadrature rules on the reference point, line `[0,1]`, triangle and tetrahedron.
 //!
 //! Weights sum to the reference measure (1, 1/2, 1/6). Symmetric rules with positive
 //! weights are used where known (Dunavant on triangles, Keast / Walkington on tetrahedra);
 //! other degrees use collapsed (Duffy) Gauss-Legendre products, which exist for every
 //! degree and also have positive weights.
 
-use super::Shape;
+use porofrac_mesh::CellKind;
 
 /// A quadrature rule: points in reference coordinates (unused coordinates 0) and weights.
 #[derive(Clone, Debug, PartialEq)]
 pub struct QuadratureRule {
-    /// Reference dimension (1, 2 or 3).
+    /// Reference dimension (0 to 3).
     pub dim: usize,
     /// Polynomial degree integrated exactly.
     pub degree: usize,
@@ -31,9 +31,16 @@ impl QuadratureRule {
         self.weights.is_empty()
     }
 
-    /// A rule on the reference element of `shape` exact for polynomials of `degree`.
-    pub fn for_shape(shape: Shape, degree: usize) -> QuadratureRule {
-        match shape.dim() {
+    /// A rule on the reference element of `kind` exact for polynomials of `degree` (the
+    /// single point with weight 1 for [`CellKind::Point1`]).
+    pub fn for_kind(kind: CellKind, degree: usize) -> QuadratureRule {
+        match kind.dim() {
+            0 => QuadratureRule {
+                dim: 0,
+                degree,
+                points: vec![[0.0; 3]],
+                weights: vec![1.0],
+            },
             1 => QuadratureRule::line(degree),
             2 => QuadratureRule::triangle(degree),
             _ => QuadratureRule::tetrahedron(degree),

@@ -1,11 +1,11 @@
 //! Isoparametric mapping of volume cells and basis tabulation at quadrature points.
 
-use super::{FeError, QuadratureRule, Shape};
+use super::{shape_gradients, shape_values, CellKind, FeError, QuadratureRule};
 
 /// Reference values and gradients of a basis at the points of a rule.
 #[derive(Clone, Debug)]
 struct RefBasis {
-    shape: Shape,
+    kind: CellKind,
     /// `n[q * nn + a]`.
     n: Vec<f64>,
     /// `dn[q * nn + a]` = dN_a/dxi.
@@ -13,16 +13,16 @@ struct RefBasis {
 }
 
 impl RefBasis {
-    fn new(shape: Shape, rule: &QuadratureRule) -> RefBasis {
-        let nn = shape.num_nodes();
+    fn new(kind: CellKind, rule: &QuadratureRule) -> RefBasis {
+        let nn = kind.n_nodes();
         let nq = rule.len();
         let mut n = vec![0.0; nq * nn];
         let mut dn = vec![[0.0; 3]; nq * nn];
         for (q, xi) in rule.points.iter().enumerate() {
-            shape.eval(xi, &mut n[q * nn..(q + 1) * nn]);
-            shape.eval_grad(xi, &mut dn[q * nn..(q + 1) * nn]);
+            shape_values(kind, xi, &mut n[q * nn..(q + 1) * nn]);
+            shape_gradients(kind, xi, &mut dn[q * nn..(q + 1) * nn]);
         }
-        RefBasis { shape, n, dn }
+        RefBasis { kind, n, dn }
     }
 }
 
@@ -31,7 +31,7 @@ impl RefBasis {
 /// times determinant (m^2 or m^3), and values and physical gradients (1/m) of the
 /// geometry basis, which is also the basis of fields of the same order.
 ///
-/// Create once per shape, then [`Tabulation::reinit`] for each cell (no allocation).
+/// Create once per kind, then [`Tabulation::reinit`] for each cell (no allocation).
 /// In 2D the z coordinates of the nodes are ignored.
 #[derive(Clone, Debug)]
 pub struct Tabulation {
@@ -48,23 +48,23 @@ pub struct Tabulation {
 }
 
 impl Tabulation {
-    /// Tabulation of `shape` (Tri3, Tri6, Tet4, Tet10) with a rule exact for `degree`.
-    pub fn new(shape: Shape, degree: usize) -> Result<Tabulation, FeError> {
-        Tabulation::with_rule(shape, QuadratureRule::for_shape(shape, degree))
+    /// Tabulation of `kind` (Tri3, Tri6, Tet4, Tet10) with a rule exact for `degree`.
+    pub fn new(kind: CellKind, degree: usize) -> Result<Tabulation, FeError> {
+        Tabulation::with_rule(kind, QuadratureRule::for_kind(kind, degree))
     }
 
-    /// Tabulation with a given rule (its dimension must be the shape's).
-    pub fn with_rule(shape: Shape, rule: QuadratureRule) -> Result<Tabulation, FeError> {
-        if shape.dim() < 2 || rule.dim != shape.dim() {
-            return Err(FeError::UnsupportedShape {
-                shape,
+    /// Tabulation with a given rule (its dimension must be the kind's).
+    pub fn with_rule(kind: CellKind, rule: QuadratureRule) -> Result<Tabulation, FeError> {
+        if kind.dim() < 2 || rule.dim != kind.dim() {
+            return Err(FeError::UnsupportedKind {
+                kind,
                 role: "a volume cell (2D triangle or 3D tetrahedron) with this rule",
             });
         }
         let nq = rule.len();
-        let nn = shape.num_nodes();
+        let nn = kind.n_nodes();
         Ok(Tabulation {
-            basis: RefBasis::new(shape, &rule),
+            basis: RefBasis::new(kind, &rule),
             rule,
             cell: usize::MAX,
             node_x: vec![[0.0; 3]; nn],
@@ -84,15 +84,7 @@ impl Tabulation {
         nodes: &[usize],
         coords: &[[f64; 3]],
     ) -> Result<(), FeError> {
-        let shape = self.shape();
-        if nodes.len() != shape.num_nodes() {
-            return Err(FeError::NodeCount {
-                entity: cell,
-                shape,
-                expected: shape.num_nodes(),
-                got: nodes.len(),
-            });
-        }
+        FeError::check_node_count(cell, self.kind(), nodes.len())?;
         for (dst, &n) in self.node_x.iter_mut().zip(nodes) {
             *dst = coords[n];
         }
@@ -101,24 +93,16 @@ impl Tabulation {
 
     /// Map cell `cell` given its node coordinates (m) in gmsh order.
     pub fn reinit(&mut self, cell: usize, node_coords: &[[f64; 3]]) -> Result<(), FeError> {
-        let shape = self.shape();
-        if node_coords.len() != shape.num_nodes() {
-            return Err(FeError::NodeCount {
-                entity: cell,
-                shape,
-                expected: shape.num_nodes(),
-                got: node_coords.len(),
-            });
-        }
+        FeError::check_node_count(cell, self.kind(), node_coords.len())?;
         self.node_x.copy_from_slice(node_coords);
         self.update(cell)
     }
 
     fn update(&mut self, cell: usize) -> Result<(), FeError> {
         self.cell = cell;
-        let shape = self.shape();
-        let d = shape.dim();
-        let nn = shape.num_nodes();
+        let kind = self.kind();
+        let d = kind.dim();
+        let nn = kind.n_nodes();
         for q in 0..self.rule.len() {
             let n = &self.basis.n[q * nn..(q + 1) * nn];
             let dn = &self.basis.dn[q * nn..(q + 1) * nn];
@@ -137,7 +121,7 @@ impl Tabulation {
             if det.is_nan() || det <= 0.0 {
                 return Err(FeError::NonPositiveJacobian {
                     cell,
-                    shape,
+                    kind,
                     point: q,
                     det,
                 });
@@ -151,13 +135,13 @@ impl Tabulation {
         Ok(())
     }
 
-    /// Geometry shape.
-    pub fn shape(&self) -> Shape {
-        self.basis.shape
+    /// Geometry kind.
+    pub fn kind(&self) -> CellKind {
+        self.basis.kind
     }
     /// Spatial dimension (2 or 3).
     pub fn dim(&self) -> usize {
-        self.basis.shape.dim()
+        self.basis.kind.dim()
     }
     /// The quadrature rule.
     pub fn rule(&self) -> &QuadratureRule {
@@ -169,7 +153,7 @@ impl Tabulation {
     }
     /// Number of geometry nodes.
     pub fn num_nodes(&self) -> usize {
-        self.basis.shape.num_nodes()
+        self.basis.kind.n_nodes()
     }
     /// The cell last mapped.
     pub fn cell(&self) -> usize {
@@ -215,7 +199,7 @@ impl Tabulation {
     }
     /// A point inside the cell: the mean of its vertices (m).
     pub fn centroid(&self) -> [f64; 3] {
-        let nv = self.shape().num_vertices();
+        let nv = self.kind().n_vertices();
         let mut c = [0.0; 3];
         for xa in &self.node_x[..nv] {
             for k in 0..3 {
@@ -235,29 +219,29 @@ pub struct FieldTabulation {
 }
 
 impl FieldTabulation {
-    /// Basis `shape` at the points of `geometry`'s rule; `shape` must have the same
+    /// Basis of `kind` at the points of `geometry`'s rule; `kind` must have the same
     /// reference cell (e.g. Tet4 on Tet10).
-    pub fn new(shape: Shape, geometry: &Tabulation) -> Result<FieldTabulation, FeError> {
-        if shape.dim() != geometry.dim() {
-            return Err(FeError::UnsupportedShape {
-                shape,
+    pub fn new(kind: CellKind, geometry: &Tabulation) -> Result<FieldTabulation, FeError> {
+        if kind.dim() != geometry.dim() {
+            return Err(FeError::UnsupportedKind {
+                kind,
                 role: "a field basis on this geometry",
             });
         }
-        let basis = RefBasis::new(shape, geometry.rule());
+        let basis = RefBasis::new(kind, geometry.rule());
         let grad = vec![[0.0; 3]; basis.dn.len()];
         Ok(FieldTabulation { basis, grad })
     }
 
     /// The vertex (P1) basis on `geometry` (identical to it for P1 geometry).
     pub fn vertices(geometry: &Tabulation) -> FieldTabulation {
-        FieldTabulation::new(geometry.shape().vertex_shape(), geometry)
-            .expect("vertex shape has the geometry's dimension")
+        FieldTabulation::new(geometry.kind().linear(), geometry)
+            .expect("the linear kind has the geometry's dimension")
     }
 
     /// Recompute physical gradients after `geometry` was reinitialised.
     pub fn update(&mut self, geometry: &Tabulation) {
-        let nn = self.basis.shape.num_nodes();
+        let nn = self.basis.kind.n_nodes();
         let d = geometry.dim();
         for q in 0..geometry.num_points() {
             physical_gradients(
@@ -269,13 +253,13 @@ impl FieldTabulation {
         }
     }
 
-    /// The field's shape.
-    pub fn shape(&self) -> Shape {
-        self.basis.shape
+    /// The field's kind.
+    pub fn kind(&self) -> CellKind {
+        self.basis.kind
     }
     /// Number of basis functions.
     pub fn num_nodes(&self) -> usize {
-        self.basis.shape.num_nodes()
+        self.basis.kind.n_nodes()
     }
     /// Values at point `q`.
     pub fn values(&self, q: usize) -> &[f64] {
@@ -340,11 +324,11 @@ pub(crate) fn invert(d: usize, j: &[[f64; 3]; 3]) -> (f64, [[f64; 3]; 3]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fe::reference_nodes;
 
     /// An affine map x = A xi + b applied to reference nodes (3D; 2D uses the xy block).
-    fn mapped_nodes(shape: Shape, a: [[f64; 3]; 3], b: [f64; 3]) -> Vec<[f64; 3]> {
-        shape
-            .reference_nodes()
+    fn mapped_nodes(kind: CellKind, a: [[f64; 3]; 3], b: [f64; 3]) -> Vec<[f64; 3]> {
+        reference_nodes(kind)
             .iter()
             .map(|xi| {
                 let mut x = b;
@@ -363,28 +347,33 @@ mod tests {
 
     #[test]
     fn affine_map_measure_and_gradients() {
-        for shape in [Shape::Tri3, Shape::Tri6, Shape::Tet4, Shape::Tet10] {
-            let a = if shape.dim() == 2 { A2 } else { A3 };
-            let (deta, _) = invert(shape.dim(), &a);
-            let nodes = mapped_nodes(shape, a, [1.0, -2.0, 0.5]);
-            let mut t = Tabulation::new(shape, 2).unwrap();
+        for kind in [
+            CellKind::Tri3,
+            CellKind::Tri6,
+            CellKind::Tet4,
+            CellKind::Tet10,
+        ] {
+            let a = if kind.dim() == 2 { A2 } else { A3 };
+            let (deta, _) = invert(kind.dim(), &a);
+            let nodes = mapped_nodes(kind, a, [1.0, -2.0, 0.5]);
+            let mut t = Tabulation::new(kind, 2).unwrap();
             t.reinit(7, &nodes).unwrap();
-            let ref_measure = if shape.dim() == 2 { 0.5 } else { 1.0 / 6.0 };
+            let ref_measure = if kind.dim() == 2 { 0.5 } else { 1.0 / 6.0 };
             assert!((t.measure() - deta * ref_measure).abs() < 1e-13);
             // Gradients reproduce linear functions exactly: sum_a x_a,i dN_a/dx_k = delta_ik.
             for q in 0..t.num_points() {
                 let g = t.grads(q);
-                for i in 0..shape.dim() {
-                    for k in 0..shape.dim() {
+                for i in 0..kind.dim() {
+                    for k in 0..kind.dim() {
                         let s: f64 = (0..nodes.len()).map(|a| nodes[a][i] * g[a][k]).sum();
                         let e = if i == k { 1.0 } else { 0.0 };
-                        assert!((s - e).abs() < 1e-12, "{shape:?}");
+                        assert!((s - e).abs() < 1e-12, "{kind:?}");
                     }
                 }
                 // Physical coordinates are the map of the reference point.
                 let xi = t.rule().points[q];
                 let x = t.x(q);
-                for i in 0..shape.dim() {
+                for i in 0..kind.dim() {
                     let mut e = [1.0, -2.0, 0.5][i];
                     for k in 0..3 {
                         e += a[i][k] * xi[k];
@@ -399,10 +388,10 @@ mod tests {
     fn gradients_match_finite_differences_on_curved_cell() {
         // Tri6 with a curved edge: compare dN/dx against a finite difference through the
         // inverse map, using the chain rule dN/dxi = J^T dN/dx.
-        let mut nodes = mapped_nodes(Shape::Tri6, A2, [0.0; 3]);
+        let mut nodes = mapped_nodes(CellKind::Tri6, A2, [0.0; 3]);
         nodes[4][0] += 0.1;
         nodes[4][1] += 0.05;
-        let mut t = Tabulation::new(Shape::Tri6, 4).unwrap();
+        let mut t = Tabulation::new(CellKind::Tri6, 4).unwrap();
         t.reinit(0, &nodes).unwrap();
         let h = 1e-6;
         for q in 0..t.num_points() {
@@ -410,7 +399,7 @@ mod tests {
             let mut dxdxi = [[0.0; 2]; 2]; // [i][k] by finite differences of x(xi)
             let map = |p: [f64; 3]| {
                 let mut n = [0.0; 6];
-                Shape::Tri6.eval(&p, &mut n);
+                shape_values(CellKind::Tri6, &p, &mut n);
                 let mut x = [0.0; 2];
                 for a in 0..6 {
                     x[0] += n[a] * nodes[a][0];
@@ -428,7 +417,7 @@ mod tests {
                 }
             }
             let mut dref = [[0.0; 3]; 6];
-            Shape::Tri6.eval_grad(&xi, &mut dref);
+            shape_gradients(CellKind::Tri6, &xi, &mut dref);
             for a in 0..6 {
                 let g = t.grads(q)[a];
                 for k in 0..2 {
@@ -441,17 +430,17 @@ mod tests {
 
     #[test]
     fn inverted_cell_is_an_error_naming_it() {
-        let mut nodes = Shape::Tet4.reference_nodes();
+        let mut nodes = reference_nodes(CellKind::Tet4);
         nodes.swap(1, 2);
-        let mut t = Tabulation::new(Shape::Tet4, 1).unwrap();
+        let mut t = Tabulation::new(CellKind::Tet4, 1).unwrap();
         let e = t.reinit(42, &nodes).unwrap_err();
         assert!(matches!(e, FeError::NonPositiveJacobian { cell: 42, .. }));
         assert!(e.to_string().contains("cell 42"), "{e}");
         // Degenerate (flat) triangle.
         let flat = [[0.0; 3], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]];
-        let mut t = Tabulation::new(Shape::Tri3, 1).unwrap();
+        let mut t = Tabulation::new(CellKind::Tri3, 1).unwrap();
         assert!(t.reinit(3, &flat).is_err());
-        assert!(Tabulation::new(Shape::Line2, 1).is_err());
+        assert!(Tabulation::new(CellKind::Line2, 1).is_err());
         assert!(matches!(
             t.reinit(5, &flat[..2]),
             Err(FeError::NodeCount { entity: 5, .. })
@@ -460,14 +449,14 @@ mod tests {
 
     #[test]
     fn p1_on_p2_geometry() {
-        let mut nodes = mapped_nodes(Shape::Tet10, A3, [0.3, 0.0, 0.0]);
+        let mut nodes = mapped_nodes(CellKind::Tet10, A3, [0.3, 0.0, 0.0]);
         let verts: Vec<[f64; 3]> = nodes[..4].to_vec();
         nodes[9][2] += 0.02; // curve one edge
-        let mut t = Tabulation::new(Shape::Tet10, 2).unwrap();
+        let mut t = Tabulation::new(CellKind::Tet10, 2).unwrap();
         t.reinit(0, &nodes).unwrap();
         let mut p1 = FieldTabulation::vertices(&t);
         p1.update(&t);
-        assert_eq!(p1.shape(), Shape::Tet4);
+        assert_eq!(p1.kind(), CellKind::Tet4);
         for q in 0..t.num_points() {
             let n = p1.values(q);
             assert!((n.iter().sum::<f64>() - 1.0).abs() < 1e-14);
@@ -477,7 +466,7 @@ mod tests {
                 assert!(g.iter().map(|v| v[k]).sum::<f64>().abs() < 1e-12);
             }
             let mut dref = [[0.0; 3]; 4];
-            Shape::Tet4.eval_grad(&t.rule().points[q], &mut dref);
+            shape_gradients(CellKind::Tet4, &t.rule().points[q], &mut dref);
             let jinv = t.jinv(q);
             for a in 0..4 {
                 for i in 0..3 {
@@ -487,7 +476,7 @@ mod tests {
             }
         }
         // On a straight-sided P2 cell, the P1 basis reproduces linear functions.
-        let nodes = mapped_nodes(Shape::Tet10, A3, [0.3, 0.0, 0.0]);
+        let nodes = mapped_nodes(CellKind::Tet10, A3, [0.3, 0.0, 0.0]);
         t.reinit(1, &nodes).unwrap();
         p1.update(&t);
         for q in 0..t.num_points() {

@@ -1,23 +1,16 @@
 //! Body force in the momentum balance: `int v . f0` with f0 = -f (N/m^3).
 
+use super::TermSetup;
 use crate::assembly::{Point, PointResidual, VolumeTerm};
-use crate::fe::Shape;
+use crate::fe::CellKind;
 use crate::kernels::body_force;
 
 /// A body force density `force(cell, x)` (N/m^3) acting on displacement field 0.
 pub struct BodyForce<F> {
     force: F,
-    field: usize,
-    degree_of: fn(Shape) -> usize,
-    degree: Option<usize>,
-}
-
-fn order(s: Shape) -> usize {
-    s.order()
-}
-
-fn twice_order(s: Shape) -> usize {
-    2 * s.order()
+    /// Default quadrature degree on a kind.
+    degree_of: fn(CellKind) -> usize,
+    pub(super) setup: TermSetup,
 }
 
 impl<F: Fn(usize, &[f64; 3]) -> [f64; 3]> BodyForce<F> {
@@ -26,35 +19,9 @@ impl<F: Fn(usize, &[f64; 3]) -> [f64; 3]> BodyForce<F> {
     pub fn density(force: F) -> Self {
         BodyForce {
             force,
-            field: 0,
-            degree_of: twice_order,
-            degree: None,
+            degree_of: |k| 2 * k.order(),
+            setup: TermSetup::default(),
         }
-    }
-    /// Use field `field` as the displacement.
-    pub fn on_field(mut self, field: usize) -> Self {
-        self.field = field;
-        self
-    }
-    /// Override the quadrature degree.
-    pub fn with_quadrature_degree(mut self, degree: usize) -> Self {
-        self.degree = Some(degree);
-        self
-    }
-}
-
-fn gravity<R: Fn(usize) -> f64>(
-    rho: R,
-    g: [f64; 3],
-) -> BodyForce<impl Fn(usize, &[f64; 3]) -> [f64; 3]> {
-    BodyForce {
-        force: move |cell: usize, _x: &[f64; 3]| {
-            let r = rho(cell);
-            [r * g[0], r * g[1], r * g[2]]
-        },
-        field: 0,
-        degree_of: order,
-        degree: None,
     }
 }
 
@@ -65,16 +32,23 @@ impl BodyForce<fn(usize, &[f64; 3]) -> [f64; 3]> {
         rho: R,
         g: [f64; 3],
     ) -> BodyForce<impl Fn(usize, &[f64; 3]) -> [f64; 3]> {
-        gravity(rho, g)
+        BodyForce {
+            force: move |cell: usize, _x: &[f64; 3]| {
+                let r = rho(cell);
+                [r * g[0], r * g[1], r * g[2]]
+            },
+            degree_of: |k| k.order(),
+            setup: TermSetup::default(),
+        }
     }
 }
 
 impl<F: Fn(usize, &[f64; 3]) -> [f64; 3]> VolumeTerm for BodyForce<F> {
     fn test_field(&self) -> usize {
-        self.field
+        self.setup.field
     }
-    fn quadrature_degree(&self, shape: Shape) -> usize {
-        self.degree.unwrap_or((self.degree_of)(shape))
+    fn quadrature_degree(&self, kind: CellKind) -> usize {
+        self.setup.degree((self.degree_of)(kind))
     }
     fn residual(&self, cell: usize, p: &Point<'_>, r: &mut PointResidual) {
         let f0 = body_force::f0_force(&(self.force)(cell, &p.x));

@@ -1,10 +1,11 @@
 //! Quasi-static linear elasticity: `int grad v : sigma(u)`, materials per cell.
 
+use super::TermSetup;
 use crate::assembly::{
     cell_averages, CellSet, Couplings, DofValues, Field, Point, PointJacobian, PointResidual,
     PostError, VolumeTerm,
 };
-use crate::fe::Shape;
+use crate::fe::CellKind;
 use crate::kernels::{elasticity, Tensor};
 use crate::materials::Elastic;
 
@@ -13,8 +14,7 @@ use crate::materials::Elastic;
 /// strain.
 pub struct Elasticity<M> {
     material: M,
-    field: usize,
-    degree: Option<usize>,
+    pub(super) setup: TermSetup,
 }
 
 impl<M: Fn(usize) -> Elastic> Elasticity<M> {
@@ -22,36 +22,26 @@ impl<M: Fn(usize) -> Elastic> Elasticity<M> {
     pub fn new(material: M) -> Self {
         Elasticity {
             material,
-            field: 0,
-            degree: None,
+            setup: TermSetup::default(),
         }
     }
-    /// Use field `field` as the displacement (and test field).
-    pub fn on_field(mut self, field: usize) -> Self {
-        self.field = field;
-        self
-    }
-    /// Override the quadrature degree.
-    pub fn with_quadrature_degree(mut self, degree: usize) -> Self {
-        self.degree = Some(degree);
-        self
-    }
-    /// Default degree on `shape`: 2 (order - 1), at least 1 (exact stiffness on
+    /// Default degree on `kind`: 2 (order - 1), at least 1 (exact stiffness on
     /// straight-sided cells).
-    pub fn default_degree(shape: Shape) -> usize {
-        (2 * (shape.order() - 1)).max(1)
+    pub fn default_degree(kind: CellKind) -> usize {
+        (2 * (kind.order() - 1)).max(1)
     }
 }
 
 impl<M: Fn(usize) -> Elastic> VolumeTerm for Elasticity<M> {
     fn test_field(&self) -> usize {
-        self.field
+        self.setup.field
     }
-    fn quadrature_degree(&self, shape: Shape) -> usize {
-        self.degree.unwrap_or_else(|| Self::default_degree(shape))
+    fn quadrature_degree(&self, kind: CellKind) -> usize {
+        self.setup.degree(Self::default_degree(kind))
     }
     fn residual(&self, cell: usize, p: &Point<'_>, r: &mut PointResidual) {
-        let s = elasticity::f1(p.dim, &(self.material)(cell), &p.fields[self.field].grad);
+        let grad = &p.fields[self.setup.field].grad;
+        let s = elasticity::f1(p.dim, &(self.material)(cell), grad);
         for i in 0..p.dim {
             for j in 0..p.dim {
                 r.f1[i][j] += s[i][j];
@@ -59,14 +49,14 @@ impl<M: Fn(usize) -> Elastic> VolumeTerm for Elasticity<M> {
         }
     }
     fn couplings(&self, trial: usize) -> Couplings {
-        if trial == self.field {
+        if trial == self.setup.field {
             Couplings::G3
         } else {
             Couplings::NONE
         }
     }
     fn jacobian(&self, cell: usize, trial: usize, p: &Point<'_>, j: &mut PointJacobian) {
-        if trial != self.field {
+        if trial != self.setup.field {
             return;
         }
         let g = elasticity::g3(p.dim, &(self.material)(cell));
@@ -97,7 +87,7 @@ where
     V: DofValues + ?Sized,
     M: Fn(usize) -> Elastic,
 {
-    let degree = |s: Shape| Elasticity::<M>::default_degree(s);
+    let degree = |k: CellKind| Elasticity::<M>::default_degree(k);
     let avg = cell_averages::<9, _, _>(set, fields, state, &degree, |cell, p| {
         let s = elasticity::stress(p.dim, &material(cell), &p.fields[u_field].grad);
         let mut v = [0.0; 9];

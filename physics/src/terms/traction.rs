@@ -1,15 +1,15 @@
 //! Facet loads: `int_Gamma v . f0` with f0 = -t (traction t, Pa) or f0 = p n (pressure).
 
+use super::TermSetup;
 use crate::assembly::{BoundaryTerm, FacetPoint};
-use crate::fe::Shape;
+use crate::fe::CellKind;
 use crate::kernels::traction;
 
 /// A traction vector `traction(facet, x)` (Pa) on displacement field 0; default
 /// quadrature degree 2 order.
 pub struct Traction<F> {
     traction: F,
-    field: usize,
-    degree: Option<usize>,
+    pub(super) setup: TermSetup,
 }
 
 impl<F: Fn(usize, &[f64; 3]) -> [f64; 3]> Traction<F> {
@@ -17,28 +17,17 @@ impl<F: Fn(usize, &[f64; 3]) -> [f64; 3]> Traction<F> {
     pub fn new(traction: F) -> Self {
         Traction {
             traction,
-            field: 0,
-            degree: None,
+            setup: TermSetup::default(),
         }
-    }
-    /// Use field `field` as the displacement.
-    pub fn on_field(mut self, field: usize) -> Self {
-        self.field = field;
-        self
-    }
-    /// Override the quadrature degree.
-    pub fn with_quadrature_degree(mut self, degree: usize) -> Self {
-        self.degree = Some(degree);
-        self
     }
 }
 
 impl<F: Fn(usize, &[f64; 3]) -> [f64; 3]> BoundaryTerm for Traction<F> {
     fn test_field(&self) -> usize {
-        self.field
+        self.setup.field
     }
-    fn quadrature_degree(&self, shape: Shape) -> usize {
-        self.degree.unwrap_or(2 * shape.order())
+    fn quadrature_degree(&self, kind: CellKind) -> usize {
+        self.setup.degree(2 * kind.order())
     }
     fn residual(&self, facet: usize, p: &FacetPoint<'_>, f0: &mut [f64; 3]) {
         let v = traction::f0(&(self.traction)(facet, &p.x));
@@ -52,8 +41,7 @@ impl<F: Fn(usize, &[f64; 3]) -> [f64; 3]> BoundaryTerm for Traction<F> {
 /// t = -p n with the facet's outward normal n; default quadrature degree 2 order.
 pub struct Pressure<F> {
     pressure: F,
-    field: usize,
-    degree: Option<usize>,
+    pub(super) setup: TermSetup,
 }
 
 impl<F: Fn(usize, &[f64; 3]) -> f64> Pressure<F> {
@@ -61,28 +49,17 @@ impl<F: Fn(usize, &[f64; 3]) -> f64> Pressure<F> {
     pub fn new(pressure: F) -> Self {
         Pressure {
             pressure,
-            field: 0,
-            degree: None,
+            setup: TermSetup::default(),
         }
-    }
-    /// Use field `field` as the displacement.
-    pub fn on_field(mut self, field: usize) -> Self {
-        self.field = field;
-        self
-    }
-    /// Override the quadrature degree.
-    pub fn with_quadrature_degree(mut self, degree: usize) -> Self {
-        self.degree = Some(degree);
-        self
     }
 }
 
 impl<F: Fn(usize, &[f64; 3]) -> f64> BoundaryTerm for Pressure<F> {
     fn test_field(&self) -> usize {
-        self.field
+        self.setup.field
     }
-    fn quadrature_degree(&self, shape: Shape) -> usize {
-        self.degree.unwrap_or(2 * shape.order())
+    fn quadrature_degree(&self, kind: CellKind) -> usize {
+        self.setup.degree(2 * kind.order())
     }
     fn residual(&self, facet: usize, p: &FacetPoint<'_>, f0: &mut [f64; 3]) {
         let v = traction::f0_pressure((self.pressure)(facet, &p.x), &p.normal);

@@ -2,13 +2,13 @@
 //! integration tests.
 #![allow(dead_code, clippy::needless_range_loop)]
 
-use porofrac_physics::assembly::{FacetTopology, Topology};
-use porofrac_physics::fe::Shape;
+use porofrac_physics::assembly::{CellSet, FacetTopology, Topology};
+use porofrac_physics::fe::CellKind;
 use std::collections::HashMap;
 
-/// A mesh of one cell shape.
+/// A mesh of one cell kind.
 pub struct Mesh {
-    pub shape: Shape,
+    pub kind: CellKind,
     pub coords: Vec<[f64; 3]>,
     pub cells: Vec<usize>,
     /// True for nodes on the outer boundary.
@@ -16,21 +16,45 @@ pub struct Mesh {
 }
 
 impl Mesh {
+    /// The mesh with every mid-edge node moved to the midpoint of its edge.
+    pub fn new(
+        kind: CellKind,
+        coords: Vec<[f64; 3]>,
+        cells: Vec<usize>,
+        on_boundary: Vec<bool>,
+    ) -> Mesh {
+        let mut mesh = Mesh {
+            kind,
+            coords,
+            cells,
+            on_boundary,
+        };
+        straighten(&mut mesh);
+        mesh
+    }
     pub fn num_cells(&self) -> usize {
-        self.cells.len() / self.shape.num_nodes()
+        self.cells.len() / self.kind.n_nodes()
     }
     pub fn cell_ids(&self) -> Vec<usize> {
         (0..self.num_cells()).collect()
     }
     pub fn cell(&self, c: usize) -> &[usize] {
-        let n = self.shape.num_nodes();
+        let n = self.kind.n_nodes();
         &self.cells[c * n..(c + 1) * n]
+    }
+    /// The cells `ids` (e.g. [`Mesh::cell_ids`]) as an assembly set.
+    pub fn cell_set<'a>(&'a self, ids: &'a [usize]) -> CellSet<'a> {
+        CellSet {
+            coords: &self.coords,
+            topology: self,
+            cells: ids,
+        }
     }
 }
 
 impl Topology for Mesh {
-    fn shape(&self, _e: usize) -> Shape {
-        self.shape
+    fn kind(&self, _e: usize) -> CellKind {
+        self.kind
     }
     fn nodes(&self, e: usize) -> &[usize] {
         self.cell(e)
@@ -39,7 +63,7 @@ impl Topology for Mesh {
 
 /// Boundary facets with a point inside the adjacent cell.
 pub struct Facets {
-    pub shape: Shape,
+    pub kind: CellKind,
     pub nodes: Vec<usize>,
     pub inside: Vec<[f64; 3]>,
 }
@@ -51,11 +75,11 @@ impl Facets {
 }
 
 impl Topology for Facets {
-    fn shape(&self, _e: usize) -> Shape {
-        self.shape
+    fn kind(&self, _e: usize) -> CellKind {
+        self.kind
     }
     fn nodes(&self, e: usize) -> &[usize] {
-        let n = self.shape.num_nodes();
+        let n = self.kind.n_nodes();
         &self.nodes[e * n..(e + 1) * n]
     }
 }
@@ -77,8 +101,8 @@ pub fn hash01(i: usize) -> f64 {
 
 /// Unit square [0,1]^2 split into n x n squares, each into two triangles (Tri3 or Tri6).
 /// `perturb`: interior vertices moved by up to 0.2 h (mid-edge nodes stay at midpoints).
-pub fn square(n: usize, shape: Shape, perturb: bool) -> Mesh {
-    let k = shape.order();
+pub fn square(n: usize, kind: CellKind, perturb: bool) -> Mesh {
+    let k = kind.order();
     let m = k * n + 1;
     let idx = |i: usize, j: usize| j * m + i;
     let h = 1.0 / n as f64;
@@ -100,7 +124,7 @@ pub fn square(n: usize, shape: Shape, perturb: bool) -> Mesh {
                     cells.push(idx(v.0, v.1));
                 }
                 if k == 2 {
-                    for &[a, b] in shape.edges() {
+                    for &[a, b] in kind.edges() {
                         cells.push(idx((tri[a].0 + tri[b].0) / 2, (tri[a].1 + tri[b].1) / 2));
                     }
                 }
@@ -116,19 +140,12 @@ pub fn square(n: usize, shape: Shape, perturb: bool) -> Mesh {
             }
         }
     }
-    let mut mesh = Mesh {
-        shape,
-        coords,
-        cells,
-        on_boundary,
-    };
-    straighten(&mut mesh);
-    mesh
+    Mesh::new(kind, coords, cells, on_boundary)
 }
 
 /// Unit cube [0,1]^3, n^3 cubes, each split into 6 Kuhn tetrahedra (Tet4 or Tet10).
-pub fn cube(n: usize, shape: Shape, perturb: bool) -> Mesh {
-    let k = shape.order();
+pub fn cube(n: usize, kind: CellKind, perturb: bool) -> Mesh {
+    let k = kind.order();
     let m = k * n + 1;
     let idx = |g: [usize; 3]| (g[2] * m + g[1]) * m + g[0];
     let h = 1.0 / n as f64;
@@ -172,7 +189,7 @@ pub fn cube(n: usize, shape: Shape, perturb: bool) -> Mesh {
                         cells.push(idx(g));
                     }
                     if k == 2 {
-                        for &[a, b] in shape.edges() {
+                        for &[a, b] in kind.edges() {
                             let mid = [
                                 (v[a][0] + v[b][0]) / 2,
                                 (v[a][1] + v[b][1]) / 2,
@@ -197,25 +214,18 @@ pub fn cube(n: usize, shape: Shape, perturb: bool) -> Mesh {
             }
         }
     }
-    let mut mesh = Mesh {
-        shape,
-        coords,
-        cells,
-        on_boundary,
-    };
-    straighten(&mut mesh);
-    mesh
+    Mesh::new(kind, coords, cells, on_boundary)
 }
 
 /// Put every mid-edge node at the midpoint of its edge's vertices.
 pub fn straighten(mesh: &mut Mesh) {
-    if mesh.shape.order() == 1 {
+    if mesh.kind.order() == 1 {
         return;
     }
-    let nv = mesh.shape.num_vertices();
+    let nv = mesh.kind.n_vertices();
     for c in 0..mesh.num_cells() {
         let nodes = mesh.cell(c).to_vec();
-        for (e, &[a, b]) in mesh.shape.edges().iter().enumerate() {
+        for (e, &[a, b]) in mesh.kind.edges().iter().enumerate() {
             let (xa, xb) = (mesh.coords[nodes[a]], mesh.coords[nodes[b]]);
             mesh.coords[nodes[nv + e]] = [
                 0.5 * (xa[0] + xb[0]),
@@ -236,13 +246,13 @@ pub fn signed_volume(x: &[[f64; 3]]) -> f64 {
 
 /// The facets that belong to one cell only, with that cell's centroid as inside point.
 pub fn boundary_facets(mesh: &Mesh) -> Facets {
-    let fshape = mesh.shape.facet_shape().unwrap();
-    let nv = mesh.shape.num_vertices();
+    let fkind = mesh.kind.facet_kind().unwrap();
+    let nv = mesh.kind.n_vertices();
     let mut count: HashMap<Vec<usize>, (usize, usize, usize)> = HashMap::new();
     for c in 0..mesh.num_cells() {
         let nodes = mesh.cell(c);
-        for (f, local) in mesh.shape.facets().iter().enumerate() {
-            let mut key: Vec<usize> = local[..fshape.num_vertices()]
+        for (f, local) in mesh.kind.facets().iter().enumerate() {
+            let mut key: Vec<usize> = local[..fkind.n_vertices()]
                 .iter()
                 .map(|&l| nodes[l])
                 .collect();
@@ -258,14 +268,14 @@ pub fn boundary_facets(mesh: &Mesh) -> Facets {
         .collect();
     found.sort_unstable();
     let mut out = Facets {
-        shape: fshape,
+        kind: fkind,
         nodes: Vec::new(),
         inside: Vec::new(),
     };
     for (c, f) in found {
         let nodes = mesh.cell(c);
         out.nodes
-            .extend(mesh.shape.facets()[f].iter().map(|&l| nodes[l]));
+            .extend(mesh.kind.facets()[f].iter().map(|&l| nodes[l]));
         let mut x = [0.0; 3];
         for &n in &nodes[..nv] {
             for k in 0..3 {
