@@ -4,7 +4,9 @@
 use crate::parallel::{agree, Fatal};
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
-use porofrac_mesh::{gmsh, partition_cells, DofMap, Field, Mesh};
+use petsc::{InsertMode, Petsc, Vector};
+use porofrac_mesh::{gmsh, partition_cells, CellKind, DofMap, Field, Mesh};
+use porofrac_physics::assembly::{FacetTopology, Topology};
 use std::path::Path;
 
 /// The replicated mesh, its partition and the DOF map, identical on every rank.
@@ -46,6 +48,81 @@ impl Discretization {
     /// Whether this rank assembles facet `f` (it owns the cell the facet belongs to).
     pub fn owns_facet(&self, f: usize) -> bool {
         self.cell_part[self.mesh.facet_cell[f]] == self.rank
+    }
+
+    /// Coordinates of the owned nodes of the vector field `field`, block size dim, in the row
+    /// layout of the whole DOF map: what MatNullSpaceCreateRigidBody needs for the rigid-body
+    /// modes of a matrix whose only field is that displacement. (With several fields the
+    /// near-null space belongs to the displacement block of a field split.)
+    pub fn rigid_body_coordinates(&self, petsc: &Petsc, field: usize) -> petsc::Result<Vector> {
+        let owned = self.dofs.owned_range(self.rank);
+        let mut v = Vector::new_mpi(petsc, owned.len(), self.dofs.n_global())?;
+        v.set_block_size(self.mesh.dim)?;
+        let (mut rows, mut vals) = (Vec::new(), Vec::new());
+        for &n in self.dofs.owned_nodes(self.rank) {
+            for c in 0..self.mesh.dim {
+                if let Some(dof) = self.dofs.dof(field, n, c) {
+                    rows.push(dof);
+                    vals.push(self.mesh.coords[n][c]);
+                }
+            }
+        }
+        v.set_values(&rows, &vals, InsertMode::Insert)?;
+        v.assemble()?;
+        Ok(v)
+    }
+}
+
+/// The mesh's cells or facets seen through the physics crate's [`Topology`].
+pub struct MeshEntities<'a> {
+    mesh: &'a Mesh,
+    kind: CellKind,
+    facets: bool,
+}
+
+impl<'a> MeshEntities<'a> {
+    /// The volume cells.
+    pub fn cells(mesh: &'a Mesh) -> Self {
+        MeshEntities {
+            mesh,
+            kind: mesh.cells.kind,
+            facets: false,
+        }
+    }
+    /// The facets the mesh file carries (boundary groups).
+    pub fn facets(mesh: &'a Mesh) -> Self {
+        MeshEntities {
+            mesh,
+            kind: mesh.facets.kind,
+            facets: true,
+        }
+    }
+}
+
+impl Topology for MeshEntities<'_> {
+    fn kind(&self, _e: usize) -> CellKind {
+        self.kind
+    }
+    fn nodes(&self, e: usize) -> &[usize] {
+        if self.facets {
+            self.mesh.facets.nodes(e)
+        } else {
+            self.mesh.cells.nodes(e)
+        }
+    }
+}
+
+impl FacetTopology for MeshEntities<'_> {
+    /// The centroid of the cell the facet bounds: pressure and traction normals point out of it.
+    fn inside_point(&self, f: usize) -> Option<[f64; 3]> {
+        let vertices = self.mesh.cells.vertices(self.mesh.facet_cell[f]);
+        let mut c = [0.0; 3];
+        for &n in vertices {
+            for (cd, xd) in c.iter_mut().zip(self.mesh.coords[n]) {
+                *cd += xd / vertices.len() as f64;
+            }
+        }
+        Some(c)
     }
 }
 

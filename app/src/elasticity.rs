@@ -4,10 +4,10 @@
 //! the Dirichlet values, solve J du = -R(u0) with du = 0 on constrained DOFs, then u = u0 + du.
 
 use crate::config::{BcKind, Case, Exact};
-use crate::discretization::Discretization;
+use crate::discretization::{Discretization, MeshEntities};
 use crate::exact::Lame;
-use crate::output::{CellType, Writer};
 use crate::parallel::{agree, Fatal};
+use crate::results::Results;
 use crate::solver;
 use crate::state::{LocalValues, MatSink, VecSink};
 use crate::summary::{ErrorReport, MeshReport, Report, SolutionReport, SolverReport};
@@ -15,67 +15,16 @@ use mpi::collective::SystemOperation;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
 use petsc::{InsertMode, Ksp, Matrix, Petsc, Vector};
-use porofrac_mesh::{CellKind, Field as MeshField, Mesh, Support};
+use porofrac_mesh::{Field as MeshField, Mesh, Support};
 use porofrac_physics::assembly::{
     assemble_boundary_residual, assemble_jacobian, assemble_residual, l2_error, radial_xy, ByNode,
-    CellSet, FacetSet, FacetTopology, Field, L2Sums, Topology, VolumeTerm,
+    CellSet, FacetSet, Field, L2Sums, VolumeTerm,
 };
 use porofrac_physics::kernels::elasticity::von_mises;
 use porofrac_physics::materials::Elastic;
 use porofrac_physics::terms::{cell_stress, BodyForce, Elasticity, Pressure, Traction};
 use std::path::Path;
 use std::time::Instant;
-
-/// The mesh's cells or facets seen through the physics crate's [`Topology`].
-struct MeshEntities<'a> {
-    mesh: &'a Mesh,
-    kind: CellKind,
-    facets: bool,
-}
-
-impl<'a> MeshEntities<'a> {
-    fn cells(mesh: &'a Mesh) -> Self {
-        MeshEntities {
-            mesh,
-            kind: mesh.cells.kind,
-            facets: false,
-        }
-    }
-    fn facets(mesh: &'a Mesh) -> Self {
-        MeshEntities {
-            mesh,
-            kind: mesh.facets.kind,
-            facets: true,
-        }
-    }
-}
-
-impl Topology for MeshEntities<'_> {
-    fn kind(&self, _e: usize) -> CellKind {
-        self.kind
-    }
-    fn nodes(&self, e: usize) -> &[usize] {
-        if self.facets {
-            self.mesh.facets.nodes(e)
-        } else {
-            self.mesh.cells.nodes(e)
-        }
-    }
-}
-
-impl FacetTopology for MeshEntities<'_> {
-    /// The centroid of the cell the facet bounds: pressure and traction normals point out of it.
-    fn inside_point(&self, f: usize) -> Option<[f64; 3]> {
-        let vertices = self.mesh.cells.vertices(self.mesh.facet_cell[f]);
-        let mut c = [0.0; 3];
-        for &n in vertices {
-            for (cd, xd) in c.iter_mut().zip(self.mesh.coords[n]) {
-                *cd += xd / vertices.len() as f64;
-            }
-        }
-        Some(c)
-    }
-}
 
 /// Elastic material of every cell, from the case's `[[material]]` tables.
 fn cell_materials(case: &Case, mesh: &Mesh) -> Result<Vec<Elastic>, Fatal> {
@@ -287,7 +236,7 @@ pub fn run(
     rhs.scale(-1.0)?;
     let zero = rhs.duplicate()?;
     jac.zero_rows_columns(&fixed, 1.0, Some(&zero), Some(&mut rhs))?;
-    let coords = node_coordinates(petsc, &disc)?;
+    let coords = disc.rigid_body_coordinates(petsc, 0)?;
     jac.set_near_null_space_rigid_body(&coords)?;
     timer.lap("assembly");
 
@@ -352,7 +301,8 @@ pub fn run(
         }
         None => None,
     };
-    let vm_local = stress.iter().map(von_mises).fold(0.0, f64::max);
+    let vm: Vec<f64> = stress.iter().map(von_mises).collect();
+    let vm_local = vm.iter().copied().fold(0.0, f64::max);
     let mut von_mises_max = 0.0;
     world.all_reduce_into(&vm_local, &mut von_mises_max, SystemOperation::max());
     let solution = SolutionReport {
@@ -362,10 +312,18 @@ pub fn run(
     };
     timer.lap("postprocess");
 
-    agree(
-        world,
-        write_output(world, case, &disc, &owned_cells, &state, &stress, out_dir),
+    // Displacement on nodes; stress (3 x 3, row-major) and von Mises on cells; one step at t = 0.
+    let sigma: Vec<f64> = stress
+        .iter()
+        .flat_map(|s| s.iter().flatten().copied())
+        .collect();
+    let mut results = Results::create(world, &disc, out_dir, &case.name)?;
+    results.write_step(
+        0.0,
+        &[("displacement", 0, &state)],
+        &[("stress", 9, &sigma), ("von_mises", 1, &vm)],
     )?;
+    results.close()?;
     timer.lap("output");
     if rank == 0 {
         let e = errors.as_ref().map(|e| {
@@ -399,102 +357,4 @@ pub fn run(
         errors,
         timings: timer.0,
     })
-}
-
-/// Coordinates of the owned displacement DOFs' nodes, block size dim, in the matrix's row layout:
-/// what MatNullSpaceCreateRigidBody needs for the rigid-body modes.
-fn node_coordinates(petsc: &Petsc, disc: &Discretization) -> petsc::Result<Vector> {
-    let owned = disc.dofs.owned_range(disc.rank);
-    let mut v = Vector::new_mpi(petsc, owned.len(), disc.dofs.n_global())?;
-    v.set_block_size(disc.mesh.dim)?;
-    let (mut rows, mut vals) = (Vec::new(), Vec::new());
-    for &n in disc.dofs.owned_nodes(disc.rank) {
-        for c in 0..disc.mesh.dim {
-            rows.push(disc.dofs.dof(0, n, c).expect("displacement on every node"));
-            vals.push(disc.mesh.coords[n][c]);
-        }
-    }
-    v.set_values(&rows, &vals, InsertMode::Insert)?;
-    v.assemble()?;
-    Ok(v)
-}
-
-/// Writes displacement (nodes) and stress and von Mises (cells) as one time step at t = 0.
-fn write_output(
-    world: &SimpleCommunicator,
-    case: &Case,
-    disc: &Discretization,
-    owned_cells: &[usize],
-    state: &LocalValues,
-    stress: &[[[f64; 3]; 3]],
-    out_dir: &Path,
-) -> Result<(), Fatal> {
-    use porofrac_physics::assembly::DofValues;
-    let (mesh, rank) = (&disc.mesh, disc.rank);
-    let (new_of_old, offsets) = disc.dofs.output_node_numbering();
-    let my_nodes = disc.dofs.owned_nodes(rank);
-    debug_assert!(my_nodes
-        .iter()
-        .enumerate()
-        .all(|(i, &n)| new_of_old[n] == offsets[rank] + i));
-    let coords: Vec<[f64; 3]> = my_nodes.iter().map(|&n| mesh.coords[n]).collect();
-    let conn: Vec<usize> = owned_cells
-        .iter()
-        .flat_map(|&c| mesh.cells.nodes(c).iter().map(|&n| new_of_old[n]))
-        .collect();
-    let mut cell_offset = 0usize;
-    world.exclusive_scan_into(&owned_cells.len(), &mut cell_offset, SystemOperation::sum());
-    if rank == 0 {
-        cell_offset = 0; // MPI leaves rank 0's exclusive-scan result undefined
-    }
-    let cell_type = match mesh.cells.kind {
-        CellKind::Tri3 => CellType::Tri3,
-        CellKind::Tri6 => CellType::Tri6,
-        CellKind::Tet4 => CellType::Tet4,
-        CellKind::Tet10 => CellType::Tet10,
-        other => {
-            return Err(Fatal::input(format!(
-                "cannot write {} cells to XDMF",
-                other.name()
-            )))
-        }
-    };
-    let fail = |e: crate::output::OutputError| Fatal::runtime(e);
-    let mut w = Writer::create(
-        world,
-        out_dir,
-        &case.name,
-        cell_type,
-        mesh.coords.len(),
-        offsets[rank],
-        &coords,
-        mesh.cells.len(),
-        cell_offset,
-        &conn,
-    )
-    .map_err(fail)?;
-    let displacement: Vec<f64> = my_nodes
-        .iter()
-        .flat_map(|&n| {
-            (0..3).map(move |c| {
-                if c < mesh.dim {
-                    state.value(disc.dofs.dof(0, n, c).unwrap())
-                } else {
-                    0.0
-                }
-            })
-        })
-        .collect();
-    let sigma: Vec<f64> = stress
-        .iter()
-        .flat_map(|s| s.iter().flatten().copied())
-        .collect();
-    let vm: Vec<f64> = stress.iter().map(von_mises).collect();
-    w.begin_step(0.0).map_err(fail)?;
-    w.point_field("displacement", 3, &displacement)
-        .map_err(fail)?;
-    w.cell_field("stress", 9, &sigma).map_err(fail)?;
-    w.cell_field("von_mises", 1, &vm).map_err(fail)?;
-    w.end_step().map_err(fail)?;
-    w.close().map_err(fail)
 }

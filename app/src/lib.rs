@@ -8,6 +8,7 @@ pub mod elasticity;
 pub mod exact;
 pub mod output;
 pub mod parallel;
+pub mod results;
 pub mod solver;
 pub mod state;
 pub mod summary;
