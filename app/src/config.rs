@@ -338,6 +338,18 @@ pub struct Output {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Exact {
     Lame(LameExact),
+    SelfWeight(SelfWeightExact),
+}
+
+/// `kind = "self_weight"`: a laterally confined column (u_x = 0 on its sides, u_z = 0 in 3D) on
+/// a fixed base y = 0 with a free top y = height, loaded by its own weight under `[physics]
+/// gravity` (along -y); uses the density and elastic constants of the case's material.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SelfWeightExact {
+    /// Column height H, m (> 0).
+    pub height: f64,
+    /// Location of `kind`.
+    pub loc: Loc,
 }
 
 /// `kind = "lame"`: thick-walled cylinder centred on the origin, axis z, plane strain.
@@ -636,7 +648,8 @@ struct RawOutput {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawExact {
-    /// `"lame"`: thick-walled cylinder, plane strain, centred on the origin, axis z.
+    /// `"lame"`: thick-walled cylinder, plane strain, centred on the origin, axis z;
+    /// `"self_weight"`: laterally confined column under its own weight, vertical y.
     kind: Spanned<String>,
     /// lame: inner radius a, m, > 0.
     inner_radius: Option<Spanned<Quantity>>,
@@ -646,6 +659,8 @@ struct RawExact {
     inner_pressure: Option<Spanned<Quantity>>,
     /// lame: pressure on r = b, Pa (default 0).
     outer_pressure: Option<Spanned<Quantity>>,
+    /// self_weight: column height H, m, > 0.
+    height: Option<Spanned<Quantity>>,
 }
 
 /// A `value`: one quantity or an array of them.
@@ -988,7 +1003,7 @@ const MODELS: [&str; 1] = ["elasticity"];
 const PLANES: [&str; 1] = ["strain"];
 const BC_TYPES: [&str; 3] = ["displacement", "pressure", "traction"];
 const PRESETS: [&str; 2] = ["gamg", "direct"];
-const EXACT_KINDS: [&str; 1] = ["lame"];
+const EXACT_KINDS: [&str; 2] = ["lame", "self_weight"];
 
 /// "a pressure (Pa)" -> "pressure (Pa)".
 fn bare_name(d: Dimension) -> String {
@@ -1530,17 +1545,27 @@ impl Source<'_> {
     fn exact(&self, se: Spanned<RawExact>) -> Result<Exact, InputError> {
         let header = se.span();
         let e = se.into_inner();
-        let _kind = self.choice(&e.kind, "[exact] kind", "exact solution kind", &EXACT_KINDS)?;
+        let kind = self.choice(&e.kind, "[exact] kind", "exact solution kind", &EXACT_KINDS)?;
         let required =
             |q: &Option<Spanned<Quantity>>, key: &str| -> Result<Spanned<Quantity>, InputError> {
                 q.clone().ok_or_else(|| {
                     self.err(
                         &header,
                         &format!("[exact] {key}"),
-                        "required for kind = \"lame\" (a length, m)",
+                        format!(
+                            "required for kind = \"{}\" (a length, m)",
+                            EXACT_KINDS[kind]
+                        ),
                     )
                 })
             };
+        if EXACT_KINDS[kind] == "self_weight" {
+            let h = required(&e.height, "height")?;
+            return Ok(Exact::SelfWeight(SelfWeightExact {
+                height: self.positive(&h, units::LENGTH, "[exact] height")?,
+                loc: self.loc(&e.kind.span(), "[exact] kind"),
+            }));
+        }
         let a_q = required(&e.inner_radius, "inner_radius")?;
         let b_q = required(&e.outer_radius, "outer_radius")?;
         let a = self.positive(&a_q, units::LENGTH, "[exact] inner_radius")?;

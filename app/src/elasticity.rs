@@ -3,9 +3,9 @@
 //! A linear problem solved the Newton way, as later nonlinear physics will be: with u0 carrying
 //! the Dirichlet values, solve J du = -R(u0) with du = 0 on constrained DOFs, then u = u0 + du.
 
-use crate::config::{BcKind, Case, Exact};
+use crate::config::{BcKind, Case};
 use crate::discretization::{Discretization, MeshEntities};
-use crate::exact::Lame;
+use crate::exact::Reference;
 use crate::parallel::{agree, Fatal};
 use crate::results::Results;
 use crate::solver;
@@ -272,22 +272,13 @@ pub fn run(
         world,
         cell_stress(&set, &fields, 0, &state, |c| materials[c]).map_err(Fatal::runtime),
     )?;
-    let errors = match &case.exact {
-        Some(Exact::Lame(l)) => {
-            let m = &case.materials[0];
-            let lame = Lame {
-                a: l.inner_radius,
-                b: l.outer_radius,
-                p_i: l.inner_pressure,
-                p_o: l.outer_pressure,
-                young: m.youngs_modulus,
-                poisson: m.poisson_ratio,
-            };
+    let errors = match Reference::of(case) {
+        Some(reference) => {
             let local = l2_error(
                 &set,
                 &fields[0],
                 &state,
-                |x| lame.displacement(*x),
+                |x| reference.displacement(*x),
                 radial_xy,
             );
             let local = agree(world, local.map_err(Fatal::runtime))?;
@@ -296,7 +287,7 @@ pub fn run(
             let sums = L2Sums::from_array(sums);
             Some(ErrorReport {
                 displacement_l2_rel: sums.relative(),
-                radial_displacement_l2_rel: sums.scalar_relative(),
+                radial_displacement_l2_rel: reference.is_radial().then(|| sums.scalar_relative()),
             })
         }
         None => None,
@@ -328,8 +319,8 @@ pub fn run(
     if rank == 0 {
         let e = errors.as_ref().map(|e| {
             format!(
-                ", radial displacement L2 error {:.3e}",
-                e.radial_displacement_l2_rel
+                ", displacement L2 error {:.3e} (relative)",
+                e.displacement_l2_rel
             )
         });
         println!(

@@ -1,5 +1,57 @@
 //! Closed-form reference solutions the cases declare under `[exact]` (see ../shared/VERIFICATION.md).
 
+use crate::config::{Case, Exact};
+
+/// The reference solution a case declares, with the case's (first) material.
+pub enum Reference {
+    /// Lame's cylinder.
+    Lame(Lame),
+    /// The confined column under its own weight.
+    SelfWeight(SelfWeight),
+}
+
+impl Reference {
+    /// The case's `[exact]` solution, if it declares one.
+    pub fn of(case: &Case) -> Option<Reference> {
+        let m = case.materials.first()?;
+        Some(match case.exact.as_ref()? {
+            Exact::Lame(l) => Reference::Lame(Lame {
+                a: l.inner_radius,
+                b: l.outer_radius,
+                p_i: l.inner_pressure,
+                p_o: l.outer_pressure,
+                young: m.youngs_modulus,
+                poisson: m.poisson_ratio,
+            }),
+            Exact::SelfWeight(c) => Reference::SelfWeight(SelfWeight {
+                height: c.height,
+                density: m.density,
+                gravity: -case
+                    .physics
+                    .gravity
+                    .as_ref()
+                    .and_then(|g| g.get(1).copied())
+                    .unwrap_or(0.0),
+                young: m.youngs_modulus,
+                poisson: m.poisson_ratio,
+            }),
+        })
+    }
+
+    /// Displacement at x (m).
+    pub fn displacement(&self, x: [f64; 3]) -> [f64; 3] {
+        match self {
+            Reference::Lame(l) => l.displacement(x),
+            Reference::SelfWeight(c) => c.displacement(x),
+        }
+    }
+
+    /// Whether the radial displacement is the quantity of interest.
+    pub fn is_radial(&self) -> bool {
+        matches!(self, Reference::Lame(_))
+    }
+}
+
 /// Lame's thick-walled cylinder in plane strain, centred on the origin with its axis along z.
 ///
 /// Inner radius `a` carries pressure `p_i`, outer radius `b` carries `p_o` (Pa, compression
@@ -53,9 +105,71 @@ impl Lame {
     }
 }
 
+/// A laterally confined column under its own weight (the oedometric, K0 state): u_x = 0 (and
+/// u_z = 0), fixed base y = 0, free top y = H, gravity g along -y. Tension positive:
+///
+///   sigma_yy = -rho g (H - y),   sigma_xx = sigma_zz = nu/(1 - nu) sigma_yy,
+///   u_y = -(rho g / M) (H y - y^2/2),   M = E (1 - nu)/((1 + nu)(1 - 2 nu)) (oedometric modulus).
+#[derive(Clone, Copy, Debug)]
+pub struct SelfWeight {
+    /// Column height H, m.
+    pub height: f64,
+    /// Density, kg/m^3.
+    pub density: f64,
+    /// Gravitational acceleration (magnitude, along -y), m/s^2.
+    pub gravity: f64,
+    /// Young's modulus, Pa.
+    pub young: f64,
+    /// Poisson ratio.
+    pub poisson: f64,
+}
+
+impl SelfWeight {
+    /// Oedometric (constrained) modulus M, Pa.
+    pub fn oedometric_modulus(&self) -> f64 {
+        let nu = self.poisson;
+        self.young * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu))
+    }
+
+    /// Vertical stress at height y (m), Pa.
+    pub fn vertical_stress(&self, y: f64) -> f64 {
+        -self.density * self.gravity * (self.height - y)
+    }
+
+    /// Displacement vector at x (m).
+    pub fn displacement(&self, x: [f64; 3]) -> [f64; 3] {
+        let (h, y) = (self.height, x[1]);
+        let uy = -self.density * self.gravity / self.oedometric_modulus() * (h * y - 0.5 * y * y);
+        [0.0, uy, 0.0]
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn self_weight_strain_follows_the_vertical_stress() {
+        // eps_yy = du_y/dy = sigma_yy / M with u_y(0) = 0; central differences are exact for the
+        // quadratic u_y up to round-off.
+        let c = SelfWeight {
+            height: 2.0,
+            density: 2500.0,
+            gravity: 9.81,
+            young: 30e9,
+            poisson: 0.25,
+        };
+        assert_eq!(c.displacement([0.3, 0.0, 0.0])[1], 0.0);
+        for y in [0.1, 1.0, 1.9] {
+            let h = 1e-3;
+            let eps = (c.displacement([0.0, y + h, 0.0])[1] - c.displacement([0.0, y - h, 0.0])[1])
+                / (2.0 * h);
+            let rel = (eps - c.vertical_stress(y) / c.oedometric_modulus()).abs() / eps.abs();
+            assert!(rel < 1e-9, "y = {y}: {rel}");
+        }
+        // The top is free: the stress vanishes there.
+        assert_eq!(c.vertical_stress(c.height), 0.0);
+    }
 
     fn cylinder() -> Lame {
         Lame {

@@ -30,8 +30,9 @@ pub struct SolverReport {
 pub struct ErrorReport {
     /// ||u_h - u||_L2 / ||u||_L2 of the displacement vector.
     pub displacement_l2_rel: f64,
-    /// The same for the radial displacement u . x / |x| in the xy plane.
-    pub radial_displacement_l2_rel: f64,
+    /// The same for the radial displacement u . x / |x| in the xy plane (radial references).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub radial_displacement_l2_rel: Option<f64>,
 }
 
 /// Size of the solution, for checks of what was written against what was computed.

@@ -686,6 +686,23 @@ fn exact_errors() {
         "[exact] inner_radius",
         &["required"],
     );
+    let text = full_with("kind = \"lame\"", "kind = \"self_weight\"");
+    expect_error(
+        &text,
+        line_of(&text, "[exact]"),
+        "[exact] height",
+        &["required for kind = \"self_weight\""],
+    );
+    let text = full_with(
+        "kind = \"lame\"",
+        "kind = \"self_weight\"\nheight = \"-2 m\"",
+    );
+    expect_error(
+        &text,
+        line_of(&text, "height"),
+        "[exact] height",
+        &["positive length"],
+    );
 }
 
 #[test]
