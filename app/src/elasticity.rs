@@ -10,15 +10,15 @@ use crate::parallel::{agree, Fatal};
 use crate::results::Results;
 use crate::solver;
 use crate::state::{LocalValues, MatSink, VecSink};
-use crate::summary::{ErrorReport, MeshReport, Report, SolutionReport, SolverReport};
+use crate::summary::{ErrorReport, MeshReport, Report, SolutionReport};
 use mpi::collective::SystemOperation;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
-use petsc::{InsertMode, Ksp, Matrix, Petsc, Vector};
+use petsc::{InsertMode, Matrix, Petsc, Vector};
 use porofrac_mesh::{Field as MeshField, Mesh, Support};
 use porofrac_physics::assembly::{
-    assemble_boundary_residual, assemble_jacobian, assemble_residual, l2_error, radial_xy, ByNode,
-    CellSet, FacetSet, Field, L2Sums, VolumeTerm,
+    assemble_boundary_residual, assemble_jacobian, assemble_residual, l2_error, radial_xy,
+    BoundaryTerm, ByNode, CellSet, FacetSet, Field, L2Sums, VolumeTerm,
 };
 use porofrac_physics::kernels::elasticity::von_mises;
 use porofrac_physics::materials::Elastic;
@@ -196,30 +196,24 @@ pub fn run(
                 topology: &facets,
                 facets: &mine,
             };
-            match &bc.kind {
+            let term: Box<dyn BoundaryTerm> = match &bc.kind {
                 BcKind::Pressure(p) => {
-                    let term = Pressure::new(|_, _| *p);
-                    assemble_boundary_residual(
-                        &fset,
-                        &fields,
-                        &u0,
-                        &[&term],
-                        &mut VecSink(&mut residual),
-                    )
+                    let p = *p;
+                    Box::new(Pressure::new(move |_, _| p))
                 }
                 BcKind::Traction(t) => {
                     let t = [0, 1, 2].map(|d| t.get(d).copied().unwrap_or(0.0));
-                    let term = Traction::new(move |_, _| t);
-                    assemble_boundary_residual(
-                        &fset,
-                        &fields,
-                        &u0,
-                        &[&term],
-                        &mut VecSink(&mut residual),
-                    )
+                    Box::new(Traction::new(move |_, _| t))
                 }
-                BcKind::Displacement(_) => Ok(()),
-            }
+                BcKind::Displacement(_) => continue,
+            };
+            assemble_boundary_residual(
+                &fset,
+                &fields,
+                &u0,
+                &[term.as_ref()],
+                &mut VecSink(&mut residual),
+            )
             .map_err(fail)?;
         }
         assemble_jacobian(&set, &fields, &u0, &volume_terms, &mut MatSink(&mut jac))
@@ -241,28 +235,10 @@ pub fn run(
     timer.lap("assembly");
 
     solver::apply_options(case.solver.preset.as_str(), &case.petsc_options())?;
-    let mut ksp = Ksp::new(petsc)?;
-    ksp.set_operators(&jac)?;
-    ksp.set_from_options()?;
-    ksp.set_up()?;
+    let mut ksp = solver::LinearSolver::new(petsc, &jac)?;
     timer.lap("solver_setup");
-    let mut du = rhs.duplicate()?;
-    ksp.solve(&rhs, &mut du)?;
-    let report = SolverReport {
-        ksp_type: ksp.ksp_type()?,
-        pc_type: ksp.pc_type()?,
-        iterations: ksp.iterations()?,
-        residual_norm: ksp.residual_norm()?,
-        converged_reason: ksp.converged_reason()?,
-        reason: ksp.reason_name()?,
-    };
+    let (du, report) = ksp.solve(&rhs)?;
     timer.lap("solve");
-    if report.converged_reason < 0 {
-        return Err(Fatal::runtime(format!(
-            "the linear solver ({} + {}) did not converge: {} after {} iterations, residual {:.3e}",
-            report.ksp_type, report.pc_type, report.reason, report.iterations, report.residual_norm
-        )));
-    }
     u.axpy(1.0, &du)?;
     u.ghost_update()?;
     let state = LocalValues::new(&u, &ghosts)?;

@@ -1,7 +1,9 @@
 //! Linear solver set-up: presets, and the options flow
 //! built-in defaults < case.toml `[solver.petsc]` < command line (DESIGN.md s.6).
 
-use petsc::options;
+use crate::parallel::Fatal;
+use crate::summary::SolverReport;
+use petsc::{options, Ksp, Matrix, Petsc, Vector};
 
 /// PETSc options of a preset, without the leading dash.
 pub fn preset_options(preset: &str) -> &'static [(&'static str, &'static str)] {
@@ -44,4 +46,42 @@ pub fn apply_options(preset: &str, case_options: &[(String, Option<String>)]) ->
         }
     }
     Ok(())
+}
+
+/// A KSP configured from PETSc's options database (see [`apply_options`]) for one operator.
+pub struct LinearSolver {
+    ksp: Ksp,
+}
+
+impl LinearSolver {
+    /// KSP on `a` with its options applied and its preconditioner set up. Collective.
+    pub fn new(petsc: &Petsc, a: &Matrix) -> petsc::Result<Self> {
+        let mut ksp = Ksp::new(petsc)?;
+        ksp.set_operators(a)?;
+        ksp.set_from_options()?;
+        ksp.set_up()?;
+        Ok(LinearSolver { ksp })
+    }
+
+    /// Solves A x = b; a solve that does not converge is an error naming the reason. Collective.
+    pub fn solve(&mut self, b: &Vector) -> Result<(Vector, SolverReport), Fatal> {
+        let mut x = b.duplicate()?;
+        let ksp = &mut self.ksp;
+        ksp.solve(b, &mut x)?;
+        let report = SolverReport {
+            ksp_type: ksp.ksp_type()?,
+            pc_type: ksp.pc_type()?,
+            iterations: ksp.iterations()?,
+            residual_norm: ksp.residual_norm()?,
+            converged_reason: ksp.converged_reason()?,
+            reason: ksp.reason_name()?,
+        };
+        if report.converged_reason < 0 {
+            return Err(Fatal::runtime(format!(
+                "the linear solver ({} + {}) did not converge: {} after {} iterations, residual {:.3e}",
+                report.ksp_type, report.pc_type, report.reason, report.iterations, report.residual_norm
+            )));
+        }
+        Ok((x, report))
+    }
 }
