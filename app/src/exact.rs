@@ -1,6 +1,7 @@
 //! Closed-form reference solutions the cases declare under `[exact]` (see ../shared/VERIFICATION.md).
 
 use crate::config::{Case, Exact};
+use std::f64::consts::PI;
 
 /// The reference solution a case declares, with the case's (first) material.
 pub enum Reference {
@@ -144,9 +145,109 @@ impl SelfWeight {
     }
 }
 
+/// Terzaghi's 1D consolidation (VERIFICATION.md; Verruijt 2014, Cheng 2016 s.7.3): a column of
+/// height H with a drained top loaded at t = 0+ by a compressive stress sigma0 (Pa), an
+/// impermeable fixed base and no lateral strain. Depth z is measured down from the drained top.
+#[derive(Clone, Copy, Debug)]
+pub struct Terzaghi {
+    /// Column height H, m.
+    pub height: f64,
+    /// Undrained pressure p0 at t = 0+, Pa.
+    pub p0: f64,
+    /// Consolidation coefficient c_v, m^2/s.
+    pub cv: f64,
+    /// Settlement at t = 0+ (undrained), m.
+    pub s0: f64,
+    /// Final (drained) settlement, m.
+    pub s_inf: f64,
+}
+
+impl Terzaghi {
+    /// From the drained bulk and shear moduli K, G (Pa), Biot coefficient b, Biot modulus M (Pa),
+    /// mobility k/mu (m^2/(Pa s)), load sigma0 (Pa, compression positive) and height H (m).
+    pub fn new(k: f64, g: f64, b: f64, m: f64, mobility: f64, sigma0: f64, height: f64) -> Self {
+        let m_d = k + 4.0 * g / 3.0; // drained oedometric modulus
+        let m_u = m_d + b * b * m; // undrained oedometric modulus
+        Terzaghi {
+            height,
+            p0: b * m * sigma0 / m_u,
+            cv: mobility * m * m_d / m_u,
+            s0: sigma0 * height / m_u,
+            s_inf: sigma0 * height / m_d,
+        }
+    }
+
+    /// Time factor T_v = c_v t / H^2.
+    pub fn time_factor(&self, t: f64) -> f64 {
+        self.cv * t / (self.height * self.height)
+    }
+
+    /// Pore pressure at depth z (m below the top) and time t > 0 (s), Pa.
+    pub fn pressure(&self, z: f64, t: f64) -> f64 {
+        let (h, tv) = (self.height, self.time_factor(t));
+        let mut sum = 0.0;
+        // Terms decay like exp(-k^2 pi^2 T_v / 4): at T_v = 1e-4 about 1300 are needed.
+        for m in 0..100_000 {
+            let k = (2 * m + 1) as f64;
+            let decay = (-k * k * PI * PI * tv / 4.0).exp();
+            sum += (k * PI * z / (2.0 * h)).sin() * decay / k;
+            if decay < 1e-17 {
+                break;
+            }
+        }
+        4.0 * self.p0 / PI * sum
+    }
+
+    /// Settlement of the top at time t > 0 (s), m (positive downwards).
+    pub fn settlement(&self, t: f64) -> f64 {
+        let tv = self.time_factor(t);
+        let mut sum = 0.0;
+        for m in 0..100_000 {
+            let k = (2 * m + 1) as f64;
+            let decay = (-k * k * PI * PI * tv / 4.0).exp();
+            sum += 8.0 / (k * k * PI * PI) * decay;
+            if decay < 1e-17 {
+                break;
+            }
+        }
+        self.s_inf - (self.s_inf - self.s0) * sum
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn column() -> Terzaghi {
+        // E = 10 MPa, nu = 0.25: K = 6.67 MPa, G = 4 MPa; b = 1, M = 7.33 GPa; k/mu = 1e-9.
+        Terzaghi::new(1e7 / 1.5, 4e6, 1.0, 2.2e9 / 0.3, 1e-9, 1e4, 10.0)
+    }
+
+    #[test]
+    fn terzaghi_starts_undrained_and_ends_drained() {
+        let c = column();
+        // Early (T_v = 1e-4) the interior still carries p0: the boundary layer is sqrt(T_v) H deep.
+        let t_early = 1e-4 * c.height * c.height / c.cv;
+        assert!((c.pressure(0.5 * c.height, t_early) - c.p0).abs() < 1e-9 * c.p0);
+        assert!(c.pressure(0.0, t_early).abs() < 1e-12 * c.p0, "the top is drained");
+        let u_early = (c.settlement(t_early) - c.s0) / (c.s_inf - c.s0);
+        assert!((u_early - (4e-4 / PI).sqrt()).abs() < 1e-6, "U = {u_early}");
+        // Late (T_v = 5): consolidated.
+        let t_late = 5.0 * c.height * c.height / c.cv;
+        assert!(c.pressure(c.height, t_late) < 1e-4 * c.p0);
+        assert!((c.settlement(t_late) - c.s_inf).abs() < 1e-4 * c.s_inf);
+    }
+
+    #[test]
+    fn terzaghi_midway_matches_the_tabulated_degree_of_consolidation() {
+        // Degree of consolidation U = (s - s0)/(s_inf - s0) at T_v = 0.2 is 0.504 (Terzaghi's
+        // classic table; Verruijt 2014 fig. 6.2), and U = sqrt(4 T_v / pi) while U < 0.6.
+        let c = column();
+        let t = |tv: f64| tv * c.height * c.height / c.cv;
+        let u = |tv: f64| (c.settlement(t(tv)) - c.s0) / (c.s_inf - c.s0);
+        assert!((u(0.2) - 0.504).abs() < 1e-3, "U(0.2) = {}", u(0.2));
+        assert!((u(0.05) - (4.0 * 0.05 / PI).sqrt()).abs() < 1e-4, "U(0.05) = {}", u(0.05));
+    }
 
     #[test]
     fn self_weight_strain_follows_the_vertical_stress() {
