@@ -21,6 +21,7 @@
 //! ```
 
 use mpi::traits::*;
+use petsc::Petsc;
 use porofrac::output::{CellType, OutputError, Writer};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -189,6 +190,7 @@ fn block(n: usize, rank: usize, size: usize, skip_middle: bool) -> (usize, usize
 
 fn write(
     world: &mpi::topology::SimpleCommunicator,
+    petsc: &Petsc,
     dir: &Path,
     name: &str,
     m: &Mesh,
@@ -200,6 +202,7 @@ fn write(
     let (c0, cn) = block(nc, rank, size, true);
     let mut w = Writer::create(
         world,
+        petsc,
         dir,
         name,
         m.cell_type,
@@ -269,7 +272,7 @@ fn write(
 }
 
 /// Errors on one rank must surface on every rank (no deadlock) and leave the writer usable.
-fn fault_checks(world: &mpi::topology::SimpleCommunicator, dir: &Path) {
+fn fault_checks(world: &mpi::topology::SimpleCommunicator, petsc: &Petsc, dir: &Path) {
     let (rank, size) = (world.rank() as usize, world.size() as usize);
     let m = tri6_rectangle();
     let (n, nc) = (m.coords.len(), m.cells.len() / 6);
@@ -277,6 +280,7 @@ fn fault_checks(world: &mpi::topology::SimpleCommunicator, dir: &Path) {
     let (c0, cn) = block(nc, rank, size, false);
     let mut w = Writer::create(
         world,
+        petsc,
         dir,
         "faults",
         m.cell_type,
@@ -329,12 +333,14 @@ fn fault_checks(world: &mpi::topology::SimpleCommunicator, dir: &Path) {
 fn main() {
     let universe = mpi::initialize().expect("MPI initialised twice");
     let world = universe.world();
+    // The writer goes through PETSc's HDF5 viewer: PETSc lives on the same communicator.
+    let petsc = Petsc::init(&world, &[]).expect("PetscInitialize failed");
     let dir: PathBuf = std::env::args_os()
         .nth(1)
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from("output_mpi"));
-    let written = write(&world, &dir, "tri6", &tri6_rectangle())
-        .and_then(|()| write(&world, &dir, "tet10", &tet10_box()));
+    let written = write(&world, &petsc, &dir, "tri6", &tri6_rectangle())
+        .and_then(|()| write(&world, &petsc, &dir, "tet10", &tet10_box()));
     if let Err(e) = written {
         // Every rank gets the error. After an HDF5 failure (e.g. disk full) parallel HDF5 cannot
         // close the file consistently and MPI_Finalize would deadlock in HDF5's cleanup, so a
@@ -345,5 +351,6 @@ fn main() {
         }
         std::process::exit(1);
     }
-    fault_checks(&world, &dir);
+    fault_checks(&world, &petsc, &dir);
+    drop(petsc); // PetscFinalize before the MPI universe drops
 }

@@ -1,9 +1,9 @@
 //! The subcommands: `run`, `check` and `info`. Each is collective over `world`.
 
-use crate::config::Case;
+use crate::config::{Case, Model};
 use crate::discretization::load_mesh;
 use crate::parallel::{agree, Fatal};
-use crate::{elasticity, summary};
+use crate::{biot, elasticity, summary};
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
 use petsc::Petsc;
@@ -66,7 +66,10 @@ pub fn run(
     let petsc = agree(world, Petsc::init(world, &args).map_err(Fatal::runtime))?;
     let (case, mesh, out_dir) = load_case_and_mesh(world, case_file, out)?;
     let t_mesh = start.elapsed().as_secs_f64();
-    let result = elasticity::run(world, &petsc, &case, mesh, &out_dir);
+    let result = match case.physics.model {
+        Model::Elasticity => elasticity::run(world, &petsc, &case, mesh, &out_dir),
+        Model::Biot => biot::run(world, &petsc, &case, mesh, &out_dir),
+    };
     let mut report = agree(world, result)?;
     report.timings.insert(0, ("mesh".into(), t_mesh));
     report
@@ -120,7 +123,7 @@ pub fn info(world: &SimpleCommunicator) -> Result<(), Fatal> {
         Petsc::init(world, &["porofrac".to_string()]).map_err(Fatal::runtime),
     )?;
     if world.rank() == 0 {
-        let (h5_major, h5_minor, h5_release) = hdf5::library_version();
+        let (h5_major, h5_minor, h5_release) = petsc::hdf5_version();
         let mpi_lib = mpi::environment::library_version().unwrap_or_default();
         let (mpi_major, mpi_minor) = mpi::environment::version();
         let gmsh_version = gmsh::version().unwrap_or_else(|e| format!("not available ({e})"));

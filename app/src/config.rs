@@ -11,14 +11,23 @@
 //! [mesh.parameters]          # optional: gmsh -setnumber name value
 //! h = 0.1
 //! [physics]
-//! model = "elasticity"
+//! model = "elasticity"       # "elasticity" (one static solve) or "biot" (u-p, stepped in time)
 //! plane = "strain"           # 2D only: "strain" (the default and, for now, the only choice)
 //! gravity = [0.0, -9.81]     # optional, m/s^2
 //! [[material]]
 //! group = "solid"            # physical group of the region ("*" or omitted: all cells)
-//! youngs_modulus = "24 GPa"
-//! poisson_ratio = 0.2
-//! density = "2400 kg/m^3"    # optional, default 0
+//! youngs_modulus = "24 GPa"  # E, Pa; or shear_modulus = "10 GPa" (G, Pa; E = 2 G (1 + nu))
+//! poisson_ratio = 0.2        # drained under biot
+//! density = "2400 kg/m^3"    # optional, default 0 (biot: (1 - n) rho_s + n rho_w)
+//! # model = "biot" only, and required there but for the densities:
+//! biot_coefficient = 0.8     # b, porosity < b <= 1; or solid_bulk_modulus = "36 GPa" (K_s, Pa;
+//!                            # b = 1 - K/K_s with K = E/(3 (1 - 2 nu)) the drained bulk modulus)
+//! fluid_bulk_modulus = "2.2 GPa"  # K_w, Pa, > 0
+//! porosity = 0.2             # n, 0 < n < 1
+//! permeability = "0.018 mD"  # m^2, > 0: one value or one per mesh dimension (tensor diagonal)
+//! fluid_viscosity = "1 mPa s"     # mu_w, Pa s, > 0
+//! solid_density = "2650 kg/m^3"   # rho_s, kg/m^3, default 0
+//! fluid_density = "1000 kg/m^3"   # rho_w, kg/m^3, default 0
 //! [[bc]]
 //! group = "x0"
 //! type = "displacement"      # ux, uy, uz (m), at least one
@@ -31,8 +40,43 @@
 //! group = "top"
 //! type = "traction"          # value: traction vector, Pa
 //! value = ["0 Pa", "-1 MPa"]
+//! function = { type = "ramp", start = "0 s", end = "1 h" }  # any [[bc]]: a factor on the value
+//! #   { type = "constant" } (default); ramp: 0 before start (default 0), linear to 1 at end;
+//! #   { type = "step", at = "0 s" }: 0 for t < at, 1 from at (default 0) on;
+//! #   { type = "table", points = [[0, 0], ["1 h", 1.0]] }: [time, value], times increasing,
+//! #   linear between, constant beyond the ends. Other than constant: model biot only.
+//! [[bc]]                     # model biot only:
+//! group = "top"
+//! type = "pore_pressure"     # value: pore pressure, Pa
+//! value = 0.0
+//! [[bc]]
+//! group = "left"
+//! type = "fluid_flux"        # value: outward normal Darcy flux, m/s
+//! value = "1e-7 m/s"
+//! [[source]]                 # model biot: fluid injection
+//! point = [0.0, 0.0]         # m; or group = "well" (the rate is the total over the group)
+//! rate = "1e-4 m^3/s"        # < 0 extracts; in 2D per unit thickness (m^3/s per m out of plane)
+//! function = { type = "step", at = 0 }  # optional, as for [[bc]]
+//! [initial]                  # model biot, optional
+//! pore_pressure = "1 MPa"    # p0, Pa (default 0)
+//! pore_pressure_gradient = "10 kPa/m"  # Pa/m along -y (default 0): p = p0 + gradient (y_ref - y)
+//! y_ref = "0 m"              # m (default 0)
+//! stress = ["-20 MPa", "-30 MPa", "-25 MPa"]  # total, Pa, tension positive: [sxx, syy, szz] or
+//!                            # [sxx, syy, szz, sxy, syz, sxz] (default 0)
+//! [time]                     # required for model biot, an error for elasticity
+//! t_end = "2 h"              # s, > 0
+//! dt = "1 min"               # s, > 0
+//! theta = 1.0                # 0.5 <= theta <= 1 (default 1, backward Euler)
+//! output_every = 10          # write every N steps, N >= 1 (default 1 unless only output_times)
+//! output_times = ["1 h", "2 h"]  # also write at these times, in (0, t_end], increasing
+//! [[probe]]                  # optional, any model: a history.csv column
+//! name = "p_centre"          # unique; letters, digits, '_', '-'
+//! field = "pressure"         # "pressure" (biot only), "displacement_x", "displacement_y" or
+//!                            # "displacement_z"
+//! point = [0.5, 0.5]         # m: the value there; or group = "top" with kind = "average" (the
+//!                            # average over the group's facets or cells; "average" is the default)
 //! [solver]
-//! preset = "gamg"            # "gamg" (default) or "direct"
+//! preset = "gamg"            # "gamg" (elasticity default), "direct", "fieldsplit" (biot default)
 //! [solver.petsc]             # PETSc options without the leading dash
 //! ksp_rtol = 1e-10
 //! [output]
@@ -150,8 +194,18 @@ pub struct Case {
     pub physics: Physics,
     /// `[[material]]` in file order (at least one).
     pub materials: Vec<Material>,
-    /// `[[bc]]` in file order.
+    /// `[[bc]]` on the displacement (displacement, pressure, traction), in file order.
     pub bcs: Vec<Bc>,
+    /// `[[bc]]` on the pore pressure (pore_pressure, fluid_flux; model biot), in file order.
+    pub fluid_bcs: Vec<FluidBc>,
+    /// `[[source]]` in file order (model biot).
+    pub sources: Vec<Source>,
+    /// `[initial]` (model biot); zero pore pressure and stress when absent.
+    pub initial: Initial,
+    /// `[time]`: required for model biot, `None` for elasticity.
+    pub time: Option<Time>,
+    /// `[[probe]]` in file order (history.csv columns).
+    pub probes: Vec<Probe>,
     pub solver: Solver,
     pub output: Output,
     /// `[exact]`, the reference solution, if the case declares one.
@@ -186,8 +240,10 @@ pub struct Mesh {
 /// The model to solve.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Model {
-    /// Linear isotropic elasticity.
+    /// Linear isotropic elasticity: one static solve.
     Elasticity,
+    /// Biot poroelasticity: displacement and pore pressure, stepped in time (`[time]`).
+    Biot,
 }
 
 impl Model {
@@ -195,6 +251,7 @@ impl Model {
     pub fn as_str(&self) -> &'static str {
         match self {
             Model::Elasticity => "elasticity",
+            Model::Biot => "biot",
         }
     }
 }
@@ -230,19 +287,71 @@ pub struct Physics {
     pub loc: Loc,
 }
 
-/// `[[material]]`: linear isotropic elastic solid.
+/// `[[material]]`: linear isotropic elastic solid (drained constants under model biot), with the
+/// pore and fluid properties of model biot.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Material {
     /// Physical group of the cells; `None` means all cells (`"*"` or omitted).
     pub group: Option<String>,
-    /// E, Pa (> 0).
+    /// E, Pa (> 0): `youngs_modulus`, or 2 G (1 + nu) from `shear_modulus`.
     pub youngs_modulus: f64,
-    /// nu, -1 < nu < 0.5.
+    /// nu (drained), -1 < nu < 0.5.
     pub poisson_ratio: f64,
-    /// rho, kg/m^3 (>= 0, default 0).
+    /// Bulk density rho, kg/m^3 (>= 0): `density` if given, else (1 - n) rho_s + n rho_w under
+    /// model biot, else 0.
     pub density: f64,
+    /// Pore and fluid properties: `Some` under model biot, `None` under elasticity.
+    pub poro: Option<PoroMaterial>,
     /// Location of `group` (or of the `[[material]]` header when there is no group).
     pub loc: Loc,
+}
+
+impl Material {
+    /// Drained bulk modulus K = E / (3 (1 - 2 nu)), Pa.
+    pub fn bulk_modulus(&self) -> f64 {
+        self.youngs_modulus / (3.0 * (1.0 - 2.0 * self.poisson_ratio))
+    }
+
+    /// Shear modulus G = E / (2 (1 + nu)), Pa.
+    pub fn shear_modulus(&self) -> f64 {
+        self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
+    }
+
+    /// Biot modulus M, Pa (model biot): 1/M = (b - n)/K_s + n/K_w with K_s = K/(1 - b).
+    pub fn biot_modulus(&self) -> Option<f64> {
+        let p = self.poro.as_ref()?;
+        let (b, n) = (p.biot_coefficient, p.porosity);
+        Some(1.0 / ((b - n) * (1.0 - b) / self.bulk_modulus() + n / p.fluid_bulk_modulus))
+    }
+}
+
+/// The pore and fluid properties of a `[[material]]` under model biot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PoroMaterial {
+    /// b, porosity < b <= 1: `biot_coefficient`, or 1 - K/K_s from `solid_bulk_modulus`.
+    pub biot_coefficient: f64,
+    /// K_w, Pa (> 0).
+    pub fluid_bulk_modulus: f64,
+    /// n, 0 < n < 1.
+    pub porosity: f64,
+    /// Intrinsic permeability, m^2, each > 0: the diagonal (k_xx, k_yy, k_zz) of the tensor. One
+    /// value fills all three; entries the file does not give (k_zz of a 2D diagonal) repeat the
+    /// first.
+    pub permeability: [f64; 3],
+    /// How many permeability values the file gives: 1 (isotropic) or one per mesh dimension.
+    pub permeability_components: usize,
+    /// mu_w, Pa s (> 0).
+    pub fluid_viscosity: f64,
+    /// rho_s, kg/m^3 (>= 0, default 0).
+    pub solid_density: f64,
+    /// rho_w, kg/m^3 (>= 0, default 0).
+    pub fluid_density: f64,
+    /// Location of `biot_coefficient` or `solid_bulk_modulus`, whichever is given.
+    pub biot_loc: Loc,
+    /// Location of `fluid_bulk_modulus`.
+    pub fluid_bulk_modulus_loc: Loc,
+    /// Location of `permeability`.
+    pub permeability_loc: Loc,
 }
 
 /// What a boundary condition prescribes.
@@ -267,16 +376,226 @@ impl BcKind {
     }
 }
 
-/// `[[bc]]`.
+/// What a boundary condition on the pore pressure prescribes (model biot).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Bc {
+pub enum FluidBcKind {
+    /// Pore pressure, Pa.
+    PorePressure(f64),
+    /// Outward normal Darcy flux q . n, m/s (> 0: fluid leaves the body).
+    FluidFlux(f64),
+}
+
+impl FluidBcKind {
+    /// The `type` string of the case file.
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            FluidBcKind::PorePressure(_) => "pore_pressure",
+            FluidBcKind::FluidFlux(_) => "fluid_flux",
+        }
+    }
+}
+
+/// `[[bc]]`: `Bc` (= `Bc<BcKind>`) on the displacement, [`FluidBc`] on the pore pressure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bc<K = BcKind> {
     /// Physical group name.
     pub group: String,
-    pub kind: BcKind,
+    pub kind: K,
+    /// Multiplies the prescribed value(s) at time t; `Constant` unless `function` is given.
+    pub function: TimeFunction,
     /// Location of `group`.
     pub loc: Loc,
     /// Displacement: locations of ux, uy, uz when given. Others: `[Some(value), None, None]`.
     pub component_locs: [Option<Loc>; 3],
+}
+
+/// A `[[bc]]` on the pore pressure: `type = "pore_pressure"` or `"fluid_flux"`.
+pub type FluidBc = Bc<FluidBcKind>;
+
+/// `function = { type = ... }` of a `[[bc]]` or `[[source]]`: a factor on its value in time.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TimeFunction {
+    /// 1 at all times (the default).
+    Constant,
+    /// 0 up to `start`, linear to 1 at `end`, 1 after; s, `start` < `end`.
+    Ramp { start: f64, end: f64 },
+    /// 0 for t < `at`, 1 from `at` on (s): a load applied at t = 0+ is `at = 0`.
+    Step { at: f64 },
+    /// Piecewise linear through `[time (s), value]` points (times strictly increasing, at least
+    /// two), constant beyond the first and last point.
+    Table(Vec<[f64; 2]>),
+}
+
+impl TimeFunction {
+    /// The factor at time `t` (s).
+    pub fn eval(&self, t: f64) -> f64 {
+        match self {
+            TimeFunction::Constant => 1.0,
+            TimeFunction::Ramp { start, end } => {
+                if t <= *start {
+                    0.0
+                } else if t >= *end {
+                    1.0
+                } else {
+                    (t - start) / (end - start)
+                }
+            }
+            TimeFunction::Step { at } => {
+                if t < *at {
+                    0.0
+                } else {
+                    1.0
+                }
+            }
+            TimeFunction::Table(points) => {
+                let (Some(first), Some(last)) = (points.first(), points.last()) else {
+                    return 1.0;
+                };
+                if t <= first[0] {
+                    return first[1];
+                }
+                if t >= last[0] {
+                    return last[1];
+                }
+                // points[i - 1][0] < t < points[i][0]
+                let i = points.partition_point(|p| p[0] <= t);
+                let ([t0, v0], [t1, v1]) = (points[i - 1], points[i]);
+                v0 + (v1 - v0) * (t - t0) / (t1 - t0)
+            }
+        }
+    }
+
+    /// The `type` string of the case file.
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            TimeFunction::Constant => "constant",
+            TimeFunction::Ramp { .. } => "ramp",
+            TimeFunction::Step { .. } => "step",
+            TimeFunction::Table(_) => "table",
+        }
+    }
+}
+
+/// `[time]` (model biot).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Time {
+    /// End time, s (> 0); the run starts at t = 0.
+    pub t_end: f64,
+    /// Time step, s (> 0).
+    pub dt: f64,
+    /// theta of the theta method, 0.5 <= theta <= 1 (1: backward Euler, the default).
+    pub theta: f64,
+    /// Write the fields every this many steps (>= 1); `None` when only `output_times` is given
+    /// (default 1).
+    pub output_every: Option<usize>,
+    /// Also write at these times, s: increasing, in (0, t_end].
+    pub output_times: Vec<f64>,
+    /// Location of `dt`.
+    pub loc: Loc,
+}
+
+/// Where a `[[source]]` injects.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SourceAt {
+    /// At a point, m (z = 0 in 2D).
+    Point([f64; 3]),
+    /// Over a physical group (of any dimension), the rate being the total over the group.
+    Group(String),
+}
+
+/// `[[source]]`: fluid injection (model biot).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Source {
+    pub at: SourceAt,
+    /// Injection rate, m^3/s (< 0 extracts); in 2D per unit thickness (m^3/s per metre out of
+    /// plane). Multiplied by `function`.
+    pub rate: f64,
+    /// Multiplies `rate` at time t; `Constant` unless given.
+    pub function: TimeFunction,
+    /// Number of coordinates `point` gives (2 or 3); 0 for a group.
+    pub components: usize,
+    /// Location of `point` or `group`.
+    pub loc: Loc,
+}
+
+/// `[initial]` (model biot): the state at t = 0.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Initial {
+    /// Uniform pore pressure p0, Pa (default 0).
+    pub pore_pressure: f64,
+    /// Pore pressure gradient along -y, Pa/m (default 0).
+    pub pore_pressure_gradient: f64,
+    /// y where the pore pressure is p0, m (default 0).
+    pub y_ref: f64,
+    /// In-situ total stress (sxx, syy, szz, sxy, syz, sxz), Pa, tension positive (default 0).
+    pub stress: [f64; 6],
+    /// Location of `stress` when given.
+    pub stress_loc: Option<Loc>,
+    /// Location of the `[initial]` header when the table is given.
+    pub loc: Option<Loc>,
+}
+
+impl Default for Initial {
+    fn default() -> Initial {
+        Initial {
+            pore_pressure: 0.0,
+            pore_pressure_gradient: 0.0,
+            y_ref: 0.0,
+            stress: [0.0; 6],
+            stress_loc: None,
+            loc: None,
+        }
+    }
+}
+
+impl Initial {
+    /// The initial pore pressure at `x`, Pa: p0 + gradient (y_ref - y).
+    pub fn pore_pressure_at(&self, x: [f64; 3]) -> f64 {
+        self.pore_pressure + self.pore_pressure_gradient * (self.y_ref - x[1])
+    }
+}
+
+/// The field a `[[probe]]` records.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ProbeField {
+    /// Pore pressure, Pa (model biot).
+    Pressure,
+    /// Displacement component 0, 1 or 2 (x, y, z), m.
+    Displacement(usize),
+}
+
+impl ProbeField {
+    /// The `field` string of the case file.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            ProbeField::Pressure => "pressure",
+            ProbeField::Displacement(0) => "displacement_x",
+            ProbeField::Displacement(1) => "displacement_y",
+            ProbeField::Displacement(_) => "displacement_z",
+        }
+    }
+}
+
+/// Where a `[[probe]]` reads its field.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ProbeAt {
+    /// The value at a point, m (z = 0 in 2D).
+    Point([f64; 3]),
+    /// The average over the facets or cells of a physical group (`kind = "average"`).
+    Average(String),
+}
+
+/// `[[probe]]`: a history.csv column.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Probe {
+    /// The column name: unique, letters, digits, '_' and '-'.
+    pub name: String,
+    pub field: ProbeField,
+    pub at: ProbeAt,
+    /// Number of coordinates `point` gives (2 or 3); 0 for a group.
+    pub components: usize,
+    /// Location of `point` or `group`.
+    pub loc: Loc,
 }
 
 /// Solver presets.
@@ -286,6 +605,8 @@ pub enum Preset {
     Gamg,
     /// MUMPS LU.
     Direct,
+    /// FGMRES + PCFIELDSPLIT on the fields u and p (model biot).
+    Fieldsplit,
 }
 
 impl Preset {
@@ -294,6 +615,7 @@ impl Preset {
         match self {
             Preset::Gamg => "gamg",
             Preset::Direct => "direct",
+            Preset::Fieldsplit => "fieldsplit",
         }
     }
 }
@@ -311,6 +633,7 @@ pub struct PetscOption {
 /// `[solver]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solver {
+    /// Default: `Gamg` for elasticity, `Fieldsplit` for biot.
     pub preset: Preset,
     /// `[solver.petsc]` in file order; `false` entries are dropped.
     pub petsc: Vec<PetscOption>,
@@ -381,7 +704,7 @@ impl Case {
         let (table, errors) = toml::de::DeTable::parse_recoverable(text);
         let mut index = Vec::new();
         walk(text, table.get_ref(), "", "", &mut index);
-        let src = Source { path, text, index };
+        let src = Doc { path, text, index };
         if let Some(e) = errors.into_iter().next() {
             return Err(src.toml_error(&e, true));
         }
@@ -410,14 +733,28 @@ impl Case {
 
     /// Checks the groups the case names against the mesh's physical groups `(name, dimension)`,
     /// and the vector sizes against the mesh dimension (the largest group dimension, see
-    /// [`Case::check_dimension`]). Materials need a cell group, pressure and traction a facet group.
+    /// [`Case::check_dimension`]). Materials need a cell group; pressure, traction and fluid_flux
+    /// a facet group; probe averages a facet or cell group; sources any group.
     pub fn check_groups(&self, available: &[(String, usize)]) -> Result<(), InputError> {
         let Some(mesh_dim) = available.iter().map(|g| g.1).max() else {
-            if let Some(m) = self.materials.iter().find(|m| m.group.is_some()) {
-                return Err(self.error_at(&m.loc, "the mesh has no physical groups"));
-            }
-            if let Some(b) = self.bcs.first() {
-                return Err(self.error_at(&b.loc, "the mesh has no physical groups"));
+            let first = self
+                .materials
+                .iter()
+                .filter(|m| m.group.is_some())
+                .map(|m| &m.loc)
+                .chain(self.bcs.iter().map(|b| &b.loc))
+                .chain(self.fluid_bcs.iter().map(|b| &b.loc))
+                .chain(self.sources.iter().filter_map(|s| match &s.at {
+                    SourceAt::Group(_) => Some(&s.loc),
+                    SourceAt::Point(_) => None,
+                }))
+                .chain(self.probes.iter().filter_map(|p| match &p.at {
+                    ProbeAt::Average(_) => Some(&p.loc),
+                    ProbeAt::Point(_) => None,
+                }))
+                .min_by_key(|loc| (loc.line, loc.column));
+            if let Some(loc) = first {
+                return Err(self.error_at(loc, "the mesh has no physical groups"));
             }
             return Ok(());
         };
@@ -481,11 +818,106 @@ impl Case {
                 ));
             }
         }
+        let facet = mesh_dim - 1;
+        for b in &self.fluid_bcs {
+            let dims = dims_of(&b.group);
+            if dims.is_empty() {
+                return Err(self.error_at(
+                    &b.loc,
+                    format!("group \"{}\" is not in the mesh; {}", b.group, listing()),
+                ));
+            }
+            if matches!(b.kind, FluidBcKind::FluidFlux(_)) && !dims.contains(&facet) {
+                return Err(self.error_at(
+                    &b.loc,
+                    format!(
+                        "group \"{}\" is {}D, a fluid_flux condition needs a {facet}D boundary \
+                         group; {}",
+                        b.group,
+                        dims[0],
+                        listing()
+                    ),
+                ));
+            }
+        }
+        for s in &self.sources {
+            let SourceAt::Group(group) = &s.at else {
+                continue;
+            };
+            if dims_of(group).is_empty() {
+                return Err(self.error_at(
+                    &s.loc,
+                    format!("group \"{group}\" is not in the mesh; {}", listing()),
+                ));
+            }
+        }
+        for p in &self.probes {
+            let ProbeAt::Average(group) = &p.at else {
+                continue;
+            };
+            let dims = dims_of(group);
+            if dims.is_empty() {
+                return Err(self.error_at(
+                    &p.loc,
+                    format!("group \"{group}\" is not in the mesh; {}", listing()),
+                ));
+            }
+            if !dims.contains(&facet) && !dims.contains(&mesh_dim) {
+                return Err(self.error_at(
+                    &p.loc,
+                    format!(
+                        "group \"{group}\" is {}D, a probe average needs a {facet}D (facet) or \
+                         {mesh_dim}D (cell) group; {}",
+                        dims[0],
+                        listing()
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks that every point source lies in the mesh (`inside(x)`, x in m, z = 0 in 2D):
+    /// "source point (x, y) is outside the mesh" at the point's line otherwise.
+    pub fn check_sources(&self, inside: impl Fn([f64; 3]) -> bool) -> Result<(), InputError> {
+        for s in &self.sources {
+            if let SourceAt::Point(x) = &s.at {
+                if !inside(*x) {
+                    return Err(self.error_at(
+                        &s.loc,
+                        format!(
+                            "source point {} is outside the mesh",
+                            point_text(x, s.components)
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks that every point probe lies in the mesh, like [`Case::check_sources`].
+    pub fn check_probes(&self, inside: impl Fn([f64; 3]) -> bool) -> Result<(), InputError> {
+        for p in &self.probes {
+            if let ProbeAt::Point(x) = &p.at {
+                if !inside(*x) {
+                    return Err(self.error_at(
+                        &p.loc,
+                        format!(
+                            "probe \"{}\": point {} is outside the mesh",
+                            p.name,
+                            point_text(x, p.components)
+                        ),
+                    ));
+                }
+            }
+        }
         Ok(())
     }
 
     /// Checks what depends on the mesh dimension (2 or 3): `plane` only in 2D, the number of
-    /// gravity and traction components, no uz in 2D.
+    /// gravity, traction, permeability and point components, no uz (nor displacement_z probe, nor
+    /// out-of-plane shear stress) in 2D.
     pub fn check_dimension(&self, dim: usize) -> Result<(), InputError> {
         if dim != 2 && dim != 3 {
             return Err(self.error_at(
@@ -524,8 +956,57 @@ impl Case {
                 _ => {}
             }
         }
+        for m in &self.materials {
+            let Some(p) = &m.poro else { continue };
+            let n = p.permeability_components;
+            if n != 1 && n != dim {
+                return Err(self.error_at(
+                    &p.permeability_loc,
+                    format!(
+                        "expected one permeability value or {dim} (the diagonal of the tensor) \
+                         for a {dim}D mesh, got {n}"
+                    ),
+                ));
+            }
+        }
+        for s in &self.sources {
+            if matches!(s.at, SourceAt::Point(_)) {
+                components(s.components, &s.loc)?;
+            }
+        }
+        for p in &self.probes {
+            if matches!(p.at, ProbeAt::Point(_)) {
+                components(p.components, &p.loc)?;
+            }
+            if dim == 2 && p.field == ProbeField::Displacement(2) {
+                return Err(self.error_at(
+                    &p.loc,
+                    format!(
+                        "probe \"{}\" records displacement_z but the mesh is 2D",
+                        p.name
+                    ),
+                ));
+            }
+        }
+        if let (2, Some(loc)) = (dim, &self.initial.stress_loc) {
+            if self.initial.stress[4] != 0.0 || self.initial.stress[5] != 0.0 {
+                return Err(self.error_at(
+                    loc,
+                    "syz and sxz (the 5th and 6th components) must be 0 on a 2D mesh",
+                ));
+            }
+        }
         Ok(())
     }
+}
+
+/// "(x, y)" or "(x, y, z)".
+fn point_text(x: &[f64; 3], components: usize) -> String {
+    let shown: Vec<String> = x[..components.clamp(2, 3)]
+        .iter()
+        .map(|v| v.to_string())
+        .collect();
+    format!("({})", shown.join(", "))
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -547,6 +1028,16 @@ struct RawCase {
     /// `[[bc]]`.
     #[serde(default)]
     bc: Vec<Spanned<RawBc>>,
+    /// `[[source]]` (model biot).
+    #[serde(default)]
+    source: Vec<Spanned<RawSource>>,
+    /// `[initial]` (model biot), optional.
+    initial: Option<Spanned<RawInitial>>,
+    /// `[time]`: required for model biot, an error for elasticity.
+    time: Option<Spanned<RawTime>>,
+    /// `[[probe]]`.
+    #[serde(default)]
+    probe: Vec<Spanned<RawProbe>>,
     /// `[solver]`, optional.
     solver: Option<RawSolver>,
     /// `[output]`, optional.
@@ -583,7 +1074,7 @@ struct RawMesh {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawPhysics {
-    /// `"elasticity"`.
+    /// `"elasticity"` or `"biot"`.
     model: Spanned<String>,
     /// 2D only: `"strain"` (default; plane stress is not available yet).
     plane: Option<Spanned<String>>,
@@ -597,12 +1088,30 @@ struct RawPhysics {
 struct RawMaterial {
     /// Physical group name of the cells; `"*"` or omitted: all cells.
     group: Option<Spanned<String>>,
-    /// Young's modulus E, Pa, > 0.
-    youngs_modulus: Spanned<Quantity>,
-    /// Poisson's ratio nu, dimensionless, -1 < nu < 0.5.
+    /// Young's modulus E, Pa, > 0 (this or `shear_modulus`).
+    youngs_modulus: Option<Spanned<Quantity>>,
+    /// Shear modulus G, Pa, > 0 (this or `youngs_modulus`; E = 2 G (1 + nu)).
+    shear_modulus: Option<Spanned<Quantity>>,
+    /// Poisson's ratio nu (drained), dimensionless, -1 < nu < 0.5.
     poisson_ratio: Spanned<Quantity>,
-    /// Density rho, kg/m^3, >= 0 (default 0).
+    /// Bulk density rho, kg/m^3, >= 0 (default 0; biot: (1 - n) rho_s + n rho_w).
     density: Option<Spanned<Quantity>>,
+    /// biot: Biot coefficient b, porosity < b <= 1 (this or `solid_bulk_modulus`).
+    biot_coefficient: Option<Spanned<Quantity>>,
+    /// biot: grain bulk modulus K_s, Pa, > 0, giving b = 1 - K/K_s.
+    solid_bulk_modulus: Option<Spanned<Quantity>>,
+    /// biot: fluid bulk modulus K_w, Pa, > 0.
+    fluid_bulk_modulus: Option<Spanned<Quantity>>,
+    /// biot: porosity n, 0 < n < 1.
+    porosity: Option<Spanned<Quantity>>,
+    /// biot: intrinsic permeability, m^2, > 0: one value or the diagonal (one per dimension).
+    permeability: Option<Spanned<BcValue>>,
+    /// biot: fluid viscosity mu_w, Pa s, > 0.
+    fluid_viscosity: Option<Spanned<Quantity>>,
+    /// biot: grain density rho_s, kg/m^3, >= 0 (default 0).
+    solid_density: Option<Spanned<Quantity>>,
+    /// biot: fluid density rho_w, kg/m^3, >= 0 (default 0).
+    fluid_density: Option<Spanned<Quantity>>,
 }
 
 /// `[[bc]]`.
@@ -611,7 +1120,7 @@ struct RawMaterial {
 struct RawBc {
     /// Physical group name of the boundary.
     group: Spanned<String>,
-    /// `"displacement"`, `"pressure"` or `"traction"`.
+    /// `"displacement"`, `"pressure"`, `"traction"`, or (biot) `"pore_pressure"`, `"fluid_flux"`.
     #[serde(rename = "type")]
     kind: Spanned<String>,
     /// displacement: x component, m.
@@ -621,14 +1130,96 @@ struct RawBc {
     /// displacement: z component, m.
     uz: Option<Spanned<Quantity>>,
     /// pressure: normal pressure, Pa, pushing into the body. traction: vector, Pa.
+    /// pore_pressure: Pa. fluid_flux: outward normal Darcy flux, m/s.
     value: Option<Spanned<BcValue>>,
+    /// A factor on the value(s) in time (default constant).
+    function: Option<Spanned<RawFunction>>,
+}
+
+/// `function = { type = ... }` (inline table).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFunction {
+    /// `"constant"`, `"ramp"`, `"step"` or `"table"`.
+    #[serde(rename = "type")]
+    kind: Spanned<String>,
+    /// ramp: time the ramp starts, s (default 0).
+    start: Option<Spanned<Quantity>>,
+    /// ramp: time it reaches 1, s, > start.
+    end: Option<Spanned<Quantity>>,
+    /// step: time of the step, s (default 0).
+    at: Option<Spanned<Quantity>>,
+    /// table: `[time (s), value]` points, times strictly increasing.
+    points: Option<Spanned<Vec<QuantityList>>>,
+}
+
+/// `[[source]]`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSource {
+    /// Injection point, m, one coordinate per mesh dimension (this or `group`).
+    point: Option<QuantityList>,
+    /// Physical group injected over (this or `point`).
+    group: Option<Spanned<String>>,
+    /// Injection rate, m^3/s (per unit thickness in 2D).
+    rate: Spanned<Quantity>,
+    /// A factor on the rate in time (default constant).
+    function: Option<Spanned<RawFunction>>,
+}
+
+/// `[initial]`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawInitial {
+    /// Uniform pore pressure p0, Pa (default 0).
+    pore_pressure: Option<Spanned<Quantity>>,
+    /// Pore pressure gradient along -y, Pa/m (default 0): p = p0 + gradient (y_ref - y).
+    pore_pressure_gradient: Option<Spanned<Quantity>>,
+    /// y where p = p0, m (default 0).
+    y_ref: Option<Spanned<Quantity>>,
+    /// In-situ total stress, Pa, tension positive: [sxx, syy, szz] or
+    /// [sxx, syy, szz, sxy, syz, sxz] (default 0).
+    stress: Option<QuantityList>,
+}
+
+/// `[time]`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawTime {
+    /// End time, s, > 0.
+    t_end: Spanned<Quantity>,
+    /// Time step, s, > 0.
+    dt: Spanned<Quantity>,
+    /// theta method, 0.5 <= theta <= 1 (default 1, backward Euler).
+    theta: Option<Spanned<Quantity>>,
+    /// Write the fields every N steps, N >= 1 (default 1 unless only `output_times` is given).
+    output_every: Option<Spanned<i64>>,
+    /// Also write at these times, s, increasing, in (0, t_end].
+    output_times: Option<QuantityList>,
+}
+
+/// `[[probe]]`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawProbe {
+    /// Column name in history.csv: unique, letters, digits, `_`, `-`.
+    name: Spanned<String>,
+    /// `"pressure"`, `"displacement_x"`, `"displacement_y"` or `"displacement_z"`.
+    field: Spanned<String>,
+    /// The value at this point, m (this or `group`).
+    point: Option<QuantityList>,
+    /// A physical group (this or `point`), reduced by `kind`.
+    group: Option<Spanned<String>>,
+    /// group: `"average"` (the default) over the group's facets or cells.
+    kind: Option<Spanned<String>>,
 }
 
 /// `[solver]`.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawSolver {
-    /// `"gamg"` (CG + GAMG with rigid-body near-null space, default) or `"direct"` (MUMPS).
+    /// `"gamg"` (CG + GAMG with rigid-body near-null space, default for elasticity), `"direct"`
+    /// (MUMPS) or `"fieldsplit"` (biot: FGMRES + PCFIELDSPLIT on u and p, default for biot).
     preset: Option<Spanned<String>>,
     /// `[solver.petsc]`: PETSc options without the leading dash; string, number or bool values
     /// (`""` or `true`: a flag; `false`: omitted).
@@ -663,7 +1254,10 @@ struct RawExact {
     height: Option<Spanned<Quantity>>,
 }
 
-/// A `value`: one quantity or an array of them.
+/// An array of quantities (a point, a stress, a `[time, value]` pair).
+type QuantityList = Spanned<Vec<Spanned<Quantity>>>;
+
+/// A `value` or `permeability`: one quantity or an array of them.
 enum BcValue {
     Scalar(Quantity),
     Vector(Vec<Spanned<Quantity>>),
@@ -792,16 +1386,21 @@ fn walk(
         match v.get_ref() {
             DeValue::Table(t) => {
                 let inline = text.get(v.span()).is_some_and(|s| s.starts_with('{'));
-                let label = match (inline, header.is_empty()) {
-                    (true, false) => format!("{header} {key}"),
-                    _ => format!("[{path}]"),
+                // An inline table under a header labels its keys `[[bc]] function.type`.
+                let (label, child_header) = match (inline, header.is_empty()) {
+                    (true, false) => {
+                        let label = join_label(header, key);
+                        let child = format!("{label}.");
+                        (label, child)
+                    }
+                    _ => (format!("[{path}]"), format!("[{path}]")),
                 };
                 out.push(Entry {
                     key_span: Some(k.span()),
                     value_span: v.span(),
                     label,
                 });
-                walk(text, t, &format!("[{path}]"), &path, out);
+                walk(text, t, &child_header, &path, out);
             }
             DeValue::Array(a) if !a.is_empty() && a.iter().all(|e| e.get_ref().is_table()) => {
                 let label = format!("[[{path}]]");
@@ -822,11 +1421,7 @@ fn walk(
                 }
             }
             other => {
-                let label = if header.is_empty() {
-                    key.to_string()
-                } else {
-                    format!("{header} {key}")
-                };
+                let label = join_label(header, key);
                 out.push(Entry {
                     key_span: Some(k.span()),
                     value_span: v.span(),
@@ -846,21 +1441,34 @@ fn walk(
     }
 }
 
+/// `[mesh] file`, or `[[bc]] function.type` under the header `[[bc]] function.`.
+fn join_label(header: &str, key: &str) -> String {
+    if header.is_empty() {
+        key.to_string()
+    } else if header.ends_with('.') {
+        format!("{header}{key}")
+    } else {
+        format!("{header} {key}")
+    }
+}
+
 fn contains(r: &Range<usize>, s: &Range<usize>) -> bool {
     r.start <= s.start && s.end <= r.end
 }
 
-const TOP_TABLES: [&str; 8] = [
-    "case", "mesh", "physics", "material", "bc", "solver", "output", "exact",
+const TOP_TABLES: [&str; 12] = [
+    "case", "mesh", "physics", "material", "bc", "source", "initial", "time", "probe", "solver",
+    "output", "exact",
 ];
 
-struct Source<'a> {
+/// The case text being read: its path, text and key index.
+struct Doc<'a> {
     path: &'a Path,
     text: &'a str,
     index: Vec<Entry>,
 }
 
-impl Source<'_> {
+impl Doc<'_> {
     /// 1-based (line, column) of a byte offset.
     fn position(&self, offset: usize) -> (usize, usize) {
         let mut offset = offset.min(self.text.len());
@@ -946,6 +1554,8 @@ impl Source<'_> {
                 .find(|x| x.value_span == span)
                 .map(|x| x.label.clone());
             let (key, what) = match table {
+                // An inline table's label has a space (`[[bc]] function`).
+                Some(t) if t.contains(' ') => (format!("{t}.{field}"), "required key is missing"),
                 Some(t) => (format!("{t} {field}"), "required key is missing"),
                 None if TOP_TABLES.contains(&field) => {
                     (format!("[{field}]"), "required table is missing")
@@ -999,11 +1609,67 @@ fn tidy_serde_message(m: &str) -> String {
 // ------------------------------------------------------------------------------------------------
 // Validation
 
-const MODELS: [&str; 1] = ["elasticity"];
+const MODELS: [&str; 2] = ["elasticity", "biot"];
 const PLANES: [&str; 1] = ["strain"];
-const BC_TYPES: [&str; 3] = ["displacement", "pressure", "traction"];
-const PRESETS: [&str; 2] = ["gamg", "direct"];
+const BC_TYPES: [&str; 5] = [
+    "displacement",
+    "pressure",
+    "traction",
+    "pore_pressure",
+    "fluid_flux",
+];
+const PRESETS: [&str; 3] = ["gamg", "direct", "fieldsplit"];
 const EXACT_KINDS: [&str; 2] = ["lame", "self_weight"];
+const FUNCTION_TYPES: [&str; 4] = ["constant", "ramp", "step", "table"];
+const PROBE_FIELDS: [&str; 4] = [
+    "pressure",
+    "displacement_x",
+    "displacement_y",
+    "displacement_z",
+];
+const PROBE_KINDS: [&str; 1] = ["average"];
+/// history.csv columns a probe must not shadow (DESIGN.md s.7); `crack_length_*` too.
+const HISTORY_COLUMNS: [&str; 9] = [
+    "time",
+    "dt",
+    "newton_its",
+    "krylov_its",
+    "injection_pressure",
+    "crack_length",
+    "mouth_opening",
+    "splits",
+    "resolves",
+];
+
+/// A number with 4 significant digits, for messages about derived values: `0.07407`, `5.556e8`.
+fn sig(x: f64) -> String {
+    let e = format!("{x:.3e}");
+    let Some((mantissa, exponent)) = e.split_once('e') else {
+        return x.to_string();
+    };
+    let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+    match exponent.parse::<i32>() {
+        Ok(p) if (-3..6).contains(&p) => format!("{mantissa}e{p}")
+            .parse::<f64>()
+            .map_or_else(|_| e.clone(), |v| v.to_string()),
+        _ => format!("{mantissa}e{exponent}"),
+    }
+}
+
+/// Where a `[[source]]` or `[[probe]]` is: a point (coordinates, m, and how many were given) or
+/// a group.
+enum Place {
+    Point([f64; 3], usize),
+    Group(String),
+}
+
+/// "... is a key of model = "biot"" and the like, when the case is not biot.
+fn biot_only(what: &str, model: Model) -> String {
+    format!(
+        "{what} of model = \"biot\" (this case has model = \"{}\")",
+        model.as_str()
+    )
+}
 
 /// "a pressure (Pa)" -> "pressure (Pa)".
 fn bare_name(d: Dimension) -> String {
@@ -1018,7 +1684,7 @@ fn valid_name_char(c: char) -> bool {
     c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.')
 }
 
-impl Source<'_> {
+impl Doc<'_> {
     fn quantity(
         &self,
         q: &Spanned<Quantity>,
@@ -1077,6 +1743,78 @@ impl Source<'_> {
             })
     }
 
+    fn non_negative(
+        &self,
+        q: &Spanned<Quantity>,
+        dim: Dimension,
+        key: &str,
+    ) -> Result<f64, InputError> {
+        let v = self.quantity(q, dim, key)?;
+        if v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(self.err(
+                &q.span(),
+                key,
+                format!(
+                    "expected a non-negative {}, got {}",
+                    bare_name(dim),
+                    self.lit(&q.span())
+                ),
+            ))
+        }
+    }
+
+    /// `[x, y]` or `[x, y, z]` in m, z = 0 when not given; and the number given.
+    fn point(&self, p: &QuantityList, key: &str) -> Result<([f64; 3], usize), InputError> {
+        let n = p.get_ref().len();
+        if n != 2 && n != 3 {
+            return Err(self.err(
+                &p.span(),
+                key,
+                format!("expected a point of 2 or 3 coordinates (m), got {n}"),
+            ));
+        }
+        let mut x = [0.0; 3];
+        for (xi, q) in x.iter_mut().zip(p.get_ref()) {
+            *xi = self.quantity(q, units::LENGTH, key)?;
+        }
+        Ok((x, n))
+    }
+
+    /// `point = [..]` or `group = ".."`, exactly one, of `table` (`[[source]]`) at `header`,
+    /// and the location of the one given.
+    fn point_or_group(
+        &self,
+        point: &Option<QuantityList>,
+        group: &Option<Spanned<String>>,
+        table: &str,
+        header: &Range<usize>,
+    ) -> Result<(Place, Loc), InputError> {
+        match (point, group) {
+            (Some(_), Some(g)) => Err(self.err(
+                &g.span(),
+                &format!("{table} group"),
+                "give point or group, not both",
+            )),
+            (None, None) => Err(self.err(
+                header,
+                &format!("{table} point"),
+                "required key is missing: give point = [x, y(, z)] (m) or group = \"name\"",
+            )),
+            (Some(p), None) => {
+                let key = format!("{table} point");
+                let (x, n) = self.point(p, &key)?;
+                Ok((Place::Point(x, n), self.loc(&p.span(), &key)))
+            }
+            (None, Some(g)) => {
+                let key = format!("{table} group");
+                let name = self.non_empty(g, &key)?;
+                Ok((Place::Group(name), self.loc(&g.span(), &key)))
+            }
+        }
+    }
+
     fn non_empty(&self, s: &Spanned<String>, key: &str) -> Result<String, InputError> {
         if s.get_ref().trim().is_empty() {
             Err(self.err(&s.span(), key, "expected a non-empty string"))
@@ -1093,9 +1831,17 @@ impl Source<'_> {
         let (name, description) = self.meta(raw.case, &dir)?;
         let mesh = self.mesh(raw.mesh, &dir)?;
         let physics = self.physics(raw.physics)?;
-        let materials = self.materials(raw.material)?;
-        let bcs = self.bcs(raw.bc)?;
-        let solver = self.solver(raw.solver)?;
+        let model = physics.model;
+        let materials = self.materials(raw.material, model)?;
+        let (bcs, fluid_bcs) = self.bcs(raw.bc, model)?;
+        let sources = self.sources(raw.source, model)?;
+        let initial = match raw.initial {
+            Some(i) => self.initial(i, model)?,
+            None => Initial::default(),
+        };
+        let time = self.time(raw.time, &physics)?;
+        let probes = self.probes(raw.probe, model)?;
+        let solver = self.solver(raw.solver, model)?;
         let output = Output {
             dir: match raw.output.and_then(|o| o.dir) {
                 Some(d) => Some(dir.join(self.non_empty(&d, "[output] dir")?)),
@@ -1112,6 +1858,11 @@ impl Source<'_> {
             physics,
             materials,
             bcs,
+            fluid_bcs,
+            sources,
+            initial,
+            time,
+            probes,
             solver,
             output,
             exact,
@@ -1228,8 +1979,10 @@ impl Source<'_> {
     }
 
     fn physics(&self, p: RawPhysics) -> Result<Physics, InputError> {
-        self.choice(&p.model, "[physics] model", "model", &MODELS)?;
-        let model = Model::Elasticity;
+        let model = match self.choice(&p.model, "[physics] model", "model", &MODELS)? {
+            0 => Model::Elasticity,
+            _ => Model::Biot,
+        };
         let (plane, plane_loc) = match &p.plane {
             Some(s) => {
                 self.choice(s, "[physics] plane", "plane", &PLANES)?;
@@ -1267,7 +2020,11 @@ impl Source<'_> {
         })
     }
 
-    fn materials(&self, raw: Vec<Spanned<RawMaterial>>) -> Result<Vec<Material>, InputError> {
+    fn materials(
+        &self,
+        raw: Vec<Spanned<RawMaterial>>,
+        model: Model,
+    ) -> Result<Vec<Material>, InputError> {
         if raw.is_empty() {
             return Err(self.err(
                 &(0..0),
@@ -1307,11 +2064,30 @@ impl Source<'_> {
                     ),
                 ));
             }
-            let youngs_modulus = self.positive(
-                &m.youngs_modulus,
-                units::PRESSURE,
-                "[[material]] youngs_modulus",
-            )?;
+            let modulus = match (&m.youngs_modulus, &m.shear_modulus) {
+                (Some(e), None) => (
+                    self.positive(e, units::PRESSURE, "[[material]] youngs_modulus")?,
+                    false,
+                ),
+                (None, Some(g)) => (
+                    self.positive(g, units::PRESSURE, "[[material]] shear_modulus")?,
+                    true,
+                ),
+                (Some(_), Some(g)) => {
+                    return Err(self.err(
+                        &g.span(),
+                        "[[material]] shear_modulus",
+                        "give youngs_modulus or shear_modulus, not both (E = 2 G (1 + nu))",
+                    ))
+                }
+                (None, None) => {
+                    return Err(self.err(
+                        &header,
+                        "[[material]] youngs_modulus",
+                        "required key is missing (or give shear_modulus; E = 2 G (1 + nu))",
+                    ))
+                }
+            };
             const NU: &str = "[[material]] poisson_ratio";
             let nu = self.quantity(&m.poisson_ratio, units::DIMENSIONLESS, NU)?;
             let span = m.poisson_ratio.span();
@@ -1332,37 +2108,225 @@ impl Source<'_> {
                     format!("Poisson ratio must be above -1, got {}", self.lit(&span)),
                 ));
             }
+            let youngs_modulus = match modulus {
+                (g, true) => 2.0 * g * (1.0 + nu),
+                (e, false) => e,
+            };
             let density = match &m.density {
-                Some(q) => {
-                    let key = "[[material]] density";
-                    let rho = self.quantity(q, units::DENSITY, key)?;
-                    if rho < 0.0 {
+                Some(q) => Some(self.non_negative(q, units::DENSITY, "[[material]] density")?),
+                None => None,
+            };
+            let poro = match model {
+                Model::Biot => {
+                    let k_drained = youngs_modulus / (3.0 * (1.0 - 2.0 * nu));
+                    Some(self.poro_material(&m, &header, k_drained)?)
+                }
+                Model::Elasticity => {
+                    let biot_keys = [
+                        ("biot_coefficient", &m.biot_coefficient),
+                        ("solid_bulk_modulus", &m.solid_bulk_modulus),
+                        ("fluid_bulk_modulus", &m.fluid_bulk_modulus),
+                        ("porosity", &m.porosity),
+                        ("fluid_viscosity", &m.fluid_viscosity),
+                        ("solid_density", &m.solid_density),
+                        ("fluid_density", &m.fluid_density),
+                    ];
+                    let mut given: Vec<(&str, Range<usize>)> = biot_keys
+                        .iter()
+                        .filter_map(|(k, q)| q.as_ref().map(|q| (*k, q.span())))
+                        .collect();
+                    if let Some(k) = &m.permeability {
+                        given.push(("permeability", k.span()));
+                    }
+                    if let Some((k, span)) = given.into_iter().min_by_key(|(_, s)| s.start) {
                         return Err(self.err(
-                            &q.span(),
-                            key,
-                            format!(
-                                "expected a non-negative density (kg/m^3), got {}",
-                                self.lit(&q.span())
-                            ),
+                            &span,
+                            &format!("[[material]] {k}"),
+                            biot_only(&format!("{k} is a key"), model),
                         ));
                     }
-                    rho
+                    None
                 }
-                None => 0.0,
+            };
+            let density = match (density, &poro) {
+                (Some(rho), _) => rho,
+                (None, Some(p)) => {
+                    (1.0 - p.porosity) * p.solid_density + p.porosity * p.fluid_density
+                }
+                (None, None) => 0.0,
             };
             out.push(Material {
                 group,
                 youngs_modulus,
                 poisson_ratio: nu,
                 density,
+                poro,
                 loc,
             });
         }
         Ok(out)
     }
 
-    fn bcs(&self, raw: Vec<Spanned<RawBc>>) -> Result<Vec<Bc>, InputError> {
+    /// The biot keys of a `[[material]]` (at `header`) with drained bulk modulus `k_drained`.
+    fn poro_material(
+        &self,
+        m: &RawMaterial,
+        header: &Range<usize>,
+        k_drained: f64,
+    ) -> Result<PoroMaterial, InputError> {
+        let required = |q: &Option<Spanned<Quantity>>, key: &str, what: &str| {
+            q.clone().ok_or_else(|| {
+                self.err(
+                    header,
+                    &format!("[[material]] {key}"),
+                    format!("required for model = \"biot\" ({what})"),
+                )
+            })
+        };
+        const POROSITY: &str = "[[material]] porosity";
+        let n_q = required(&m.porosity, "porosity", "0 < n < 1")?;
+        let n = self.quantity(&n_q, units::DIMENSIONLESS, POROSITY)?;
+        if !(n > 0.0 && n < 1.0) {
+            return Err(self.err(
+                &n_q.span(),
+                POROSITY,
+                format!("porosity must lie in (0, 1), got {}", self.lit(&n_q.span())),
+            ));
+        }
+        let range = format!("(porosity, 1] = ({}, 1]", sig(n));
+        let (biot_coefficient, biot_loc) = match (&m.biot_coefficient, &m.solid_bulk_modulus) {
+            (Some(_), Some(ks)) => {
+                return Err(self.err(
+                    &ks.span(),
+                    "[[material]] solid_bulk_modulus",
+                    "give biot_coefficient or solid_bulk_modulus, not both (b = 1 - K/K_s)",
+                ))
+            }
+            (None, None) => {
+                return Err(self.err(
+                    header,
+                    "[[material]] biot_coefficient",
+                    "required for model = \"biot\" (porosity < b <= 1), or give \
+                     solid_bulk_modulus (b = 1 - K/K_s)",
+                ))
+            }
+            (Some(bq), None) => {
+                const KEY: &str = "[[material]] biot_coefficient";
+                let b = self.quantity(bq, units::DIMENSIONLESS, KEY)?;
+                if !(b > n && b <= 1.0) {
+                    return Err(self.err(
+                        &bq.span(),
+                        KEY,
+                        format!(
+                            "the Biot coefficient must lie in {range}, got {}",
+                            self.lit(&bq.span())
+                        ),
+                    ));
+                }
+                (b, self.loc(&bq.span(), KEY))
+            }
+            (None, Some(ks)) => {
+                const KEY: &str = "[[material]] solid_bulk_modulus";
+                let k_s = self.positive(ks, units::PRESSURE, KEY)?;
+                let b = 1.0 - k_drained / k_s;
+                if !(b > n && b <= 1.0) {
+                    return Err(self.err(
+                        &ks.span(),
+                        KEY,
+                        format!(
+                            "the Biot coefficient b = 1 - K/K_s = {} (drained K = {} Pa, K_s = {}) \
+                             must lie in {range}: K_s must exceed K/(1 - n) = {} Pa",
+                            sig(b),
+                            sig(k_drained),
+                            self.lit(&ks.span()),
+                            sig(k_drained / (1.0 - n))
+                        ),
+                    ));
+                }
+                (b, self.loc(&ks.span(), KEY))
+            }
+        };
+        const KW: &str = "[[material]] fluid_bulk_modulus";
+        let kw_q = required(&m.fluid_bulk_modulus, "fluid_bulk_modulus", "K_w, Pa")?;
+        let fluid_bulk_modulus = self.positive(&kw_q, units::PRESSURE, KW)?;
+
+        const PERM: &str = "[[material]] permeability";
+        let Some(k) = &m.permeability else {
+            return Err(self.err(
+                header,
+                PERM,
+                "required for model = \"biot\" (m^2: one value, or the diagonal of the tensor \
+                 with one value per mesh dimension)",
+            ));
+        };
+        let values: Vec<Spanned<Quantity>> = match k.get_ref() {
+            BcValue::Scalar(q) => vec![Spanned::new(k.span(), q.clone())],
+            BcValue::Vector(qs) => qs.clone(),
+        };
+        if values.is_empty() || values.len() > 3 {
+            return Err(self.err(
+                &k.span(),
+                PERM,
+                format!(
+                    "expected one permeability (m^2) or one per mesh dimension (the diagonal of \
+                     the tensor), got {} values",
+                    values.len()
+                ),
+            ));
+        }
+        let mut permeability = [0.0; 3];
+        for (i, q) in values.iter().enumerate() {
+            let v = self.quantity(q, units::PERMEABILITY, PERM)?;
+            if v <= 0.0 {
+                return Err(self.err(
+                    &q.span(),
+                    PERM,
+                    format!(
+                        "permeability must be positive (m^2), got {}",
+                        self.lit(&q.span())
+                    ),
+                ));
+            }
+            permeability[i] = v;
+        }
+        for i in values.len()..3 {
+            permeability[i] = permeability[0];
+        }
+
+        let mu_q = required(&m.fluid_viscosity, "fluid_viscosity", "mu_w, Pa s")?;
+        let fluid_viscosity =
+            self.positive(&mu_q, units::VISCOSITY, "[[material]] fluid_viscosity")?;
+        let density = |q: &Option<Spanned<Quantity>>, key: &str| match q {
+            Some(q) => self.non_negative(q, units::DENSITY, key),
+            None => Ok(0.0),
+        };
+        Ok(PoroMaterial {
+            biot_coefficient,
+            fluid_bulk_modulus,
+            porosity: n,
+            permeability,
+            permeability_components: values.len(),
+            fluid_viscosity,
+            solid_density: density(&m.solid_density, "[[material]] solid_density")?,
+            fluid_density: density(&m.fluid_density, "[[material]] fluid_density")?,
+            biot_loc,
+            fluid_bulk_modulus_loc: self.loc(&kw_q.span(), KW),
+            permeability_loc: self.loc(&k.span(), PERM),
+        })
+    }
+
+    fn bcs(
+        &self,
+        raw: Vec<Spanned<RawBc>>,
+        model: Model,
+    ) -> Result<(Vec<Bc>, Vec<FluidBc>), InputError> {
+        /// A resolved kind: on the displacement or on the pore pressure.
+        enum Kind {
+            Solid(BcKind),
+            Fluid(FluidBcKind),
+        }
         let mut out = Vec::new();
+        let mut fluid = Vec::new();
         let mut seen: HashMap<(String, &'static str), usize> = HashMap::new();
         for sb in raw {
             let b = sb.into_inner();
@@ -1372,13 +2336,22 @@ impl Source<'_> {
             let type_index =
                 self.choice(&b.kind, "[[bc]] type", "boundary condition type", &BC_TYPES)?;
             let type_name = BC_TYPES[type_index];
+            let is_fluid = matches!(type_name, "pore_pressure" | "fluid_flux");
+            if is_fluid && model != Model::Biot {
+                return Err(self.err(
+                    &b.kind.span(),
+                    "[[bc]] type",
+                    biot_only(&format!("type = \"{type_name}\" is a condition"), model),
+                ));
+            }
             let components = [("ux", &b.ux), ("uy", &b.uy), ("uz", &b.uz)];
             let not_for = |key: &str, span: Range<usize>, allowed: &str| {
                 self.err(
                     &span,
                     &format!("[[bc]] {key}"),
                     format!(
-                        "not a key of a {type_name} condition (its keys: group, type, {allowed})"
+                        "not a key of a {type_name} condition (its keys: group, type, {allowed}, \
+                         function)"
                     ),
                 )
             };
@@ -1402,7 +2375,7 @@ impl Source<'_> {
                         "a displacement condition needs at least one of ux, uy, uz (m)",
                     ));
                 }
-                (BcKind::Displacement(values), locs)
+                (Kind::Solid(BcKind::Displacement(values)), locs)
             } else {
                 for (name, q) in components {
                     if let Some(q) = q {
@@ -1416,10 +2389,11 @@ impl Source<'_> {
                         "[[bc]] value",
                         format!(
                             "a {type_name} condition needs a value ({})",
-                            if type_name == "pressure" {
-                                "value = \"10 MPa\""
-                            } else {
-                                "value = [\"0 Pa\", \"-1 MPa\"]"
+                            match type_name {
+                                "pressure" => "value = \"10 MPa\"",
+                                "traction" => "value = [\"0 Pa\", \"-1 MPa\"]",
+                                "pore_pressure" => "value = \"1 MPa\"",
+                                _ => "value = \"1e-6 m/s\", the outward normal Darcy flux",
                             }
                         ),
                     ));
@@ -1428,7 +2402,27 @@ impl Source<'_> {
                 let kind = match (type_name, v.get_ref()) {
                     ("pressure", BcValue::Scalar(q)) => {
                         let q = Spanned::new(v.span(), q.clone());
-                        BcKind::Pressure(self.quantity(&q, units::PRESSURE, VALUE)?)
+                        Kind::Solid(BcKind::Pressure(self.quantity(
+                            &q,
+                            units::PRESSURE,
+                            VALUE,
+                        )?))
+                    }
+                    ("pore_pressure", BcValue::Scalar(q)) => {
+                        let q = Spanned::new(v.span(), q.clone());
+                        Kind::Fluid(FluidBcKind::PorePressure(self.quantity(
+                            &q,
+                            units::PRESSURE,
+                            VALUE,
+                        )?))
+                    }
+                    ("fluid_flux", BcValue::Scalar(q)) => {
+                        let q = Spanned::new(v.span(), q.clone());
+                        Kind::Fluid(FluidBcKind::FluidFlux(self.quantity(
+                            &q,
+                            units::VELOCITY,
+                            VALUE,
+                        )?))
                     }
                     ("traction", BcValue::Vector(qs)) => {
                         if qs.len() != 2 && qs.len() != 3 {
@@ -1445,7 +2439,7 @@ impl Source<'_> {
                             .iter()
                             .map(|q| self.quantity(q, units::PRESSURE, VALUE))
                             .collect::<Result<Vec<f64>, _>>()?;
-                        BcKind::Traction(t)
+                        Kind::Solid(BcKind::Traction(t))
                     }
                     ("pressure", BcValue::Vector(_)) => {
                         return Err(self.err(
@@ -1454,6 +2448,27 @@ impl Source<'_> {
                             format!(
                                 "expected one pressure (Pa) such as \"10 MPa\", got {} (for a \
                                  vector use type = \"traction\")",
+                                self.lit(&v.span())
+                            ),
+                        ))
+                    }
+                    ("pore_pressure", BcValue::Vector(_)) => {
+                        return Err(self.err(
+                            &v.span(),
+                            VALUE,
+                            format!(
+                                "expected one pore pressure (Pa) such as \"1 MPa\", got {}",
+                                self.lit(&v.span())
+                            ),
+                        ))
+                    }
+                    ("fluid_flux", BcValue::Vector(_)) => {
+                        return Err(self.err(
+                            &v.span(),
+                            VALUE,
+                            format!(
+                                "expected one outward normal Darcy flux (m/s) such as \
+                                 \"1e-6 m/s\", got {}",
                                 self.lit(&v.span())
                             ),
                         ))
@@ -1472,6 +2487,7 @@ impl Source<'_> {
                 };
                 (kind, [vloc, None, None])
             };
+            let function = self.function(&b.function, "[[bc]]", model)?;
             if let Some(line) = seen.insert((group.clone(), type_name), loc.line) {
                 return Err(InputError::at(
                     self.path,
@@ -1482,17 +2498,443 @@ impl Source<'_> {
                     ),
                 ));
             }
-            out.push(Bc {
-                group,
-                kind,
+            match kind {
+                Kind::Solid(kind) => out.push(Bc {
+                    group,
+                    kind,
+                    function,
+                    loc,
+                    component_locs,
+                }),
+                Kind::Fluid(kind) => fluid.push(Bc {
+                    group,
+                    kind,
+                    function,
+                    loc,
+                    component_locs,
+                }),
+            }
+        }
+        Ok((out, fluid))
+    }
+
+    /// `function = { type = ... }` of `table` (`[[bc]]`); `Constant` when absent.
+    fn function(
+        &self,
+        raw: &Option<Spanned<RawFunction>>,
+        table: &str,
+        model: Model,
+    ) -> Result<TimeFunction, InputError> {
+        let Some(sf) = raw else {
+            return Ok(TimeFunction::Constant);
+        };
+        let f = sf.get_ref();
+        let key = |k: &str| format!("{table} function.{k}");
+        let index = self.choice(&f.kind, &key("type"), "time function type", &FUNCTION_TYPES)?;
+        let name = FUNCTION_TYPES[index];
+        let allowed: &[&str] = match name {
+            "constant" => &[],
+            "ramp" => &["start", "end"],
+            "step" => &["at"],
+            _ => &["points"],
+        };
+        let given = [
+            ("start", f.start.as_ref().map(|q| q.span())),
+            ("end", f.end.as_ref().map(|q| q.span())),
+            ("at", f.at.as_ref().map(|q| q.span())),
+            ("points", f.points.as_ref().map(|p| p.span())),
+        ];
+        for (k, span) in given {
+            let Some(span) = span else { continue };
+            if !allowed.contains(&k) {
+                let keys: String = allowed.iter().map(|a| format!(", {a}")).collect();
+                return Err(self.err(
+                    &span,
+                    &key(k),
+                    format!("not a key of a {name} function (its keys: type{keys})"),
+                ));
+            }
+        }
+        if name != "constant" && model != Model::Biot {
+            return Err(self.err(
+                &f.kind.span(),
+                &key("type"),
+                format!(
+                    "a {name} function varies in time, which needs model = \"biot\" (this case \
+                     has model = \"{}\", one static solve)",
+                    model.as_str()
+                ),
+            ));
+        }
+        let time = |q: &Option<Spanned<Quantity>>, k: &str| match q {
+            Some(q) => self.quantity(q, units::TIME, &key(k)),
+            None => Ok(0.0),
+        };
+        Ok(match name {
+            "constant" => TimeFunction::Constant,
+            "ramp" => {
+                let start = time(&f.start, "start")?;
+                let Some(end_q) = &f.end else {
+                    return Err(self.err(
+                        &sf.span(),
+                        &key("end"),
+                        "required for a ramp function (the time it reaches 1, s)",
+                    ));
+                };
+                let end = self.quantity(end_q, units::TIME, &key("end"))?;
+                if end <= start {
+                    return Err(self.err(
+                        &end_q.span(),
+                        &key("end"),
+                        format!(
+                            "expected an end after start = {}, got {}",
+                            f.start
+                                .as_ref()
+                                .map_or_else(|| "0".to_string(), |q| self.lit(&q.span())),
+                            self.lit(&end_q.span())
+                        ),
+                    ));
+                }
+                TimeFunction::Ramp { start, end }
+            }
+            "step" => TimeFunction::Step {
+                at: time(&f.at, "at")?,
+            },
+            _ => {
+                const HINT: &str = "[time, value] points such as [[0, 0], [\"1 h\", 1.0]]";
+                let k = key("points");
+                let Some(points) = &f.points else {
+                    return Err(self.err(
+                        &sf.span(),
+                        &k,
+                        format!("required for a table function ({HINT})"),
+                    ));
+                };
+                if points.get_ref().len() < 2 {
+                    return Err(self.err(
+                        &points.span(),
+                        &k,
+                        format!("expected at least two {HINT}"),
+                    ));
+                }
+                let mut out: Vec<[f64; 2]> = Vec::new();
+                let mut prev: Option<&Spanned<Quantity>> = None;
+                for p in points.get_ref() {
+                    let [t_q, v_q] = p.get_ref().as_slice() else {
+                        return Err(self.err(
+                            &p.span(),
+                            &k,
+                            format!("expected a [time, value] pair, got {}", self.lit(&p.span())),
+                        ));
+                    };
+                    let t = self.quantity(t_q, units::TIME, &k)?;
+                    let v = self.quantity(v_q, units::DIMENSIONLESS, &k)?;
+                    if let (Some(last), Some(prev)) = (out.last(), prev) {
+                        if t <= last[0] {
+                            return Err(self.err(
+                                &t_q.span(),
+                                &k,
+                                format!(
+                                    "times must be strictly increasing: {} does not follow {}",
+                                    self.lit(&t_q.span()),
+                                    self.lit(&prev.span())
+                                ),
+                            ));
+                        }
+                    }
+                    out.push([t, v]);
+                    prev = Some(t_q);
+                }
+                TimeFunction::Table(out)
+            }
+        })
+    }
+
+    fn sources(
+        &self,
+        raw: Vec<Spanned<RawSource>>,
+        model: Model,
+    ) -> Result<Vec<Source>, InputError> {
+        let mut out = Vec::new();
+        for ss in raw {
+            let header = ss.span();
+            if model != Model::Biot {
+                return Err(self.err(
+                    &header,
+                    "[[source]]",
+                    biot_only("[[source]] is a table", model),
+                ));
+            }
+            let s = ss.into_inner();
+            let (place, loc) = self.point_or_group(&s.point, &s.group, "[[source]]", &header)?;
+            let rate = self.quantity(&s.rate, units::VOLUME_RATE, "[[source]] rate")?;
+            let function = self.function(&s.function, "[[source]]", model)?;
+            let (at, components) = match place {
+                Place::Point(x, n) => (SourceAt::Point(x), n),
+                Place::Group(g) => (SourceAt::Group(g), 0),
+            };
+            out.push(Source {
+                at,
+                rate,
+                function,
+                components,
                 loc,
-                component_locs,
             });
         }
         Ok(out)
     }
 
-    fn solver(&self, raw: Option<RawSolver>) -> Result<Solver, InputError> {
+    fn initial(&self, si: Spanned<RawInitial>, model: Model) -> Result<Initial, InputError> {
+        let header = si.span();
+        if model != Model::Biot {
+            return Err(self.err(
+                &header,
+                "[initial]",
+                biot_only("[initial] is a table", model),
+            ));
+        }
+        let i = si.into_inner();
+        let value = |q: &Option<Spanned<Quantity>>, dim: Dimension, key: &str| match q {
+            Some(q) => self.quantity(q, dim, key),
+            None => Ok(0.0),
+        };
+        let mut stress = [0.0; 6];
+        let mut stress_loc = None;
+        if let Some(s) = &i.stress {
+            const KEY: &str = "[initial] stress";
+            let n = s.get_ref().len();
+            if n != 3 && n != 6 {
+                return Err(self.err(
+                    &s.span(),
+                    KEY,
+                    format!(
+                        "expected [sxx, syy, szz] or [sxx, syy, szz, sxy, syz, sxz] (Pa), got {n} \
+                         components"
+                    ),
+                ));
+            }
+            for (v, q) in stress.iter_mut().zip(s.get_ref()) {
+                *v = self.quantity(q, units::STRESS, KEY)?;
+            }
+            stress_loc = Some(self.loc(&s.span(), KEY));
+        }
+        Ok(Initial {
+            pore_pressure: value(&i.pore_pressure, units::PRESSURE, "[initial] pore_pressure")?,
+            pore_pressure_gradient: value(
+                &i.pore_pressure_gradient,
+                units::FORCE_DENSITY,
+                "[initial] pore_pressure_gradient",
+            )?,
+            y_ref: value(&i.y_ref, units::LENGTH, "[initial] y_ref")?,
+            stress,
+            stress_loc,
+            loc: Some(self.loc(&header, "[initial]")),
+        })
+    }
+
+    fn time(
+        &self,
+        raw: Option<Spanned<RawTime>>,
+        physics: &Physics,
+    ) -> Result<Option<Time>, InputError> {
+        let st = match (raw, physics.model) {
+            (None, Model::Elasticity) => return Ok(None),
+            (None, Model::Biot) => {
+                let loc = Loc {
+                    key: "[time]".to_string(),
+                    ..physics.loc.clone()
+                };
+                return Err(InputError::at(
+                    self.path,
+                    &loc,
+                    "required table is missing: model = \"biot\" steps in time (give [time] \
+                     t_end and dt)",
+                ));
+            }
+            (Some(t), Model::Elasticity) => {
+                return Err(self.err(
+                    &t.span(),
+                    "[time]",
+                    format!(
+                        "{}; elasticity is one static solve",
+                        biot_only("[time] is a table", physics.model)
+                    ),
+                ))
+            }
+            (Some(t), Model::Biot) => t,
+        };
+        let t = st.into_inner();
+        let t_end = self.positive(&t.t_end, units::TIME, "[time] t_end")?;
+        const DT: &str = "[time] dt";
+        let dt = self.quantity(&t.dt, units::TIME, DT)?;
+        if dt <= 0.0 {
+            return Err(self.err(
+                &t.dt.span(),
+                DT,
+                format!("dt must be positive, got {}", self.lit(&t.dt.span())),
+            ));
+        }
+        let theta = match &t.theta {
+            Some(q) => {
+                const KEY: &str = "[time] theta";
+                let theta = self.quantity(q, units::DIMENSIONLESS, KEY)?;
+                if !(0.5..=1.0).contains(&theta) {
+                    return Err(self.err(
+                        &q.span(),
+                        KEY,
+                        format!(
+                            "theta must lie in [0.5, 1] (0.5: Crank-Nicolson, 1: backward \
+                             Euler), got {}",
+                            self.lit(&q.span())
+                        ),
+                    ));
+                }
+                theta
+            }
+            None => 1.0,
+        };
+        let output_every = match &t.output_every {
+            Some(n) => match usize::try_from(*n.get_ref()) {
+                Ok(n) if n >= 1 => Some(n),
+                _ => {
+                    return Err(self.err(
+                        &n.span(),
+                        "[time] output_every",
+                        format!(
+                            "expected a number of steps >= 1, got {}",
+                            self.lit(&n.span())
+                        ),
+                    ))
+                }
+            },
+            None => None,
+        };
+        let mut output_times: Vec<f64> = Vec::new();
+        let mut prev: Option<Range<usize>> = None;
+        for q in t.output_times.iter().flat_map(|ts| ts.get_ref()) {
+            const KEY: &str = "[time] output_times";
+            let v = self.quantity(q, units::TIME, KEY)?;
+            if !(v > 0.0 && v <= t_end) {
+                return Err(self.err(
+                    &q.span(),
+                    KEY,
+                    format!(
+                        "expected output times in (0, t_end] = (0, {} s], got {}",
+                        sig(t_end),
+                        self.lit(&q.span())
+                    ),
+                ));
+            }
+            if let (Some(last), Some(p)) = (output_times.last(), &prev) {
+                if v <= *last {
+                    return Err(self.err(
+                        &q.span(),
+                        KEY,
+                        format!(
+                            "output times must be increasing: {} does not follow {}",
+                            self.lit(&q.span()),
+                            self.lit(p)
+                        ),
+                    ));
+                }
+            }
+            output_times.push(v);
+            prev = Some(q.span());
+        }
+        let output_every = match output_every {
+            None if output_times.is_empty() => Some(1),
+            other => other,
+        };
+        Ok(Some(Time {
+            t_end,
+            dt,
+            theta,
+            output_every,
+            output_times,
+            loc: self.loc(&t.dt.span(), DT),
+        }))
+    }
+
+    fn probes(&self, raw: Vec<Spanned<RawProbe>>, model: Model) -> Result<Vec<Probe>, InputError> {
+        let mut out: Vec<Probe> = Vec::new();
+        let mut lines: HashMap<String, usize> = HashMap::new();
+        for sp in raw {
+            let header = sp.span();
+            let p = sp.into_inner();
+            const NAME: &str = "[[probe]] name";
+            let name = p.name.get_ref();
+            let span = p.name.span();
+            if name.is_empty()
+                || !name
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-'))
+            {
+                return Err(self.err(
+                    &span,
+                    NAME,
+                    format!(
+                        "expected a name of letters, digits, '_' and '-' (it names a \
+                         history.csv column), got {}",
+                        self.lit(&span)
+                    ),
+                ));
+            }
+            if HISTORY_COLUMNS.contains(&name.as_str()) || name.starts_with("crack_length_") {
+                return Err(self.err(
+                    &span,
+                    NAME,
+                    format!("\"{name}\" is a history.csv column of its own; choose another name"),
+                ));
+            }
+            let (line, _) = self.position(span.start);
+            if let Some(prev) = lines.insert(name.clone(), line) {
+                return Err(self.err(
+                    &span,
+                    NAME,
+                    format!("duplicated probe name \"{name}\": already used at line {prev}"),
+                ));
+            }
+            const FIELD: &str = "[[probe]] field";
+            let field = match self.choice(&p.field, FIELD, "probe field", &PROBE_FIELDS)? {
+                0 => ProbeField::Pressure,
+                i => ProbeField::Displacement(i - 1),
+            };
+            if field == ProbeField::Pressure && model != Model::Biot {
+                return Err(self.err(
+                    &p.field.span(),
+                    FIELD,
+                    biot_only("field \"pressure\" is a field", model),
+                ));
+            }
+            let (place, loc) = self.point_or_group(&p.point, &p.group, "[[probe]]", &header)?;
+            if let Some(k) = &p.kind {
+                const KIND: &str = "[[probe]] kind";
+                if matches!(place, Place::Point(..)) {
+                    return Err(self.err(
+                        &k.span(),
+                        KIND,
+                        "applies to group probes only (a point probe takes the value at the \
+                         point)",
+                    ));
+                }
+                self.choice(k, KIND, "probe kind", &PROBE_KINDS)?;
+            }
+            let (at, components) = match place {
+                Place::Point(x, n) => (ProbeAt::Point(x), n),
+                Place::Group(g) => (ProbeAt::Average(g), 0),
+            };
+            out.push(Probe {
+                name: name.clone(),
+                field,
+                at,
+                components,
+                loc,
+            });
+        }
+        Ok(out)
+    }
+
+    fn solver(&self, raw: Option<RawSolver>, model: Model) -> Result<Solver, InputError> {
         let (preset, table) = match raw {
             Some(s) => (s.preset, s.petsc),
             None => (None, None),
@@ -1500,8 +2942,20 @@ impl Source<'_> {
         let preset = match &preset {
             Some(p) => match self.choice(p, "[solver] preset", "preset", &PRESETS)? {
                 0 => Preset::Gamg,
-                _ => Preset::Direct,
+                1 => Preset::Direct,
+                _ if model != Model::Biot => {
+                    return Err(self.err(
+                        &p.span(),
+                        "[solver] preset",
+                        biot_only(
+                            "preset \"fieldsplit\" splits the fields u and p; it is a preset",
+                            model,
+                        ),
+                    ))
+                }
+                _ => Preset::Fieldsplit,
             },
+            None if model == Model::Biot => Preset::Fieldsplit,
             None => Preset::Gamg,
         };
         let mut petsc = Vec::new();

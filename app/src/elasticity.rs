@@ -7,6 +7,7 @@ use crate::config::{BcKind, Case};
 use crate::discretization::{Discretization, MeshEntities};
 use crate::exact::Reference;
 use crate::parallel::{agree, Fatal};
+use crate::regions::{constraints, owned_facets, per_cell};
 use crate::results::Results;
 use crate::solver;
 use crate::state::{LocalValues, MatSink, VecSink};
@@ -25,81 +26,6 @@ use porofrac_physics::materials::Elastic;
 use porofrac_physics::terms::{cell_stress, BodyForce, Elasticity, Pressure, Traction};
 use std::path::Path;
 use std::time::Instant;
-
-/// Elastic material of every cell, from the case's `[[material]]` tables.
-fn cell_materials(case: &Case, mesh: &Mesh) -> Result<Vec<Elastic>, Fatal> {
-    let mut mats: Vec<Option<Elastic>> = vec![None; mesh.cells.len()];
-    for m in &case.materials {
-        let e = Elastic::from_young_poisson(m.youngs_modulus, m.poisson_ratio)
-            .map_err(|err| Fatal::input(case.error_at(&m.loc, err.to_string())))?;
-        match &m.group {
-            None => mats.iter_mut().for_each(|x| *x = Some(e)),
-            Some(g) => {
-                let group = mesh.group(g).expect("groups were checked against the mesh");
-                for &c in &group.entities {
-                    mats[c] = Some(e);
-                }
-            }
-        }
-    }
-    if let Some(c) = mats.iter().position(|m| m.is_none()) {
-        let regions: Vec<&str> = mesh
-            .groups
-            .iter()
-            .filter(|g| g.dim == mesh.dim && g.entities.binary_search(&c).is_ok())
-            .map(|g| g.name.as_str())
-            .collect();
-        return Err(Fatal::input(format!(
-            "{}: cell {c} (in {}) has no [[material]]; give one for every region, or one without a group for all cells",
-            case.path.display(),
-            if regions.is_empty() { "no physical group".to_string() } else { format!("group {}", regions.join(", ")) }
-        )));
-    }
-    Ok(mats.into_iter().map(|m| m.unwrap()).collect())
-}
-
-/// Densities of the cells, kg/m^3.
-fn cell_densities(case: &Case, mesh: &Mesh) -> Vec<f64> {
-    let mut rho = vec![0.0; mesh.cells.len()];
-    for m in &case.materials {
-        match &m.group {
-            None => rho.iter_mut().for_each(|r| *r = m.density),
-            Some(g) => mesh
-                .group(g)
-                .expect("checked")
-                .entities
-                .iter()
-                .for_each(|&c| rho[c] = m.density),
-        }
-    }
-    rho
-}
-
-/// Owned constrained DOFs and their values from the displacement conditions.
-fn dirichlet(case: &Case, disc: &Discretization) -> (Vec<usize>, Vec<f64>) {
-    let owned = disc.dofs.owned_range(disc.rank);
-    let mut fixed: Vec<(usize, f64)> = Vec::new();
-    for bc in &case.bcs {
-        let BcKind::Displacement(components) = &bc.kind else {
-            continue;
-        };
-        let group = disc.mesh.group(&bc.group).expect("checked");
-        for node in disc.mesh.group_nodes(group) {
-            for (c, value) in components.iter().enumerate().take(disc.mesh.dim) {
-                if let (Some(v), Some(dof)) = (value, disc.dofs.dof(0, node, c)) {
-                    if owned.contains(&dof) {
-                        fixed.push((dof, *v));
-                    }
-                }
-            }
-        }
-    }
-    // A DOF in several groups keeps the value of the last condition naming it.
-    fixed.reverse();
-    fixed.sort_by_key(|&(d, _)| d);
-    fixed.dedup_by_key(|&mut (d, _)| d);
-    fixed.into_iter().unzip()
-}
 
 struct Timer(Vec<(String, f64)>, Instant);
 
@@ -127,8 +53,14 @@ pub fn run(
         vec![MeshField::new("displacement", dim, Support::AllNodes)],
     )?;
     let (mesh, dofs, rank) = (&disc.mesh, &disc.dofs, disc.rank);
-    let materials = agree(world, cell_materials(case, mesh))?;
-    let density = cell_densities(case, mesh);
+    let materials = agree(
+        world,
+        per_cell(case, mesh, |m| {
+            Elastic::from_young_poisson(m.youngs_modulus, m.poisson_ratio)
+                .map_err(|e| e.to_string())
+        }),
+    )?;
+    let density = agree(world, per_cell(case, mesh, |m| Ok(m.density)))?;
     timer.lap("partition");
 
     // Discretisation seen by the physics crate: the rank's own cells and boundary facets.
@@ -166,7 +98,7 @@ pub fn run(
     let mut residual = Vector::new_mpi(petsc, n_local, n_global)?;
 
     // u0: the Dirichlet values on constrained DOFs, zero elsewhere.
-    let (fixed, fixed_values) = dirichlet(case, &disc);
+    let (fixed, fixed_values) = constraints(case, &disc, 0.0);
     u.set_values(&fixed, &fixed_values, InsertMode::Insert)?;
     u.assemble()?;
     u.ghost_update()?;
@@ -179,18 +111,13 @@ pub fn run(
             &set,
             &fields,
             &u0,
+            None,
             &volume_terms,
             &mut VecSink(&mut residual),
         )
         .map_err(fail)?;
         for bc in &case.bcs {
-            let group = mesh.group(&bc.group).expect("checked");
-            let mine: Vec<usize> = group
-                .entities
-                .iter()
-                .copied()
-                .filter(|&f| disc.owns_facet(f))
-                .collect();
+            let mine = owned_facets(&disc, &bc.group);
             let fset = FacetSet {
                 coords: &mesh.coords,
                 topology: &facets,
@@ -216,8 +143,15 @@ pub fn run(
             )
             .map_err(fail)?;
         }
-        assemble_jacobian(&set, &fields, &u0, &volume_terms, &mut MatSink(&mut jac))
-            .map_err(fail)?;
+        assemble_jacobian(
+            &set,
+            &fields,
+            &u0,
+            None,
+            &volume_terms,
+            &mut MatSink(&mut jac),
+        )
+        .map_err(fail)?;
         Ok(())
     })();
     agree(world, assembled)?;
@@ -234,7 +168,7 @@ pub fn run(
     jac.set_near_null_space_rigid_body(&coords)?;
     timer.lap("assembly");
 
-    solver::apply_options(case.solver.preset.as_str(), &case.petsc_options())?;
+    solver::apply_options(&[], case.solver.preset.as_str(), &case.petsc_options())?;
     let mut ksp = solver::LinearSolver::new(petsc, &jac)?;
     timer.lap("solver_setup");
     let (du, report) = ksp.solve(&rhs)?;
@@ -284,7 +218,7 @@ pub fn run(
         .iter()
         .flat_map(|s| s.iter().flatten().copied())
         .collect();
-    let mut results = Results::create(world, &disc, out_dir, &case.name)?;
+    let mut results = Results::create(world, petsc, &disc, out_dir, &case.name)?;
     results.write_step(
         0.0,
         &[("displacement", 0, &state)],

@@ -229,7 +229,10 @@ mod tests {
         // Early (T_v = 1e-4) the interior still carries p0: the boundary layer is sqrt(T_v) H deep.
         let t_early = 1e-4 * c.height * c.height / c.cv;
         assert!((c.pressure(0.5 * c.height, t_early) - c.p0).abs() < 1e-9 * c.p0);
-        assert!(c.pressure(0.0, t_early).abs() < 1e-12 * c.p0, "the top is drained");
+        assert!(
+            c.pressure(0.0, t_early).abs() < 1e-12 * c.p0,
+            "the top is drained"
+        );
         let u_early = (c.settlement(t_early) - c.s0) / (c.s_inf - c.s0);
         assert!((u_early - (4e-4 / PI).sqrt()).abs() < 1e-6, "U = {u_early}");
         // Late (T_v = 5): consolidated.
@@ -246,7 +249,11 @@ mod tests {
         let t = |tv: f64| tv * c.height * c.height / c.cv;
         let u = |tv: f64| (c.settlement(t(tv)) - c.s0) / (c.s_inf - c.s0);
         assert!((u(0.2) - 0.504).abs() < 1e-3, "U(0.2) = {}", u(0.2));
-        assert!((u(0.05) - (4.0 * 0.05 / PI).sqrt()).abs() < 1e-4, "U(0.05) = {}", u(0.05));
+        assert!(
+            (u(0.05) - (4.0 * 0.05 / PI).sqrt()).abs() < 1e-4,
+            "U(0.05) = {}",
+            u(0.05)
+        );
     }
 
     #[test]

@@ -1,13 +1,16 @@
 //! porofrac application library: the case schema and its units, the drivers that turn a case
 //! into PETSc solves, and the HDF5/XDMF output.
 
+pub mod biot;
 pub mod commands;
 pub mod config;
 pub mod discretization;
 pub mod elasticity;
 pub mod exact;
+pub mod history;
 pub mod output;
 pub mod parallel;
+pub mod regions;
 pub mod results;
 pub mod solver;
 pub mod state;

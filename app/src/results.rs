@@ -7,6 +7,7 @@ use crate::parallel::{Fatal, EXIT_RUNTIME};
 use mpi::collective::SystemOperation;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
+use petsc::Petsc;
 use porofrac_mesh::CellKind;
 use porofrac_physics::assembly::DofValues;
 use std::path::Path;
@@ -20,9 +21,11 @@ pub struct Results<'a> {
 }
 
 impl<'a> Results<'a> {
-    /// Creates `<out_dir>/<name>.h5` and writes the mesh. Collective.
+    /// Creates `<out_dir>/<name>.h5` and writes the mesh. Collective; `world` is the communicator
+    /// `petsc` was initialised on, and the results are closed before `petsc` is finalised.
     pub fn create(
         world: &'a SimpleCommunicator,
+        petsc: &Petsc,
         disc: &'a Discretization,
         out_dir: &Path,
         name: &str,
@@ -59,6 +62,7 @@ impl<'a> Results<'a> {
         };
         let writer = Writer::create(
             world,
+            petsc,
             out_dir,
             name,
             cell_type,

@@ -14,6 +14,21 @@ pub fn preset_options(preset: &str) -> &'static [(&'static str, &'static str)] {
             ("pc_type", "lu"),
             ("pc_factor_mat_solver_type", "mumps"),
         ],
+        // Coupled u-p systems: FGMRES on a full Schur-complement factorisation, AMG on the
+        // displacement block, BoomerAMG on the pressure Schur complement (selfp approximation).
+        "fieldsplit" => &[
+            ("ksp_type", "fgmres"),
+            ("ksp_rtol", "1e-10"),
+            ("ksp_max_it", "500"),
+            ("pc_type", "fieldsplit"),
+            ("pc_fieldsplit_type", "schur"),
+            ("pc_fieldsplit_schur_fact_type", "full"),
+            ("pc_fieldsplit_schur_precondition", "selfp"),
+            ("fieldsplit_u_ksp_type", "preonly"),
+            ("fieldsplit_u_pc_type", "gamg"),
+            ("fieldsplit_p_ksp_type", "preonly"),
+            ("fieldsplit_p_pc_type", "hypre"),
+        ],
         // CG + smoothed-aggregation GAMG; the rigid-body near-null space is attached to the matrix.
         // The relative tolerance applies to the true (unpreconditioned) residual.
         _ => &[
@@ -26,18 +41,28 @@ pub fn preset_options(preset: &str) -> &'static [(&'static str, &'static str)] {
     }
 }
 
-/// Puts the preset and the case's `[solver.petsc]` options (names with the leading dash) into
-/// PETSc's database, except those given on the command line (already in the database from
-/// PetscInitialize), which win.
-pub fn apply_options(preset: &str, case_options: &[(String, Option<String>)]) -> petsc::Result<()> {
-    let mut merged: Vec<(String, Option<String>)> = preset_options(preset)
+/// Newton for time-dependent problems that are linear (Biot without cracks): one full Newton step
+/// solves them, so no line search.
+pub const LINEAR_NEWTON: &[(&str, &str)] =
+    &[("snes_type", "newtonls"), ("snes_linesearch_type", "basic")];
+
+/// Puts the model's defaults, the preset and the case's `[solver.petsc]` options (names with the
+/// leading dash) into PETSc's database, in that order of precedence, except those given on the
+/// command line (already in the database from PetscInitialize), which win.
+pub fn apply_options(
+    model_defaults: &[(&str, &str)],
+    preset: &str,
+    case_options: &[(String, Option<String>)],
+) -> petsc::Result<()> {
+    let defaults = model_defaults
         .iter()
-        .map(|(k, v)| (format!("-{k}"), Some(v.to_string())))
-        .collect();
-    for (k, v) in case_options {
-        match merged.iter_mut().find(|(mk, _)| mk == k) {
-            Some(entry) => entry.1 = v.clone(),
-            None => merged.push((k.clone(), v.clone())),
+        .chain(preset_options(preset))
+        .map(|(k, v)| (format!("-{k}"), Some(v.to_string())));
+    let mut merged: Vec<(String, Option<String>)> = Vec::new();
+    for (k, v) in defaults.chain(case_options.iter().cloned()) {
+        match merged.iter_mut().find(|(mk, _)| *mk == k) {
+            Some(entry) => entry.1 = v,
+            None => merged.push((k, v)),
         }
     }
     for (name, value) in merged {

@@ -14,6 +14,11 @@ pub struct IndexSet {
 impl IndexSet {
     /// A general index set holding this rank's `idx` (global indices, copied).
     pub fn new_general(_p: &Petsc, idx: &[usize]) -> Result<Self> {
+        Self::create_general(idx)
+    }
+
+    /// [`IndexSet::new_general`] for callers that know PETSc is alive without a `&Petsc`.
+    pub(crate) fn create_general(idx: &[usize]) -> Result<Self> {
         let mut raw: sys::IS = std::ptr::null_mut();
         with_ints(idx, |v| {
             let n = crate::to_int(v.len())?;
@@ -33,6 +38,21 @@ impl IndexSet {
             raw,
             _not_send: NotSend::default(),
         })
+    }
+
+    /// Sets the block size: the indices are rows of `bs` (e.g. the nodes of a cell, see
+    /// [`crate::Viewer::write_index_set`]); the local size must be a multiple of it.
+    pub fn set_block_size(&mut self, bs: usize) -> Result<()> {
+        // SAFETY: `self.raw` is a valid IS.
+        unsafe { chk!(ISSetBlockSize(self.raw, crate::to_int(bs)?)) }
+    }
+
+    /// Block size (1 unless set).
+    pub fn block_size(&self) -> Result<usize> {
+        let mut bs = 0;
+        // SAFETY: `self.raw` is a valid IS; `bs` is written.
+        unsafe { chk!(ISGetBlockSize(self.raw, &mut bs))? };
+        Ok(to_usize(bs))
     }
 
     /// Number of indices on this rank.

@@ -47,14 +47,18 @@ mod init;
 mod ksp;
 mod matrix;
 pub mod options;
+mod snes;
 mod vector;
+mod viewer;
 
 pub use error::{Error, Result};
 pub use index_set::IndexSet;
 pub use init::Petsc;
 pub use ksp::Ksp;
 pub use matrix::{MatInfo, Matrix};
+pub use snes::{Snes, SnesKsp};
 pub use vector::Vector;
+pub use viewer::{hdf5_version, Viewer};
 
 /// Re-export of the raw bindings, for what this layer does not cover (`unsafe` to use).
 pub use petsc_sys as sys;

@@ -3,6 +3,10 @@
 //! PETSc's pkg-config file (`PETSc.pc`, Debian's PETSc 3.18) does not carry the MPI include path, so the
 //! OpenMPI one (`ompi-c`) is added. MPI types are not generated here: they are blocklisted and taken
 //! from `mpi-sys` (see `src/lib.rs`), so an rsmpi communicator passes straight into PETSc.
+//!
+//! `petscviewerhdf5.h` includes `hdf5.h`, so the include path of the parallel HDF5 PETSc is built
+//! with (`hdf5-openmpi`) is added too, and that library is linked for the one HDF5 function bound
+//! directly (`H5get_libversion`); it is the same shared library PETSc itself loads.
 
 use std::env;
 use std::path::PathBuf;
@@ -20,6 +24,10 @@ fn main() {
         .cargo_metadata(false)
         .probe("ompi-c")
         .expect("pkg-config could not find ompi-c (Debian: apt-get install libopenmpi-dev)");
+    // Never the serial libhdf5: PETSc is linked with the OpenMPI build.
+    let hdf5 = pkg_config::Config::new().probe("hdf5-openmpi").expect(
+        "pkg-config could not find hdf5-openmpi (Debian: apt-get install libhdf5-openmpi-dev)",
+    );
 
     let mut builder = bindgen::Builder::default()
         .header("wrapper.h")
@@ -73,6 +81,10 @@ fn main() {
     ] {
         builder = builder.allowlist_type(name).allowlist_var(name);
     }
+    // PETSc's HDF5 viewer (PetscViewerHDF5*, PetscFileMode and its FILE_MODE_* constants) matches
+    // the prefixes above; bindgen brings HDF5's `hid_t` in as a dependency. The only HDF5 function
+    // bound is the version of the library PETSc writes with (`porofrac info`).
+    builder = builder.allowlist_function("H5get_libversion");
     // MPI types come from mpi-sys: blocking them here makes the generated code refer to
     // `MPI_Comm` etc. by name, and `src/lib.rs` brings mpi-sys's definitions into scope.
     builder = builder
@@ -82,7 +94,12 @@ fn main() {
         .blocklist_item("ompi_.*")
         .blocklist_function("MPI_.*");
 
-    for path in petsc.include_paths.iter().chain(ompi.include_paths.iter()) {
+    for path in petsc
+        .include_paths
+        .iter()
+        .chain(ompi.include_paths.iter())
+        .chain(hdf5.include_paths.iter())
+    {
         builder = builder.clang_arg(format!("-I{}", path.display()));
     }
     for (name, value) in &petsc.defines {

@@ -3,3 +3,5 @@
 #include <petscsnes.h>
 #include <petscksp.h>
 #include <petscdm.h>
+/* PETSc's HDF5 viewer; includes hdf5.h (the OpenMPI build PETSc is linked with). */
+#include <petscviewerhdf5.h>

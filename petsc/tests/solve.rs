@@ -20,7 +20,7 @@ use std::os::fd::AsRawFd;
 
 use mpi::collective::SystemOperation;
 use mpi::traits::*;
-use petsc::{options, Error, IndexSet, InsertMode, Ksp, Matrix, Petsc, Vector};
+use petsc::{options, Error, IndexSet, InsertMode, Ksp, Matrix, Petsc, Vector, Viewer};
 
 type Check = Result<(), String>;
 type CheckFn = fn(&Ctx) -> Check;
@@ -615,6 +615,274 @@ fn check_fieldsplit(ctx: &Ctx) -> Check {
     Ok(())
 }
 
+/// Debian's python with h5py (DESIGN.md s.2; the `python3` first on PATH does not see it).
+const PYTHON: &str = "/usr/bin/python3";
+
+/// Prints every dataset of an HDF5 file as `path|shape|dtype|values` and every attribute as
+/// `@path|name|values`, one per line (h5py: a read-back independent of PETSc; `repr` of a float
+/// round-trips exactly).
+const H5_LIST: &str = r#"
+import sys, h5py, numpy as np
+with h5py.File(sys.argv[1], "r") as f:
+    def show(name, obj):
+        for k, v in obj.attrs.items():
+            print(f"@/{name}|{k}|{np.asarray(v).ravel().tolist()}")
+        if isinstance(obj, h5py.Dataset):
+            vals = ",".join(repr(x) for x in obj[()].ravel().tolist())
+            print(f"/{name}|{'x'.join(map(str, obj.shape))}|{obj.dtype.str}|{vals}")
+    f.visititems(show)
+"#;
+
+/// One dataset as h5py sees it.
+struct Dataset {
+    shape: String,
+    dtype: String,
+    values: Vec<f64>,
+}
+
+/// Runs [`H5_LIST`] on `path`: datasets by path, attributes by `(path, name)`.
+#[allow(clippy::type_complexity)]
+fn h5_list(
+    path: &std::path::Path,
+) -> Result<
+    (
+        std::collections::BTreeMap<String, Dataset>,
+        std::collections::BTreeMap<(String, String), String>,
+    ),
+    String,
+> {
+    let out = std::process::Command::new(PYTHON)
+        .args(["-c", H5_LIST])
+        .arg(path)
+        .output()
+        .map_err(|e| format!("cannot run {PYTHON}: {e}"))?;
+    if !out.status.success() {
+        return Err(format!(
+            "h5py could not read {}: {}",
+            path.display(),
+            String::from_utf8_lossy(&out.stderr)
+        ));
+    }
+    let mut sets = std::collections::BTreeMap::new();
+    let mut attrs = std::collections::BTreeMap::new();
+    for line in String::from_utf8_lossy(&out.stdout).lines() {
+        let f: Vec<&str> = line.split('|').collect();
+        if let Some(obj) = f[0].strip_prefix('@') {
+            attrs.insert((obj.to_string(), f[1].to_string()), f[2].to_string());
+        } else {
+            let values = f[3]
+                .split(',')
+                .filter(|v| !v.is_empty())
+                .map(|v| v.parse::<f64>().map_err(|e| format!("{line}: {e}")))
+                .collect::<Result<Vec<f64>, String>>()?;
+            sets.insert(
+                f[0].to_string(),
+                Dataset {
+                    shape: f[1].to_string(),
+                    dtype: f[2].to_string(),
+                    values,
+                },
+            );
+        }
+    }
+    Ok((sets, attrs))
+}
+
+/// Rows `[offset, offset + count)` of `n` for this rank; on 3 or more ranks rank 1 owns none
+/// (an empty rank takes part in every collective write without data).
+fn uneven_split(ctx: &Ctx, n: usize) -> (usize, usize) {
+    let owns = |r: usize| !(ctx.size >= 3 && r == 1);
+    let owners = (0..ctx.size).filter(|&r| owns(r)).count();
+    let before = (0..ctx.rank).filter(|&r| owns(r)).count();
+    let lo = n * before / owners;
+    if !owns(ctx.rank) {
+        return (lo, 0);
+    }
+    (lo, n * (before + 1) / owners - lo)
+}
+
+/// The HDF5 viewer: collective transfers, dataset shapes and types, every rank's rows where they
+/// belong (read back with h5py and with VecLoad), attributes and groups.
+fn check_viewer(ctx: &Ctx) -> Check {
+    let world = mpi::topology::SimpleCommunicator::world();
+    // One file for all ranks, named after rank 0's process.
+    let mut pid = std::process::id();
+    world.process_at_rank(0).broadcast_into(&mut pid);
+    let dir = std::env::temp_dir().join(format!("petsc-solve-viewer-{pid}-{}", ctx.size));
+    if ctx.rank == 0 {
+        std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    }
+    world.barrier();
+    let path = dir.join("viewer.h5");
+
+    const ROWS: usize = 17;
+    let scalar = |i: usize| 1.5 * i as f64 - 3.0;
+    let vec3 = |i: usize, c: usize| 10.0 * i as f64 + c as f64 + 0.25;
+    let conn = |i: usize, k: usize| 1000 * i + 7 * k + 1;
+    let (offset, count) = uneven_split(ctx, ROWS);
+    let rows = offset..offset + count;
+    {
+        let mut v = p(Viewer::hdf5_create(&ctx.petsc, &path))?;
+        ensure!(p(v.is_collective())?, "transfers are not collective");
+        p(v.push_group("/g"))?;
+        let s: Vec<f64> = rows.clone().map(scalar).collect();
+        p(v.write_rows("scalar", 1, &s))?;
+        let r3: Vec<f64> = rows
+            .clone()
+            .flat_map(|i| (0..3).map(move |c| vec3(i, c)))
+            .collect();
+        p(v.write_rows("vec3", 3, &r3))?;
+        let idx: Vec<usize> = rows
+            .clone()
+            .flat_map(|i| (0..4).map(move |k| conn(i, k)))
+            .collect();
+        p(v.write_index_rows("conn", 4, &idx))?;
+        let ids: Vec<usize> = rows.clone().collect();
+        p(v.write_index_rows("ids", 1, &ids))?;
+        // A PETSc vector with block size 2 (the default split of PETSC_DECIDE).
+        let (nl, lo) = ctx.split(ROWS);
+        let mut x = p(Vector::new_mpi(&ctx.petsc, 2 * nl, 2 * ROWS))?;
+        p(x.set_block_size(2))?;
+        p(x.with_array_mut(|a| {
+            for (k, e) in a.iter_mut().enumerate() {
+                *e = (2 * lo + k) as f64;
+            }
+        }))?;
+        p(v.write_vec(&x, "pairs"))?;
+        p(v.pop_group())?;
+        p(v.write_attribute_f64("/g", "time", 0.25))?;
+        // An attribute on a group that does not exist yet creates it; nested groups too.
+        p(v.write_attribute_f64("/h", "time", -1e-300))?;
+        p(v.push_group("/a/b"))?;
+        p(v.write_rows("deep", 1, &s))?;
+        p(v.pop_group())?;
+        ensure!(v.write_rows("bad", 2, &[1.0]).is_err(), "odd row accepted");
+        p(v.flush())?;
+        p(v.close())?;
+    }
+
+    // PETSc's own reading: VecLoad splits the rows with PETSC_DECIDE and keeps the block size.
+    {
+        let mut v = p(Viewer::hdf5_open_read(&ctx.petsc, &path))?;
+        ensure!(
+            p(v.read_attribute_f64("/g", "time"))? == 0.25,
+            "time attribute"
+        );
+        p(v.push_group("/g"))?;
+        let x = p(v.read_vec(&ctx.petsc, "vec3"))?;
+        ensure!(p(x.global_size())? == 3 * ROWS, "vec3 size");
+        ensure!(p(x.block_size())? == 3, "vec3 block size");
+        let (lo, _) = p(x.ownership_range())?;
+        let bad = p(x.with_array(|a| {
+            a.iter()
+                .enumerate()
+                .find(|&(k, &e)| e != vec3((lo + k) / 3, (lo + k) % 3))
+                .map(|(k, &e)| (lo + k, e))
+        }))?;
+        ensure!(bad.is_none(), "VecLoad: entry {bad:?}");
+        let y = p(v.read_vec(&ctx.petsc, "scalar"))?;
+        ensure!(
+            p(y.global_size())? == ROWS && p(y.block_size())? == 1,
+            "scalar layout"
+        );
+        ensure!(
+            v.read_vec(&ctx.petsc, "missing").is_err(),
+            "missing dataset"
+        );
+        p(v.pop_group())?;
+    }
+
+    if ctx.rank == 0 {
+        let (sets, attrs) = h5_list(&path)?;
+        let get = |name: &str| {
+            sets.get(name)
+                .ok_or_else(|| format!("{name} missing; file has {:?}", sets.keys()))
+        };
+        let d = get("/g/scalar")?;
+        ensure!(
+            d.shape == "17" && d.dtype == "<f8",
+            "scalar {} {}",
+            d.shape,
+            d.dtype
+        );
+        ensure!(
+            d.values.iter().enumerate().all(|(i, &x)| x == scalar(i)),
+            "scalar rows {:?}",
+            d.values
+        );
+        let d = get("/g/vec3")?;
+        ensure!(
+            d.shape == "17x3" && d.dtype == "<f8",
+            "vec3 {} {}",
+            d.shape,
+            d.dtype
+        );
+        ensure!(
+            d.values
+                .iter()
+                .enumerate()
+                .all(|(k, &x)| x == vec3(k / 3, k % 3)),
+            "vec3 rows {:?}",
+            d.values
+        );
+        let d = get("/g/conn")?;
+        ensure!(
+            d.shape == "17x4" && d.dtype == "<i4",
+            "conn {} {}",
+            d.shape,
+            d.dtype
+        );
+        ensure!(
+            d.values
+                .iter()
+                .enumerate()
+                .all(|(k, &x)| x == conn(k / 4, k % 4) as f64),
+            "conn rows {:?}",
+            d.values
+        );
+        // ISView writes 2-D rows even for block size 1.
+        let d = get("/g/ids")?;
+        ensure!(
+            d.shape == "17x1" && d.dtype == "<i4",
+            "ids {} {}",
+            d.shape,
+            d.dtype
+        );
+        ensure!(
+            d.values.iter().enumerate().all(|(k, &x)| x == k as f64),
+            "ids rows {:?}",
+            d.values
+        );
+        let d = get("/g/pairs")?;
+        ensure!(
+            d.shape == "17x2" && d.dtype == "<f8",
+            "pairs {} {}",
+            d.shape,
+            d.dtype
+        );
+        ensure!(
+            d.values.iter().enumerate().all(|(k, &x)| x == k as f64),
+            "pairs {:?}",
+            d.values
+        );
+        ensure!(get("/a/b/deep")?.values.len() == ROWS, "nested group");
+        let time = |g: &str| attrs.get(&(g.to_string(), "time".to_string())).cloned();
+        ensure!(
+            time("/g").as_deref() == Some("[0.25]"),
+            "/g time {:?}",
+            time("/g")
+        );
+        ensure!(
+            time("/h").as_deref() == Some("[-1e-300]"),
+            "/h time {:?}",
+            time("/h")
+        );
+        ensure!(attrs.len() == 2, "unexpected attributes {attrs:?}");
+        std::fs::remove_dir_all(&dir).map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
 /// [`assemble_laplacian`] without the final assembly (several fields into one matrix).
 fn add_laplacian(
     ctx: &Ctx,
@@ -668,7 +936,7 @@ fn main() {
         size: world.size() as usize,
     };
 
-    let checks: [(&str, CheckFn); 8] = [
+    let checks: [(&str, CheckFn); 9] = [
         ("version_and_init", check_version_and_init),
         ("options", check_options),
         ("poisson_cg_jacobi", check_poisson),
@@ -677,6 +945,7 @@ fn main() {
         ("dirichlet_zero_rows_columns", check_dirichlet),
         ("rigid_body_near_null_space", check_rigid_body),
         ("fieldsplit_is", check_fieldsplit),
+        ("hdf5_viewer", check_viewer),
     ];
     let (mut passed, mut failed) = (0, 0);
     for (name, check) in checks {

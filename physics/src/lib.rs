@@ -2,7 +2,8 @@
 //! assembly of residuals and Jacobians for porofrac (DESIGN.md sections 3 and 4).
 //!
 //! SI units throughout: coordinates in m, stresses and moduli in Pa, force densities in
-//! N/m^3, tractions in Pa. Tension is positive.
+//! N/m^3, tractions in Pa, pore pressure in Pa (positive compressing the fluid),
+//! permeability in m^2, viscosity in Pa s, time in s. Tension is positive.
 //!
 //! - [`fe`]: shape functions on the cell kinds of `porofrac-mesh` (gmsh node order),
 //!   quadrature, isoparametric tabulation of cells and facets.
@@ -13,8 +14,10 @@
 //!   and [`assembly::VectorSink`] (implemented by the app for PETSc), plus
 //!   post-processing integrals.
 //! - [`terms`]: kernels bound to materials and loads as [`assembly::VolumeTerm`] and
-//!   [`assembly::BoundaryTerm`] (elasticity, body force, traction, pressure) and stress
-//!   post-processing.
+//!   [`assembly::BoundaryTerm`] (elasticity, body force, traction, pressure; Biot
+//!   poroelasticity: coupling, storage, strain rate, Darcy, fluid source and flux) and
+//!   stress / Darcy-velocity post-processing. Transient terms read the state at t_n, dt
+//!   and theta from an [`assembly::TimeLevel`].
 //!
 //! Element topology (node order, edges, facets) is `porofrac-mesh`'s [`fe::CellKind`].
 //! No dependency on PETSc or MPI, and no use of the mesh itself: the app adapts its mesh,

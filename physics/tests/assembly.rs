@@ -28,10 +28,10 @@ fn check_jv(set: &CellSet<'_>, fields: &[Field<'_>], terms: &[&dyn VolumeTerm], 
     let v: Vec<f64> = (0..n).map(|i| 1e-4 * hash01(i + 7919)).collect();
     let uv: Vec<f64> = u.iter().zip(&v).map(|(a, b)| a + b).collect();
     let (mut r0, mut r1) = (vec![0.0; n], vec![0.0; n]);
-    assemble_residual(set, fields, &u, terms, &mut r0).unwrap();
-    assemble_residual(set, fields, &uv, terms, &mut r1).unwrap();
+    assemble_residual(set, fields, &u, None, terms, &mut r0).unwrap();
+    assemble_residual(set, fields, &uv, None, terms, &mut r1).unwrap();
     let mut j = DenseMatrix::zeros(n, n);
-    assemble_jacobian(set, fields, &u, terms, &mut j).unwrap();
+    assemble_jacobian(set, fields, &u, None, terms, &mut j).unwrap();
     let jv: Vec<f64> = (0..n)
         .map(|i| (0..n).map(|k| j.get(i, k) * v[k]).sum())
         .collect();
@@ -182,6 +182,7 @@ fn taylor_hood_pair_blocks() {
             &set,
             &fields,
             &vec![0.0; (dim + 1) * nn],
+            None,
             &[&elastic, &coupling, &flow],
             &mut s,
         )
@@ -213,7 +214,7 @@ fn sink_errors_and_bad_cells_are_reported() {
             Err(format!("PETSc error 63 at row {}", rows[0]))
         }
     }
-    match assemble_jacobian(&set, &fields, &u, &[&elastic], &mut Failing) {
+    match assemble_jacobian(&set, &fields, &u, None, &[&elastic], &mut Failing) {
         Err(AssemblyError::Sink(msg)) => assert!(msg.contains("PETSc error 63")),
         other => panic!("{other:?}"),
     }
@@ -223,7 +224,7 @@ fn sink_errors_and_bad_cells_are_reported() {
     bad.cells.swap(5 * 3 + 1, 5 * 3 + 2);
     let set_bad = bad.cell_set(&ids);
     let mut r = vec![0.0; u.len()];
-    let err = assemble_residual(&set_bad, &fields, &u, &[&elastic], &mut r).unwrap_err();
+    let err = assemble_residual(&set_bad, &fields, &u, None, &[&elastic], &mut r).unwrap_err();
     assert!(
         matches!(
             err,
@@ -235,6 +236,6 @@ fn sink_errors_and_bad_cells_are_reported() {
 
     // A term testing a field that was not given.
     let wrong = Elasticity::new(mat).on_field(1);
-    let err = assemble_residual(&set, &fields, &u, &[&wrong], &mut r).unwrap_err();
+    let err = assemble_residual(&set, &fields, &u, None, &[&wrong], &mut r).unwrap_err();
     assert!(matches!(err, AssemblyError::Setup(_)), "{err:?}");
 }

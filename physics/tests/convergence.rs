@@ -100,9 +100,9 @@ fn manufactured_solution_converges_at_order_3() {
         let terms: [&dyn VolumeTerm; 2] = [&elastic, &body];
         let u0 = vec![0.0; ndof];
         let mut r = vec![0.0; ndof];
-        assemble_residual(&set, &fields, &u0, &terms, &mut r).unwrap();
+        assemble_residual(&set, &fields, &u0, None, &terms, &mut r).unwrap();
         let mut jac = Triplets::default();
-        assemble_jacobian(&set, &fields, &u0, &terms, &mut jac).unwrap();
+        assemble_jacobian(&set, &fields, &u0, None, &terms, &mut jac).unwrap();
         let k = Csr::from_triplets(ndof, jac.0);
         let fixed: Vec<bool> = (0..ndof).map(|d| mesh.on_boundary[d / 2]).collect();
         let du = solve_free(&k, &r, &fixed);
@@ -124,7 +124,7 @@ fn gravity_constructor_and_quadrature_override() {
     let fine = BodyForce::gravity(|_| 2500.0, [0.0, -9.81, 0.0]).with_quadrature_degree(6);
     for body in [&plain as &dyn VolumeTerm, &fine] {
         let mut r = vec![0.0; 2 * mesh.coords.len()];
-        assemble_residual(&set, &fields, &vec![0.0; r.len()], &[body], &mut r).unwrap();
+        assemble_residual(&set, &fields, &vec![0.0; r.len()], None, &[body], &mut r).unwrap();
         let fy: f64 = r.iter().skip(1).step_by(2).sum();
         let fx: f64 = r.iter().step_by(2).sum();
         assert!(

@@ -55,7 +55,7 @@ fn patch(mesh: &Mesh) {
 
     // 1. Residual of interior DOFs vanishes.
     let mut r = vec![0.0; nn * dim];
-    assemble_residual(&set, &fields, &u, &terms, &mut r).unwrap();
+    assemble_residual(&set, &fields, &u, None, &terms, &mut r).unwrap();
     let scale = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     assert!(scale > 0.0);
     let mut worst = 0.0f64;
@@ -100,9 +100,9 @@ fn patch(mesh: &Mesh) {
         .map(|d| if fixed[d] { u[d] } else { 0.0 })
         .collect();
     let mut r0 = vec![0.0; nn * dim];
-    assemble_residual(&set, &fields, &u0, &terms, &mut r0).unwrap();
+    assemble_residual(&set, &fields, &u0, None, &terms, &mut r0).unwrap();
     let mut jac = Triplets::default();
-    assemble_jacobian(&set, &fields, &u0, &terms, &mut jac).unwrap();
+    assemble_jacobian(&set, &fields, &u0, None, &terms, &mut jac).unwrap();
     let k = Csr::from_triplets(nn * dim, jac.0);
     let du = solve_free(&k, &r0, &fixed);
     let umax = u.iter().fold(0.0f64, |m, v| m.max(v.abs()));

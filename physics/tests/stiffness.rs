@@ -52,7 +52,7 @@ fn stiffness(kind: CellKind) -> (DenseMatrix, Vec<[f64; 3]>) {
     let elastic = Elasticity::new(|_| Elastic::from_young_poisson(1.0, 0.3).unwrap());
     let n = kind.n_nodes() * dim;
     let mut k = DenseMatrix::zeros(n, n);
-    assemble_jacobian(&set, &fields, &Zero, &[&elastic], &mut k).unwrap();
+    assemble_jacobian(&set, &fields, &Zero, None, &[&elastic], &mut k).unwrap();
     (k, coords)
 }
 

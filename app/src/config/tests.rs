@@ -262,6 +262,20 @@ fn repository_cases_load() {
 }
 
 #[test]
+fn every_repository_case_loads() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../cases");
+    let Ok(entries) = fs::read_dir(&root) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let path = entry.path().join("case.toml");
+        if path.exists() {
+            Case::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        }
+    }
+}
+
+#[test]
 fn malformed_toml() {
     let text = full_with("pc_type = \"hypre\"", "pc_type = \"hypre");
     expect_error(
@@ -549,26 +563,26 @@ fn dimension_checks() {
 
 #[test]
 fn choices_list_the_allowed() {
-    let text = full_with("model = \"elasticity\"", "model = \"biot\"");
+    let text = full_with("model = \"elasticity\"", "model = \"thermo\"");
     expect_error(
         &text,
         line_of(&text, "model"),
         "[physics] model",
-        &["unknown model \"biot\"", "\"elasticity\""],
+        &["unknown model \"thermo\"", "\"elasticity\", \"biot\""],
     );
     let text = full_with("preset = \"direct\"", "preset = \"ilu\"");
     expect_error(
         &text,
         line_of(&text, "preset"),
         "[solver] preset",
-        &["\"gamg\"", "\"direct\""],
+        &["\"gamg\"", "\"direct\"", "\"fieldsplit\""],
     );
     let text = full_with("type = \"pressure\"", "type = \"flux\"");
     expect_error(
         &text,
         line_of(&text, "\"flux\""),
         "[[bc]] type",
-        &["\"displacement\", \"pressure\", \"traction\""],
+        &["\"displacement\", \"pressure\", \"traction\", \"pore_pressure\", \"fluid_flux\""],
     );
     let text = full_with("plane = \"strain\"", "plane = \"axi\"");
     expect_error(
@@ -789,5 +803,974 @@ fn multi_line_array_points_at_the_element() {
         line_of(&text, "-9.81 Pa"),
         "[physics] gravity",
         &["acceleration"],
+    );
+}
+
+// ------------------------------------------------------------------------------------------------
+// Model biot
+
+const BIOT: &str = r#"# A Biot case.
+[mesh]
+file = "annulus.geo"
+
+[physics]
+model = "biot"
+gravity = [0.0, "-9.81 m/s^2"]
+
+[[material]]
+group = "rock"
+shear_modulus = "10 GPa"
+poisson_ratio = 0.25
+biot_coefficient = 0.8
+fluid_bulk_modulus = "2.2 GPa"
+porosity = 0.3
+permeability = ["0.018 mD", "0.009 mD"]
+fluid_viscosity = "1 mPa s"
+solid_density = "2650 kg/m^3"
+fluid_density = "1000 kg/m^3"
+
+[[material]]
+group = "clay"
+youngs_modulus = "1 GPa"
+poisson_ratio = 0.2
+solid_bulk_modulus = "5 GPa"
+fluid_bulk_modulus = 2e9
+porosity = 0.4
+permeability = "1e-18 m^2"
+fluid_viscosity = 1e-3
+density = "2000 kg/m^3"
+
+[[bc]]
+group = "bottom"
+type = "displacement"
+uy = 0
+
+[[bc]]
+group = "top"
+type = "pressure"
+value = "1 MPa"
+function = { type = "step", at = 0 }
+
+[[bc]]
+group = "top"
+type = "pore_pressure"
+value = 0
+
+[[bc]]
+group = "left"
+type = "fluid_flux"
+value = "1e-7 m/s"
+function = { type = "table", points = [[0, 0], ["1 h", 1.0], ["2 h", 0.5]] }
+
+[[bc]]
+group = "right"
+type = "traction"
+value = ["1 MPa", 0]
+function = { type = "ramp", start = "0 s", end = "1 h" }
+
+[[source]]
+point = [0.5, "50 cm"]
+rate = "1e-4 m^3/s"
+function = { type = "ramp", end = "10 min" }
+
+[[source]]
+group = "well"
+rate = "-2 L/s"
+
+[initial]
+pore_pressure = "1 MPa"
+pore_pressure_gradient = "10 kPa/m"
+y_ref = "10 m"
+stress = ["-20 MPa", "-30 MPa", "-25 MPa"]
+
+[time]
+t_end = "2 h"
+dt = "1 min"
+theta = 0.5
+output_every = 10
+output_times = ["30 min", "1 h", "2 h"]
+
+[[probe]]
+name = "p_centre"
+field = "pressure"
+point = [0.5, 0.5]
+
+[[probe]]
+name = "settlement"
+field = "displacement_y"
+group = "top"
+kind = "average"
+"#;
+
+/// `BIOT` with the first `from` replaced by `to`.
+fn biot_with(from: &str, to: &str) -> String {
+    assert!(BIOT.contains(from), "{from:?} not in BIOT");
+    BIOT.replacen(from, to, 1)
+}
+
+/// The 1-based line of the `n`-th (0-based) line containing `needle`.
+fn nth_line_of(text: &str, needle: &str, n: usize) -> usize {
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| l.contains(needle))
+        .nth(n)
+        .unwrap_or_else(|| panic!("{needle:?} not {} times in the text", n + 1))
+        .0
+        + 1
+}
+
+fn biot_groups() -> Vec<(String, usize)> {
+    [
+        ("rock", 2),
+        ("clay", 2),
+        ("bottom", 1),
+        ("top", 1),
+        ("left", 1),
+        ("right", 1),
+        ("well", 0),
+    ]
+    .iter()
+    .map(|(n, d)| (n.to_string(), *d))
+    .collect()
+}
+
+#[test]
+fn biot_case_resolves_to_si() {
+    let case = load(BIOT).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(case.physics.model, Model::Biot);
+    assert_eq!(case.physics.model.as_str(), "biot");
+
+    let rock = &case.materials[0];
+    assert!(close(rock.youngs_modulus, 25e9), "{}", rock.youngs_modulus);
+    assert!(close(rock.shear_modulus(), 10e9));
+    assert!(close(rock.bulk_modulus(), 25e9 / 1.5));
+    assert!(
+        close(rock.density, 0.7 * 2650.0 + 0.3 * 1000.0),
+        "{}",
+        rock.density
+    );
+    let p = rock.poro.as_ref().expect("biot properties");
+    assert_eq!(p.biot_coefficient, 0.8);
+    assert_eq!(p.fluid_bulk_modulus, 2.2e9);
+    assert_eq!(p.porosity, 0.3);
+    let darcy = 9.869233e-13;
+    assert!(
+        close(p.permeability[0], 0.018e-3 * darcy),
+        "{:?}",
+        p.permeability
+    );
+    assert!(
+        close(p.permeability[1], 0.009e-3 * darcy),
+        "{:?}",
+        p.permeability
+    );
+    assert_eq!(p.permeability[2], p.permeability[0]);
+    assert_eq!(p.permeability_components, 2);
+    assert!(close(p.fluid_viscosity, 1e-3), "{}", p.fluid_viscosity);
+    assert_eq!((p.solid_density, p.fluid_density), (2650.0, 1000.0));
+    assert_eq!(p.biot_loc.line, line_of(BIOT, "biot_coefficient"));
+    assert_eq!(p.biot_loc.key, "[[material]] biot_coefficient");
+    assert_eq!(p.permeability_loc.line, line_of(BIOT, "\"0.018 mD\""));
+    assert_eq!(p.fluid_bulk_modulus_loc.line, line_of(BIOT, "\"2.2 GPa\""));
+    // 1/M = (b - n)(1 - b)/K + n/K_w
+    let m = 1.0 / (0.5 * 0.2 / (25e9 / 1.5) + 0.3 / 2.2e9);
+    assert!(close(rock.biot_modulus().unwrap(), m));
+
+    let clay = &case.materials[1];
+    assert_eq!(clay.youngs_modulus, 1e9);
+    assert_eq!(clay.density, 2000.0);
+    let p = clay.poro.as_ref().unwrap();
+    let k = 1e9 / (3.0 * 0.6);
+    assert!(
+        close(p.biot_coefficient, 1.0 - k / 5e9),
+        "{}",
+        p.biot_coefficient
+    );
+    assert_eq!(p.biot_loc.key, "[[material]] solid_bulk_modulus");
+    assert_eq!(p.permeability, [1e-18; 3]);
+    assert_eq!(p.permeability_components, 1);
+    assert_eq!((p.solid_density, p.fluid_density), (0.0, 0.0));
+
+    assert_eq!(case.bcs.len(), 3);
+    assert_eq!(
+        case.bcs[0].kind,
+        BcKind::Displacement([None, Some(0.0), None])
+    );
+    assert_eq!(case.bcs[0].function, TimeFunction::Constant);
+    assert_eq!(case.bcs[1].kind, BcKind::Pressure(1e6));
+    assert_eq!(case.bcs[1].function, TimeFunction::Step { at: 0.0 });
+    assert_eq!(case.bcs[2].kind, BcKind::Traction(vec![1e6, 0.0]));
+    assert_eq!(
+        case.bcs[2].function,
+        TimeFunction::Ramp {
+            start: 0.0,
+            end: 3600.0
+        }
+    );
+    assert_eq!(case.fluid_bcs.len(), 2);
+    assert_eq!(case.fluid_bcs[0].group, "top");
+    assert_eq!(case.fluid_bcs[0].kind, FluidBcKind::PorePressure(0.0));
+    assert_eq!(case.fluid_bcs[0].kind.type_name(), "pore_pressure");
+    assert_eq!(case.fluid_bcs[0].loc.line, nth_line_of(BIOT, "\"top\"", 1));
+    assert_eq!(case.fluid_bcs[1].kind, FluidBcKind::FluidFlux(1e-7));
+    assert_eq!(
+        case.fluid_bcs[1].function,
+        TimeFunction::Table(vec![[0.0, 0.0], [3600.0, 1.0], [7200.0, 0.5]])
+    );
+    assert_eq!(
+        case.fluid_bcs[1].component_locs[0].as_ref().unwrap().line,
+        line_of(BIOT, "\"1e-7 m/s\"")
+    );
+
+    assert_eq!(case.sources.len(), 2);
+    let s = &case.sources[0];
+    assert_eq!(s.at, SourceAt::Point([0.5, 0.5, 0.0]));
+    assert_eq!(s.components, 2);
+    assert!(close(s.rate, 1e-4));
+    assert_eq!(
+        s.function,
+        TimeFunction::Ramp {
+            start: 0.0,
+            end: 600.0
+        }
+    );
+    assert_eq!(s.loc.line, line_of(BIOT, "point = [0.5, \"50 cm\"]"));
+    assert_eq!(s.loc.key, "[[source]] point");
+    assert_eq!(case.sources[1].at, SourceAt::Group("well".into()));
+    assert!(close(case.sources[1].rate, -2e-3));
+    assert_eq!(case.sources[1].function, TimeFunction::Constant);
+
+    let i = &case.initial;
+    assert_eq!(i.pore_pressure, 1e6);
+    assert_eq!(i.pore_pressure_gradient, 1e4);
+    assert_eq!(i.y_ref, 10.0);
+    assert_eq!(i.stress, [-20e6, -30e6, -25e6, 0.0, 0.0, 0.0]);
+    assert!(close(i.pore_pressure_at([0.0, 0.0, 0.0]), 1.1e6));
+    assert!(close(i.pore_pressure_at([3.0, 10.0, 0.0]), 1e6));
+
+    let t = case.time.as_ref().expect("[time]");
+    assert_eq!((t.t_end, t.dt, t.theta), (7200.0, 60.0, 0.5));
+    assert_eq!(t.output_every, Some(10));
+    assert_eq!(t.output_times, vec![1800.0, 3600.0, 7200.0]);
+    assert_eq!(t.loc.line, line_of(BIOT, "dt ="));
+    assert_eq!(t.loc.key, "[time] dt");
+
+    assert_eq!(case.probes.len(), 2);
+    assert_eq!(case.probes[0].name, "p_centre");
+    assert_eq!(case.probes[0].field, ProbeField::Pressure);
+    assert_eq!(case.probes[0].at, ProbeAt::Point([0.5, 0.5, 0.0]));
+    assert_eq!(case.probes[1].field, ProbeField::Displacement(1));
+    assert_eq!(case.probes[1].field.as_str(), "displacement_y");
+    assert_eq!(case.probes[1].at, ProbeAt::Average("top".into()));
+
+    assert_eq!(case.solver.preset, Preset::Fieldsplit);
+    assert_eq!(case.solver.preset.as_str(), "fieldsplit");
+
+    case.check_groups(&biot_groups()).unwrap();
+    case.check_dimension(2).unwrap();
+    case.check_sources(|x| x[0] < 1.0).unwrap();
+    case.check_probes(|x| x[0] < 1.0).unwrap();
+}
+
+#[test]
+fn biot_defaults() {
+    let text = BIOT
+        .replace("theta = 0.5\n", "")
+        .replace("output_every = 10\n", "")
+        .replace("output_times = [\"30 min\", \"1 h\", \"2 h\"]\n", "");
+    let text =
+        text[..text.find("[initial]").unwrap()].to_string() + &text[text.find("[time]").unwrap()..];
+    let case = load(&text).unwrap_or_else(|e| panic!("{e}"));
+    let t = case.time.unwrap();
+    assert_eq!((t.theta, t.output_every), (1.0, Some(1)));
+    assert!(t.output_times.is_empty());
+    assert_eq!(case.initial, Initial::default());
+    assert_eq!(case.initial.pore_pressure_at([1.0, -5.0, 2.0]), 0.0);
+    // Only output times: no periodic output.
+    let text = biot_with("output_every = 10\n", "");
+    assert_eq!(load(&text).unwrap().time.unwrap().output_every, None);
+    // Six stress components; [solver] preset direct.
+    let text = biot_with(
+        "stress = [\"-20 MPa\", \"-30 MPa\", \"-25 MPa\"]",
+        "stress = [-1, -2, -3, 4, 0, 0]",
+    ) + "\n[solver]\npreset = \"direct\"\n";
+    let case = load(&text).unwrap();
+    assert_eq!(case.initial.stress, [-1.0, -2.0, -3.0, 4.0, 0.0, 0.0]);
+    assert_eq!(case.solver.preset, Preset::Direct);
+    // Elasticity cases have no biot state.
+    let case = load(FULL).unwrap();
+    assert!(case.time.is_none() && case.sources.is_empty() && case.fluid_bcs.is_empty());
+    assert!(case.materials[0].poro.is_none() && case.materials[0].biot_modulus().is_none());
+    assert!(case
+        .bcs
+        .iter()
+        .all(|b| b.function == TimeFunction::Constant));
+}
+
+#[test]
+fn derived_numbers_in_messages() {
+    assert_eq!(sig(0.3), "0.3");
+    assert_eq!(sig(1.0), "1");
+    assert_eq!(sig(0.074074074), "0.07407");
+    assert_eq!(sig(7200.0), "7200");
+    assert_eq!(sig(555_555_555.5), "5.556e8");
+    assert_eq!(sig(1e9), "1e9");
+    assert_eq!(sig(1.5e-5), "1.5e-5");
+    assert_eq!(sig(0.0), "0");
+}
+
+#[test]
+fn time_function_eval() {
+    let c = TimeFunction::Constant;
+    assert_eq!((c.eval(-1.0), c.eval(0.0), c.eval(1e9)), (1.0, 1.0, 1.0));
+    let r = TimeFunction::Ramp {
+        start: 10.0,
+        end: 20.0,
+    };
+    assert_eq!(r.eval(0.0), 0.0);
+    assert_eq!(r.eval(10.0), 0.0);
+    assert_eq!(r.eval(12.5), 0.25);
+    assert_eq!(r.eval(20.0), 1.0);
+    assert_eq!(r.eval(100.0), 1.0);
+    let s = TimeFunction::Step { at: 0.0 };
+    assert_eq!(s.eval(-1e-12), 0.0);
+    assert_eq!(s.eval(0.0), 1.0);
+    assert_eq!(s.eval(5.0), 1.0);
+    let t = TimeFunction::Table(vec![[0.0, 0.0], [3600.0, 1.0], [7200.0, 0.5]]);
+    assert_eq!(t.eval(-5.0), 0.0);
+    assert_eq!(t.eval(0.0), 0.0);
+    assert_eq!(t.eval(900.0), 0.25);
+    assert_eq!(t.eval(3600.0), 1.0);
+    assert_eq!(t.eval(5400.0), 0.75);
+    assert_eq!(t.eval(7200.0), 0.5);
+    assert_eq!(t.eval(1e6), 0.5);
+    assert_eq!(t.type_name(), "table");
+}
+
+#[test]
+fn permeability_must_be_positive() {
+    let text = biot_with("\"0.009 mD\"]", "\"0 mD\"]");
+    expect_error(
+        &text,
+        line_of(&text, "permeability"),
+        "[[material]] permeability",
+        &["permeability must be positive (m^2), got \"0 mD\""],
+    );
+    let text = biot_with("permeability = \"1e-18 m^2\"", "permeability = -1e-18");
+    expect_error(
+        &text,
+        line_of(&text, "-1e-18"),
+        "[[material]] permeability",
+        &["must be positive", "got -1e-18"],
+    );
+    let text = biot_with(
+        "permeability = \"1e-18 m^2\"",
+        "permeability = [1, 2, 3, 4]",
+    );
+    expect_error(
+        &text,
+        line_of(&text, "[1, 2, 3, 4]"),
+        "[[material]] permeability",
+        &["one per mesh dimension", "got 4"],
+    );
+    let text = biot_with("permeability = \"1e-18 m^2\"", "permeability = [\"1 mD\"]");
+    let p = load(&text).unwrap().materials[1].poro.clone().unwrap();
+    assert_eq!(p.permeability_components, 1);
+    assert!(
+        close(p.permeability[2], 9.869233e-16),
+        "{:?}",
+        p.permeability
+    );
+    let text = biot_with("permeability = \"1e-18 m^2\"", "permeability = \"1 mm\"");
+    expect_error(
+        &text,
+        line_of(&text, "\"1 mm\""),
+        "[[material]] permeability",
+        &["(m^2)", "(a length)"],
+    );
+}
+
+#[test]
+fn biot_coefficient_range() {
+    let text = biot_with("biot_coefficient = 0.8", "biot_coefficient = 0.2");
+    expect_error(
+        &text,
+        line_of(&text, "biot_coefficient"),
+        "[[material]] biot_coefficient",
+        &["must lie in (porosity, 1] = (0.3, 1]", "got 0.2"],
+    );
+    let text = biot_with("biot_coefficient = 0.8", "biot_coefficient = 1.01");
+    expect_error(
+        &text,
+        line_of(&text, "biot_coefficient"),
+        "[[material]] biot_coefficient",
+        &["(0.3, 1]", "got 1.01"],
+    );
+    let text = biot_with("biot_coefficient = 0.8", "biot_coefficient = 1");
+    assert_eq!(
+        load(&text).unwrap().materials[0]
+            .poro
+            .as_ref()
+            .unwrap()
+            .biot_coefficient,
+        1.0
+    );
+    // K_s below K/(1 - n): b = 1 - K/K_s <= n.
+    let text = biot_with(
+        "solid_bulk_modulus = \"5 GPa\"",
+        "solid_bulk_modulus = \"0.6 GPa\"",
+    );
+    expect_error(
+        &text,
+        line_of(&text, "solid_bulk_modulus"),
+        "[[material]] solid_bulk_modulus",
+        &[
+            "1 - K/K_s = 0.07407 (drained K = 5.556e8 Pa",
+            "(0.4, 1]",
+            "K_s must exceed K/(1 - n) = 9.259e8 Pa",
+        ],
+    );
+    let text = biot_with(
+        "solid_bulk_modulus = \"5 GPa\"",
+        "solid_bulk_modulus = \"5 GPa\"\nbiot_coefficient = 1",
+    );
+    expect_error(
+        &text,
+        line_of(&text, "solid_bulk_modulus"),
+        "[[material]] solid_bulk_modulus",
+        &["not both"],
+    );
+    let text = biot_with("biot_coefficient = 0.8\n", "");
+    expect_error(
+        &text,
+        line_of(&text, "[[material]]"),
+        "[[material]] biot_coefficient",
+        &["required for model = \"biot\"", "solid_bulk_modulus"],
+    );
+    let text = biot_with("porosity = 0.3", "porosity = 1");
+    expect_error(
+        &text,
+        line_of(&text, "porosity"),
+        "[[material]] porosity",
+        &["(0, 1)", "got 1"],
+    );
+}
+
+#[test]
+fn fluid_modulus_must_be_positive() {
+    let text = biot_with(
+        "fluid_bulk_modulus = \"2.2 GPa\"",
+        "fluid_bulk_modulus = \"0 GPa\"",
+    );
+    expect_error(
+        &text,
+        line_of(&text, "fluid_bulk_modulus"),
+        "[[material]] fluid_bulk_modulus",
+        &["expected a positive pressure (Pa), got \"0 GPa\""],
+    );
+    let text = biot_with("fluid_bulk_modulus = 2e9", "fluid_bulk_modulus = -2e9");
+    expect_error(
+        &text,
+        line_of(&text, "-2e9"),
+        "[[material]] fluid_bulk_modulus",
+        &["positive", "got -2e9"],
+    );
+    let text = biot_with("fluid_bulk_modulus = 2e9\n", "");
+    expect_error(
+        &text,
+        nth_line_of(&text, "[[material]]", 1),
+        "[[material]] fluid_bulk_modulus",
+        &["required for model = \"biot\""],
+    );
+}
+
+#[test]
+fn dt_must_be_positive() {
+    let text = biot_with("dt = \"1 min\"", "dt = 0");
+    expect_error(
+        &text,
+        line_of(&text, "dt ="),
+        "[time] dt",
+        &["dt must be positive, got 0"],
+    );
+    let text = biot_with("dt = \"1 min\"", "dt = \"-1 s\"");
+    expect_error(
+        &text,
+        line_of(&text, "dt ="),
+        "[time] dt",
+        &["dt must be positive, got \"-1 s\""],
+    );
+}
+
+#[test]
+fn time_table_presence_follows_the_model() {
+    let start = BIOT.find("[time]").unwrap();
+    let end = BIOT.find("[[probe]]").unwrap();
+    let text = format!("{}{}", &BIOT[..start], &BIOT[end..]);
+    expect_error(
+        &text,
+        line_of(&text, "model = \"biot\""),
+        "[time]",
+        &["required table is missing", "t_end and dt"],
+    );
+    let text = format!("{FULL}\n[time]\nt_end = 1\ndt = 1\n");
+    expect_error(
+        &text,
+        line_of(&text, "[time]"),
+        "[time]",
+        &["of model = \"biot\"", "model = \"elasticity\""],
+    );
+    let text = biot_with("dt = \"1 min\"\n", "");
+    expect_error(
+        &text,
+        line_of(&text, "[time]"),
+        "[time] dt",
+        &["required key is missing"],
+    );
+}
+
+#[test]
+fn fluid_bc_needs_biot() {
+    let text = format!("{FULL}\n[[bc]]\ngroup = \"top\"\ntype = \"fluid_flux\"\nvalue = 0\n");
+    expect_error(
+        &text,
+        line_of(&text, "\"fluid_flux\""),
+        "[[bc]] type",
+        &[
+            "type = \"fluid_flux\"",
+            "model = \"biot\"",
+            "model = \"elasticity\"",
+        ],
+    );
+    let text = full_with("type = \"pressure\"", "type = \"pore_pressure\"");
+    expect_error(
+        &text,
+        line_of(&text, "\"pore_pressure\""),
+        "[[bc]] type",
+        &["model = \"elasticity\""],
+    );
+    let text = full_with(
+        "ux = 0.0",
+        "ux = 0.0\nfunction = { type = \"ramp\", end = 1 }",
+    );
+    expect_error(
+        &text,
+        line_of(&text, "function ="),
+        "[[bc]] function.type",
+        &["varies in time", "model = \"biot\""],
+    );
+    let text = full_with("ux = 0.0", "ux = 0.0\nfunction = { type = \"constant\" }");
+    load(&text).unwrap();
+    let text = biot_with("value = \"1e-7 m/s\"", "value = \"1e-7 m\"");
+    expect_error(
+        &text,
+        line_of(&text, "\"1e-7 m\""),
+        "[[bc]] value",
+        &["expected a velocity (m/s)"],
+    );
+    let text = biot_with("value = 0\n", "");
+    expect_error(
+        &text,
+        line_of(&text, "\"pore_pressure\""),
+        "[[bc]] value",
+        &["a pore_pressure condition needs a value"],
+    );
+}
+
+#[test]
+fn biot_keys_in_elasticity() {
+    let text = full_with("poisson_ratio = 0.2", "poisson_ratio = 0.2\nporosity = 0.2");
+    expect_error(
+        &text,
+        line_of(&text, "porosity"),
+        "[[material]] porosity",
+        &[
+            "porosity is a key of model = \"biot\"",
+            "model = \"elasticity\"",
+        ],
+    );
+    let text = full_with(
+        "poisson_ratio = 0.2",
+        "poisson_ratio = 0.2\npermeability = [1, 1]",
+    );
+    expect_error(
+        &text,
+        line_of(&text, "permeability"),
+        "[[material]] permeability",
+        &["is a key of model = \"biot\""],
+    );
+    let text = format!("{FULL}\n[[source]]\npoint = [0, 0]\nrate = 1\n");
+    expect_error(
+        &text,
+        line_of(&text, "[[source]]"),
+        "[[source]]",
+        &["of model = \"biot\""],
+    );
+    let text = format!("{FULL}\n[initial]\npore_pressure = 1\n");
+    expect_error(
+        &text,
+        line_of(&text, "[initial]"),
+        "[initial]",
+        &["of model = \"biot\""],
+    );
+    let text = full_with("preset = \"direct\"", "preset = \"fieldsplit\"");
+    expect_error(
+        &text,
+        line_of(&text, "preset"),
+        "[solver] preset",
+        &["fieldsplit", "model = \"biot\""],
+    );
+    // Shear modulus and displacement probes work in elasticity.
+    let text = full_with("youngs_modulus = \"24 GPa\"", "shear_modulus = \"10 GPa\"")
+        + "\n[[probe]]\nname = \"ux_top\"\nfield = \"displacement_x\"\ngroup = \"top\"\n";
+    let case = load(&text).unwrap();
+    assert!(close(case.materials[0].youngs_modulus, 24e9));
+    assert_eq!(case.probes[0].at, ProbeAt::Average("top".into()));
+    let text = text.replace("\"displacement_x\"", "\"pressure\"");
+    expect_error(
+        &text,
+        line_of(&text, "field ="),
+        "[[probe]] field",
+        &["model = \"biot\""],
+    );
+}
+
+#[test]
+fn youngs_or_shear_modulus() {
+    let text = biot_with(
+        "shear_modulus = \"10 GPa\"",
+        "youngs_modulus = \"25 GPa\"\nshear_modulus = \"10 GPa\"",
+    );
+    expect_error(
+        &text,
+        line_of(&text, "shear_modulus"),
+        "[[material]] shear_modulus",
+        &["youngs_modulus or shear_modulus, not both"],
+    );
+    let text = biot_with("shear_modulus = \"10 GPa\"\n", "");
+    expect_error(
+        &text,
+        line_of(&text, "[[material]]"),
+        "[[material]] youngs_modulus",
+        &["required key is missing", "shear_modulus"],
+    );
+    let text = biot_with("shear_modulus = \"10 GPa\"", "shear_modulus = \"-1 GPa\"");
+    expect_error(
+        &text,
+        line_of(&text, "shear_modulus"),
+        "[[material]] shear_modulus",
+        &["positive pressure"],
+    );
+}
+
+#[test]
+fn source_errors() {
+    let text = biot_with(
+        "point = [0.5, \"50 cm\"]",
+        "point = [0.5, \"50 cm\"]\ngroup = \"well\"",
+    );
+    expect_error(
+        &text,
+        nth_line_of(&text, "group = \"well\"", 0),
+        "[[source]] group",
+        &["give point or group, not both"],
+    );
+    let text = biot_with("group = \"well\"\n", "");
+    expect_error(
+        &text,
+        nth_line_of(&text, "[[source]]", 1),
+        "[[source]] point",
+        &["point = [x, y(, z)] (m) or group"],
+    );
+    let text = biot_with("rate = \"-2 L/s\"", "rate = \"-2 L\"");
+    expect_error(
+        &text,
+        line_of(&text, "rate = \"-2 L\""),
+        "[[source]] rate",
+        &["expected a volume rate (m^3/s)"],
+    );
+    let text = biot_with("point = [0.5, \"50 cm\"]", "point = [0.5]");
+    expect_error(
+        &text,
+        line_of(&text, "point = [0.5]"),
+        "[[source]] point",
+        &["2 or 3 coordinates"],
+    );
+    let text = biot_with("rate = \"-2 L/s\"\n", "");
+    expect_error(
+        &text,
+        nth_line_of(&text, "[[source]]", 1),
+        "[[source]] rate",
+        &["required key is missing"],
+    );
+}
+
+#[test]
+fn source_outside_the_mesh() {
+    let case = load(BIOT).unwrap();
+    let e = case.check_sources(|x| x[0] > 1.0).unwrap_err();
+    let msg = e.to_string();
+    let line = line_of(BIOT, "point = [0.5, \"50 cm\"]");
+    assert!(msg.contains(&format!("case.toml:{line}:")), "{msg}");
+    assert!(msg.contains("[[source]] point"), "{msg}");
+    assert!(
+        msg.contains("source point (0.5, 0.5) is outside the mesh"),
+        "{msg}"
+    );
+    let e = case.check_probes(|x| x[0] > 1.0).unwrap_err();
+    assert_eq!(e.line, Some(line_of(BIOT, "point = [0.5, 0.5]")));
+    assert!(
+        e.to_string()
+            .contains("probe \"p_centre\": point (0.5, 0.5) is outside"),
+        "{e}"
+    );
+}
+
+#[test]
+fn time_function_errors() {
+    let text = biot_with(
+        "[\"1 h\", 1.0], [\"2 h\", 0.5]",
+        "[\"2 h\", 1.0], [\"1 h\", 0.5]",
+    );
+    expect_error(
+        &text,
+        line_of(&text, "points ="),
+        "[[bc]] function.points",
+        &["times must be strictly increasing: \"1 h\" does not follow \"2 h\""],
+    );
+    let text = biot_with("[\"1 h\", 1.0], [\"2 h\", 0.5]", "[0, 1.0]");
+    expect_error(
+        &text,
+        line_of(&text, "points ="),
+        "[[bc]] function.points",
+        &["strictly increasing"],
+    );
+    let text = biot_with("[[0, 0], [\"1 h\", 1.0], [\"2 h\", 0.5]]", "[[0, 0]]");
+    expect_error(
+        &text,
+        line_of(&text, "points ="),
+        "[[bc]] function.points",
+        &["at least two"],
+    );
+    let text = biot_with("[\"2 h\", 0.5]", "[\"2 h\", 0.5, 3]");
+    expect_error(
+        &text,
+        line_of(&text, "points ="),
+        "[[bc]] function.points",
+        &["expected a [time, value] pair, got [\"2 h\", 0.5, 3]"],
+    );
+    let text = biot_with(
+        "start = \"0 s\", end = \"1 h\"",
+        "start = \"2 h\", end = \"1 h\"",
+    );
+    expect_error(
+        &text,
+        line_of(&text, "start ="),
+        "[[bc]] function.end",
+        &["expected an end after start = \"2 h\", got \"1 h\""],
+    );
+    let text = biot_with("end = \"10 min\"", "start = 0");
+    expect_error(
+        &text,
+        line_of(&text, "start = 0"),
+        "[[source]] function.end",
+        &["required for a ramp function"],
+    );
+    let text = biot_with("type = \"step\", at = 0", "type = \"step\", end = 0");
+    expect_error(
+        &text,
+        line_of(&text, "\"step\""),
+        "[[bc]] function.end",
+        &["not a key of a step function (its keys: type, at)"],
+    );
+    let text = biot_with("type = \"step\", at = 0", "type = \"pulse\"");
+    expect_error(
+        &text,
+        line_of(&text, "\"pulse\""),
+        "[[bc]] function.type",
+        &["unknown time function type \"pulse\"", "\"ramp\""],
+    );
+    let text = biot_with("type = \"step\", at = 0", "type = \"step\", when = 0");
+    expect_error(
+        &text,
+        line_of(&text, "when"),
+        "[[bc]] function.when",
+        &["unknown key `when`"],
+    );
+    let text = biot_with("type = \"step\", at = 0", "at = 0");
+    expect_error(
+        &text,
+        line_of(&text, "at = 0 }"),
+        "[[bc]] function.type",
+        &["required key is missing"],
+    );
+    let text = biot_with("type = \"step\", at = 0", "type = \"step\", at = \"1 m\"");
+    expect_error(
+        &text,
+        line_of(&text, "\"step\""),
+        "[[bc]] function.at",
+        &["expected a time (s)"],
+    );
+}
+
+#[test]
+fn time_errors() {
+    let text = biot_with("\"1 h\", \"2 h\"]", "\"1 h\", \"3 h\"]");
+    expect_error(
+        &text,
+        line_of(&text, "output_times"),
+        "[time] output_times",
+        &["(0, t_end] = (0, 7200 s]", "got \"3 h\""],
+    );
+    let text = biot_with("[\"30 min\", \"1 h\"", "[\"30 min\", \"20 min\"");
+    expect_error(
+        &text,
+        line_of(&text, "output_times"),
+        "[time] output_times",
+        &["increasing: \"20 min\" does not follow \"30 min\""],
+    );
+    let text = biot_with("[\"30 min\", ", "[0, ");
+    expect_error(
+        &text,
+        line_of(&text, "output_times"),
+        "[time] output_times",
+        &["got 0"],
+    );
+    let text = biot_with("theta = 0.5", "theta = 0.4");
+    expect_error(
+        &text,
+        line_of(&text, "theta"),
+        "[time] theta",
+        &["[0.5, 1]", "got 0.4"],
+    );
+    let text = biot_with("output_every = 10", "output_every = 0");
+    expect_error(
+        &text,
+        line_of(&text, "output_every"),
+        "[time] output_every",
+        &[">= 1, got 0"],
+    );
+    let text = biot_with("t_end = \"2 h\"", "t_end = 0");
+    expect_error(
+        &text,
+        line_of(&text, "t_end"),
+        "[time] t_end",
+        &["positive time (s)"],
+    );
+}
+
+#[test]
+fn probe_errors() {
+    let text = format!(
+        "{BIOT}\n[[probe]]\nname = \"p_centre\"\nfield = \"displacement_x\"\npoint = [0, 0]\n"
+    );
+    expect_error(
+        &text,
+        nth_line_of(&text, "\"p_centre\"", 1),
+        "[[probe]] name",
+        &[
+            "duplicated probe name \"p_centre\"",
+            &format!("line {}", line_of(BIOT, "\"p_centre\"")),
+        ],
+    );
+    let text = biot_with("name = \"p_centre\"", "name = \"p centre\"");
+    expect_error(
+        &text,
+        line_of(&text, "p centre"),
+        "[[probe]] name",
+        &["letters, digits, '_' and '-'"],
+    );
+    let text = biot_with("name = \"p_centre\"", "name = \"dt\"");
+    expect_error(
+        &text,
+        line_of(&text, "name = \"dt\""),
+        "[[probe]] name",
+        &["history.csv column of its own"],
+    );
+    let text = biot_with("field = \"pressure\"", "field = \"velocity\"");
+    expect_error(
+        &text,
+        line_of(&text, "velocity"),
+        "[[probe]] field",
+        &["\"pressure\", \"displacement_x\""],
+    );
+    let text = biot_with(
+        "point = [0.5, 0.5]",
+        "point = [0.5, 0.5]\nkind = \"average\"",
+    );
+    expect_error(
+        &text,
+        line_of(&text, "kind = \"average\""),
+        "[[probe]] kind",
+        &["group probes only"],
+    );
+    let text = biot_with("kind = \"average\"", "kind = \"max\"");
+    expect_error(
+        &text,
+        line_of(&text, "kind = \"max\""),
+        "[[probe]] kind",
+        &["unknown probe kind \"max\""],
+    );
+}
+
+#[test]
+fn biot_group_and_dimension_checks() {
+    let case = load(BIOT).unwrap();
+    let mut groups = biot_groups();
+    groups.retain(|g| g.0 != "well");
+    let e = case.check_groups(&groups).unwrap_err();
+    assert_eq!(e.line, Some(line_of(BIOT, "\"well\"")), "{e}");
+    assert!(e.to_string().contains("[[source]] group"), "{e}");
+    let mut groups = biot_groups();
+    groups.iter_mut().find(|g| g.0 == "left").unwrap().1 = 2;
+    let e = case.check_groups(&groups).unwrap_err();
+    assert!(
+        e.to_string().contains("fluid_flux condition needs a 1D"),
+        "{e}"
+    );
+    let mut groups = biot_groups();
+    groups.iter_mut().find(|g| g.0 == "top").unwrap().1 = 0;
+    let e = case.check_groups(&groups).unwrap_err();
+    assert!(e.to_string().contains("is 0D"), "{e}");
+    let e = case.check_groups(&[]).unwrap_err();
+    assert_eq!(e.line, Some(line_of(BIOT, "\"rock\"")), "{e}");
+
+    // 3D: the 2-value permeability (without the 2D gravity and traction).
+    let text = biot_with("gravity = [0.0, \"-9.81 m/s^2\"]\n", "")
+        .replace("[\"1 MPa\", 0]", "[\"1 MPa\", 0, 0]");
+    let case = load(&text).unwrap();
+    let e = case.check_dimension(3).unwrap_err();
+    assert_eq!(e.line, Some(line_of(&text, "\"0.018 mD\"")), "{e}");
+    assert!(e.to_string().contains("[[material]] permeability"), "{e}");
+    let text = biot_with("[\"0.018 mD\", \"0.009 mD\"]", "1e-12")
+        .replace("point = [0.5, 0.5]", "point = [0.5, 0.5, 0.5]");
+    let case = load(&text).unwrap();
+    let e = case.check_dimension(2).unwrap_err();
+    assert_eq!(
+        e.line,
+        Some(line_of(&text, "point = [0.5, 0.5, 0.5]")),
+        "{e}"
+    );
+    let text = biot_with("\"displacement_y\"", "\"displacement_z\"");
+    let e = load(&text).unwrap().check_dimension(2).unwrap_err();
+    assert!(
+        e.to_string().contains("displacement_z but the mesh is 2D"),
+        "{e}"
+    );
+    let text = biot_with(
+        "stress = [\"-20 MPa\", \"-30 MPa\", \"-25 MPa\"]",
+        "stress = [-1, -2, -3, 0, 0, 5]",
+    );
+    let e = load(&text).unwrap().check_dimension(2).unwrap_err();
+    assert_eq!(e.line, Some(line_of(&text, "stress =")), "{e}");
+    let text = biot_with(
+        "stress = [\"-20 MPa\", \"-30 MPa\", \"-25 MPa\"]",
+        "stress = [-1, -2]",
+    );
+    expect_error(
+        &text,
+        line_of(&text, "stress ="),
+        "[initial] stress",
+        &["got 2 components"],
     );
 }

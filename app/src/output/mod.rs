@@ -1,5 +1,6 @@
-//! Time-series output: one HDF5 file written collectively over MPI-IO plus an XDMF 3 index that
-//! ParaView (and meshio) open.
+//! Time-series output: one HDF5 file written collectively with parallel HDF5 through PETSc's
+//! HDF5 viewer (as PyLith writes its output), plus an XDMF 3 index that ParaView (and meshio)
+//! open.
 //!
 //! # Files
 //!
@@ -8,13 +9,15 @@
 //! | path                    | shape                          | type | content                        |
 //! |-------------------------|--------------------------------|------|--------------------------------|
 //! | `/mesh/geometry`        | `N x 3`                        | f64  | node coordinates (m)           |
-//! | `/mesh/topology`        | `M x nodes_per_cell`           | i64  | global node numbers, XDMF order|
+//! | `/mesh/topology`        | `M x nodes_per_cell`           | i32  | global node numbers, XDMF order|
 //! | `/mesh_<k>/...`         | as `/mesh`                     |      | mesh k >= 1 ([`Writer::new_mesh`]) |
 //! | `/step_<s>`             | group, attribute `time` (f64)  |      | output step s = 0, 1, ...      |
 //! | `/step_<s>/<field>`     | `N` or `N x c` (`M`, `M x c`)  | f64  | point (cell) field             |
 //!
 //! Scalars are stored 1-D, other fields as rows of `c` components (3 vector, 6 symmetric
-//! tensor, 9 full tensor, row-major).
+//! tensor, 9 full tensor, row-major). The topology is PETSc's integer type (`PetscInt`, 32-bit
+//! little-endian `H5T_NATIVE_INT` in Debian's build). PETSc stores every dataset chunked, one
+//! chunk per dataset (up to 4 GB).
 //!
 //! `<dir>/<name>.xdmf`: a `Temporal` collection with one `Uniform` grid `step_<s>` per completed
 //! step. Each grid references its mesh's `geometry` and `topology` datasets and carries one
@@ -25,15 +28,20 @@
 //!
 //! # Parallel model
 //!
-//! Every method is collective over the communicator given to [`Writer::create`]: all ranks call
-//! them in the same order with the same names, times and global sizes. Rank `r` passes its own
-//! contiguous block of rows (nodes `[node_offset, node_offset + n_owned)`, likewise cells).
-//! Arguments are checked on every rank and the verdicts exchanged before any collective HDF5 call,
-//! so a mistake on one rank becomes an error on all ranks instead of a deadlock.
+//! Every method is collective over the communicator given to [`Writer::create`], which must be
+//! the one PETSc was initialised on (`PETSC_COMM_WORLD`): all ranks call them in the same order
+//! with the same names, times and global sizes. Rank `r` passes its own contiguous block of rows
+//! (nodes `[node_offset, node_offset + n_owned)`, likewise cells), and the blocks follow each
+//! other in rank order (rank 0 first; a rank may own none). Arguments are checked on every rank
+//! and the verdicts exchanged before any collective HDF5 call, so a mistake on one rank becomes
+//! an error on all ranks instead of a deadlock.
 //!
-//! Data rows go through hyperslab selections of each rank's own rows. `hdf5-metno` 0.15 offers no
-//! safe way to set the MPI-IO transfer mode, so the data transfer itself is independent
-//! (`H5FD_MPIO_INDEPENDENT`) while all metadata operations are collective.
+//! The data go through [`petsc::Viewer`] (`PetscViewerHDF5Open` with the MPI-IO driver): each
+//! block of rows is viewed as a PETSc vector (fields, geometry; no copy) or index set (topology)
+//! of block size `c` whose ownership range is the rank's rows, and `VecView`/`ISView` write every
+//! rank's rows to its hyperslab of the dataset with collective transfers
+//! (`PetscViewerHDF5SetCollective`, i.e. `H5FD_MPIO_COLLECTIVE` on the transfer property list
+//! of each `H5Dwrite`). Groups and attributes are HDF5 metadata operations done by all ranks.
 //!
 //! # Errors
 //!
@@ -41,7 +49,7 @@
 //! full) leaves the previous `.xdmf` in place and the writer usable. A failed HDF5 operation is
 //! reported on every rank (the failing rank's own error, [`OutputError::OtherRank`] elsewhere)
 //! and breaks the writer ([`Writer::is_broken`]): parallel HDF5 cannot close such a file
-//! consistently, so the handles are leaked and HDF5 would deadlock in `MPI_Finalize`. A
+//! consistently, so the viewer is leaked and HDF5 would deadlock in `MPI_Finalize`. A
 //! multi-rank run should then report the error and call `MPI_Abort` (`world.abort(1)`), as
 //! `app/examples/output_mpi.rs` does.
 //!
@@ -56,6 +64,7 @@ mod xdmf;
 
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
+use petsc::{Petsc, Viewer};
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
 use std::path::{Path, PathBuf};
@@ -127,11 +136,11 @@ pub enum OutputError {
         path: PathBuf,
         /// What was being done, e.g. "writing /step_3/stress".
         what: String,
-        /// Outermost and innermost frames of the HDF5 error stack (plus a hint for failed
-        /// file writes such as a full disk).
+        /// PETSc's message, naming the failing HDF5 call (plus a hint for failed file writes
+        /// such as a full disk).
         detail: String,
-        /// The HDF5 error.
-        source: ::hdf5::Error,
+        /// The error of PETSc's HDF5 viewer.
+        source: petsc::Error,
     },
     /// The caller asked for something inconsistent (wrong lengths, bad names, order of calls).
     #[error("invalid output request for {}: {msg}", path.display())]
@@ -168,7 +177,6 @@ struct Rows {
 struct OpenStep {
     index: usize,
     time: f64,
-    group: ::hdf5::Group,
     fields: Vec<FieldRef>,
 }
 
@@ -182,7 +190,8 @@ pub struct Writer {
     comm: SimpleCommunicator,
     h5_path: PathBuf,
     xdmf_path: PathBuf,
-    file: Option<::hdf5::File>,
+    /// PETSc's HDF5 viewer on the open file (`None` once closed).
+    viewer: Option<Viewer>,
     doc: Document,
     nodes: Rows,
     cells: Rows,
@@ -193,17 +202,14 @@ pub struct Writer {
 }
 
 impl Drop for Writer {
-    /// Closes the file (collective). After an HDF5 failure (e.g. disk full) closing a parallel
-    /// file can deadlock inside HDF5 because the ranks' metadata diverged, so the handles are
-    /// leaked instead: the `.h5` keeps whatever reached the disk and the `.xdmf` still lists the
-    /// steps completed before the failure.
+    /// Closes the file (collective; the viewer's own drop). After an HDF5 failure (e.g. disk
+    /// full) closing a parallel file can deadlock inside HDF5 because the ranks' metadata
+    /// diverged, so the viewer is leaked instead: the `.h5` keeps whatever reached the disk and
+    /// the `.xdmf` still lists the steps completed before the failure.
     fn drop(&mut self) {
         if self.poisoned {
-            if let Some(step) = self.open.take() {
-                std::mem::forget(step.group);
-            }
-            if let Some(file) = self.file.take() {
-                std::mem::forget(file);
+            if let Some(viewer) = self.viewer.take() {
+                std::mem::forget(viewer);
             }
         }
     }
@@ -294,7 +300,8 @@ fn root_outcome(comm: &SimpleCommunicator, path: &Path, local: Result<()>) -> Re
     }
 }
 
-/// Checks that the blocks `(offset, n_owned)` of all ranks tile `[0, n_global)` exactly.
+/// Checks that the blocks `(offset, n_owned)` of all ranks tile `[0, n_global)` exactly, in rank
+/// order (PETSc's layout: rank `r`'s rows follow those of the ranks before it).
 fn check_tiling(
     comm: &SimpleCommunicator,
     rows: Rows,
@@ -308,8 +315,6 @@ fn check_tiling(
     ];
     let mut all = vec![0u64; 3 * size];
     comm.all_gather_into(&mine[..], &mut all[..]);
-    let mut blocks: Vec<(u64, u64, usize)> =
-        (0..size).map(|r| (all[3 * r], all[3 * r + 1], r)).collect();
     if let Some(r) = (0..size).find(|&r| all[3 * r + 2] != rows.n_global as u64) {
         return Err(format!(
             "global number of {what} is {} on rank {r} but {} on rank {}",
@@ -318,16 +323,16 @@ fn check_tiling(
             comm.rank()
         ));
     }
-    blocks.sort_unstable();
     let mut next = 0u64;
-    for (offset, n, r) in blocks {
+    for r in 0..size {
+        let (offset, n) = (all[3 * r], all[3 * r + 1]);
         if n == 0 {
             continue;
         }
         if offset != next {
             return Err(format!(
                 "{what} rows of rank {r} start at {offset}, expected {next} \
-                 (blocks must tile 0..{} without gaps or overlaps)",
+                 (blocks must tile 0..{} in rank order without gaps or overlaps)",
                 rows.n_global
             ));
         }
@@ -357,17 +362,20 @@ fn check_name(kind: &str, name: &str) -> std::result::Result<(), String> {
 }
 
 impl Writer {
-    /// Creates `<dir>/<name>.h5` (collective, MPI-IO; an existing file is truncated and a stale
-    /// `<dir>/<name>.xdmf` removed) and writes the mesh once to `/mesh`.
+    /// Creates `<dir>/<name>.h5` (collective, PETSc's HDF5 viewer over MPI-IO; an existing file
+    /// is truncated and a stale `<dir>/<name>.xdmf` removed) and writes the mesh once to `/mesh`.
     ///
-    /// `owned_coords` are this rank's node rows `[node_offset, node_offset + len)` out of
-    /// `n_global_nodes` (2D meshes pass z = 0). `owned_cells` is this rank's flat connectivity
-    /// (`nodes_per_cell` global node numbers per cell, gmsh local order) for the cell rows
-    /// `[cell_offset, ...)` out of `n_global_cells`. The blocks of all ranks must tile the
-    /// global tables. `dir` is created (rank 0) if missing.
+    /// `comm` is the communicator `petsc` was initialised on. `owned_coords` are this rank's
+    /// node rows `[node_offset, node_offset + len)` out of `n_global_nodes` (2D meshes pass
+    /// z = 0). `owned_cells` is this rank's flat connectivity (`nodes_per_cell` global node
+    /// numbers per cell, gmsh local order) for the cell rows `[cell_offset, ...)` out of
+    /// `n_global_cells`. The blocks of all ranks must tile the global tables in rank order.
+    /// `dir` is created (rank 0) if missing. The writer must be closed or dropped before
+    /// `petsc`.
     #[allow(clippy::too_many_arguments)]
     pub fn create(
         comm: &SimpleCommunicator,
+        petsc: &Petsc,
         dir: &Path,
         name: &str,
         cell_type: CellType,
@@ -409,15 +417,15 @@ impl Writer {
         root_outcome(comm, &h5_path, prepared)?;
 
         let comm = comm.duplicate();
-        let file = h5::create_file(&comm, &h5_path)
+        let viewer = Viewer::hdf5_create(petsc, &h5_path)
             .map_err(|source| h5_error(&h5_path, "creating the file (MPI-IO)".into(), source));
-        let file = agree(&comm, &h5_path, "creating the file", 0, file)?;
+        let viewer = agree(&comm, &h5_path, "creating the file", 0, viewer)?;
 
         let mut writer = Writer {
             comm,
             h5_path,
             xdmf_path,
-            file: Some(file),
+            viewer: Some(viewer),
             doc: Document {
                 name: name.to_string(),
                 h5_file: h5_name,
@@ -496,17 +504,15 @@ impl Writer {
         let what = format!("beginning step {index}");
         agree(&self.comm, &self.h5_path, &what, time.to_bits(), local)?;
 
-        let group_name = format!("step_{index}");
-        let group = self
-            .file()
-            .create_group(&group_name)
-            .and_then(|g| h5::write_f64_attr(&g, "time", time).map(|()| g))
-            .map_err(|source| self.h5_err(format!("creating /{group_name}"), source));
-        let group = self.agree_h5(&what, group)?;
+        let group_name = step_group(index);
+        let created = self
+            .viewer()
+            .write_attribute_f64(&group_name, "time", time)
+            .map_err(|source| self.h5_err(format!("creating {group_name}"), source));
+        self.agree_h5(&what, created)?;
         self.open = Some(OpenStep {
             index,
             time,
-            group,
             fields: Vec::new(),
         });
         Ok(())
@@ -538,9 +544,8 @@ impl Writer {
         agree(&self.comm, &self.h5_path, "ending a step", 0, local)?;
         let step = self.open.take().expect("checked above");
         let what = format!("flushing step {}", step.index);
-        drop(step.group);
         let flushed = self
-            .file()
+            .viewer()
             .flush()
             .map_err(|source| self.h5_err(what.clone(), source));
         self.doc.steps.push(StepRef {
@@ -558,8 +563,8 @@ impl Writer {
     pub fn close(mut self) -> Result<()> {
         self.usable()?;
         self.open = None;
-        let file = self.file.take().expect("file is open until close");
-        let closed = file
+        let viewer = self.viewer.take().expect("file is open until close");
+        let closed = viewer
             .close()
             .map_err(|source| self.h5_err("closing".into(), source));
         agree(&self.comm, &self.h5_path, "closing the file", 0, closed)
@@ -602,8 +607,8 @@ impl Writer {
         self.doc.steps.len()
     }
 
-    fn file(&self) -> &::hdf5::File {
-        self.file.as_ref().expect("file is open until close")
+    fn viewer(&mut self) -> &mut Viewer {
+        self.viewer.as_mut().expect("file is open until close")
     }
 
     fn invalid(&self, msg: String) -> OutputError {
@@ -613,7 +618,7 @@ impl Writer {
         }
     }
 
-    fn h5_err(&self, what: String, source: ::hdf5::Error) -> OutputError {
+    fn h5_err(&self, what: String, source: petsc::Error) -> OutputError {
         h5_error(&self.h5_path, what, source)
     }
 
@@ -660,17 +665,8 @@ impl Writer {
         let key = fingerprint(&(name, ncomp, kind));
         agree(&self.comm, &self.h5_path, &what, key, local)?;
 
-        let step = self.open.as_ref().expect("checked above");
-        let written = h5::write_rows(
-            &step.group,
-            name,
-            rows.n_global,
-            ncomp,
-            rows.offset,
-            owned_rows,
-        )
-        .map(|_| ())
-        .map_err(|source| self.h5_err(what.clone(), source));
+        let written = h5::write_rows(self.viewer(), &step_group(index), name, ncomp, owned_rows)
+            .map_err(|source| self.h5_err(what.clone(), source));
         self.agree_h5(&what, written)?;
         let step = self.open.as_mut().expect("checked above");
         step.fields.push(FieldRef {
@@ -696,18 +692,13 @@ impl Writer {
         let what = format!("writing mesh {group_name}");
         let geometry: Vec<f64> = owned_coords.iter().flatten().copied().collect();
         let perm = cell_type.gmsh_of_xdmf();
-        let topology: Vec<i64> = owned_cells
+        let topology: Vec<usize> = owned_cells
             .chunks_exact(npc)
-            .flat_map(|c| perm.iter().map(move |&g| c[g] as i64))
+            .flat_map(|c| perm.iter().map(move |&g| c[g]))
             .collect();
-        let written = self
-            .file()
-            .create_group(&group_name)
-            .and_then(|g| {
-                h5::write_rows(&g, "geometry", nodes.n_global, 3, nodes.offset, &geometry)?;
-                h5::write_rows(&g, "topology", cells.n_global, npc, cells.offset, &topology)?;
-                Ok(())
-            })
+        let viewer = self.viewer();
+        let written = h5::write_rows(viewer, &group_name, "geometry", 3, &geometry)
+            .and_then(|()| h5::write_index_rows(viewer, &group_name, "topology", npc, &topology))
             .map_err(|source| self.h5_err(what.clone(), source));
         self.agree_h5(&what, written)?;
 
@@ -740,36 +731,42 @@ impl Writer {
     }
 }
 
-/// An [`OutputError::Hdf5`] whose detail names the outermost and innermost frames of the HDF5
-/// error stack. HDF5's MPI-IO driver does not pass on the system error of a failed write (Open
-/// MPI prints it on stderr, e.g. "No space left on device"; `errno` is not reliable by then), so
-/// a failed driver write gets a hint instead.
-fn h5_error(path: &Path, what: String, source: ::hdf5::Error) -> OutputError {
-    let detail = match source.stack() {
-        Some(stack) if !stack.is_empty() => {
-            let outer = stack[0].description();
-            let inner = stack[stack.len() - 1].description();
-            let mut detail = if stack.len() == 1 {
-                outer.to_string()
-            } else {
-                format!("{outer} ... {inner}")
-            };
-            if inner.starts_with("H5FD") && inner.contains("write failed") {
-                detail.push_str(
-                    " (file system full, quota exceeded or I/O error; \
-                     the MPI-IO layer prints the system error on stderr)",
-                );
-            }
-            detail
-        }
-        _ => source.to_string(),
+/// An [`OutputError::Hdf5`] whose detail is PETSc's message (it names the failing HDF5 call,
+/// e.g. "Error in HDF5 call H5Dwrite() Status -1"). Neither PETSc nor HDF5's MPI-IO driver pass
+/// on the system error of a failed write (HDF5 and Open MPI print it on stderr, e.g. "No space
+/// left on device"), so a failed call that writes to the file gets a hint instead.
+fn h5_error(path: &Path, what: String, source: petsc::Error) -> OutputError {
+    let mut detail = match &source {
+        petsc::Error::Petsc { func, message, .. } => format!("{func}: {message}"),
+        other => other.to_string(),
     };
+    if [
+        "H5Dwrite",
+        "H5Fflush",
+        "H5Fclose",
+        "H5Dcreate",
+        "H5Gcreate",
+        "H5Awrite",
+    ]
+    .iter()
+    .any(|call| detail.contains(&format!("HDF5 call {call}")))
+    {
+        detail.push_str(
+            " (file system full, quota exceeded or I/O error; \
+             HDF5 and the MPI-IO layer print the system error on stderr)",
+        );
+    }
     OutputError::Hdf5 {
         path: path.to_path_buf(),
         what,
         detail,
         source,
     }
+}
+
+/// HDF5 group of output step `s`.
+fn step_group(s: usize) -> String {
+    format!("/step_{s}")
 }
 
 /// HDF5 group of mesh `k`.
@@ -802,7 +799,15 @@ fn check_mesh(
         offset: cell_offset,
         n_owned: owned_cells.len() / npc,
     };
-    let local = if owned_cells.len() % npc != 0 {
+    // PETSc indexes vectors with its 32-bit `PetscInt`: every dataset (up to 9 values per row)
+    // must fit, which also bounds the node numbers written to the topology.
+    let max_rows = petsc::Int::MAX as usize / 9;
+    let local = if n_global_nodes.max(n_global_cells) > max_rows {
+        Err(format!(
+            "{n_global_nodes} nodes and {n_global_cells} cells: more than {max_rows} rows \
+             do not fit PETSc's 32-bit indices"
+        ))
+    } else if owned_cells.len() % npc != 0 {
         Err(format!(
             "{} connectivity entries is not a multiple of {npc} ({cell_type:?})",
             owned_cells.len()

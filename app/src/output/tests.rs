@@ -1,12 +1,17 @@
-//! Single-rank tests of the writer. MPI can be initialised once per process, so everything that
-//! needs MPI runs inside one test function; the universe lives in a `OnceLock` and is shared
-//! with any other test of this binary that calls [`test_world`].
+//! Single-rank tests of the writer. MPI and PETSc can be initialised once per process, so
+//! everything that needs them runs inside one test function; the MPI universe lives in a
+//! `OnceLock` and is shared with any other test of this binary that calls [`test_world`], and
+//! PETSc lives on one thread of its own that runs every [`with_petsc`] job.
+//!
+//! The `.h5` files are read back with Debian's `/usr/bin/python3` and h5py ([`H5Dump`]), which
+//! sees the file exactly as ParaView and meshio do, independently of PETSc.
 //!
 //! Set `POROFRAC_OUTPUT_TEST_DIR=/some/dir` to keep the files (e.g. to open them in ParaView:
 //! `xvfb-run -a pvbatch tests/python/check_paraview.py /some/dir/tet10.xdmf ...`).
 
 use super::*;
 use std::collections::BTreeMap;
+use std::sync::mpsc;
 use std::sync::OnceLock;
 
 static UNIVERSE: OnceLock<Option<mpi::environment::Universe>> = OnceLock::new();
@@ -18,6 +23,47 @@ pub(crate) fn test_world() -> SimpleCommunicator {
         mpi::initialize_with_threading(mpi::Threading::Multiple).map(|(universe, _)| universe)
     });
     SimpleCommunicator::world()
+}
+
+/// A job for the PETSc thread.
+type PetscJob = Box<dyn FnOnce(&SimpleCommunicator, &Petsc) + Send>;
+
+static PETSC_THREAD: OnceLock<mpsc::Sender<PetscJob>> = OnceLock::new();
+
+/// Runs `f` with the world communicator and the process's one PETSc guard, and returns its
+/// result (a panic in `f` fails the calling test).
+///
+/// PETSc is initialised once per process, on first use, and never finalised during the run
+/// (like MPI, see [`test_world`]). A [`Petsc`] guard and PETSc objects are `!Send`, so the guard
+/// cannot sit in a shared static: it lives on one thread of its own that runs the jobs of all
+/// tests one after the other, so PETSc is only ever used from that thread.
+pub(crate) fn with_petsc<R: Send + 'static>(
+    f: impl FnOnce(&SimpleCommunicator, &Petsc) -> R + Send + 'static,
+) -> R {
+    let jobs = PETSC_THREAD.get_or_init(|| {
+        let (tx, rx) = mpsc::channel::<PetscJob>();
+        std::thread::Builder::new()
+            .name("petsc".into())
+            .spawn(move || {
+                let world = test_world();
+                let petsc = Petsc::init(&world, &[]).expect("PetscInitialize failed");
+                for job in rx {
+                    job(&world, &petsc);
+                }
+            })
+            .expect("cannot start the PETSc thread");
+        tx
+    });
+    let (done, result) = mpsc::sync_channel(1);
+    let job: PetscJob = Box::new(move |world, petsc| {
+        let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(world, petsc)));
+        let _ = done.send(r);
+    });
+    jobs.send(job).expect("the PETSc thread has stopped");
+    match result.recv().expect("the PETSc thread dropped a job") {
+        Ok(r) => r,
+        Err(panic) => std::panic::resume_unwind(panic),
+    }
 }
 
 // ---------------------------------------------------------------- meshes and fields
@@ -84,6 +130,7 @@ fn stress(n_cells: usize, step: usize) -> Vec<f64> {
 /// Writes a two-step series on a single rank.
 fn write_series(
     world: &SimpleCommunicator,
+    petsc: &Petsc,
     dir: &Path,
     name: &str,
     ct: CellType,
@@ -92,7 +139,7 @@ fn write_series(
 ) {
     let n = coords.len();
     let m = cells.len() / ct.nodes_per_cell();
-    let mut w = Writer::create(world, dir, name, ct, n, 0, coords, m, 0, cells).unwrap();
+    let mut w = Writer::create(world, petsc, dir, name, ct, n, 0, coords, m, 0, cells).unwrap();
     for (step, time) in [(0, 0.0), (1, 0.5)] {
         w.begin_step(time).unwrap();
         w.point_field("displacement", 3, &displacement(coords, step))
@@ -112,26 +159,172 @@ fn write_series(
 
 // ---------------------------------------------------------------- read-back helpers
 
-fn read_f64(f: &::hdf5::File, path: &str) -> (Vec<usize>, Vec<f64>) {
-    let ds = f.dataset(path).unwrap();
-    (ds.shape(), ds.read_raw::<f64>().unwrap())
+/// Debian's python with h5py (DESIGN.md s.2; the `python3` first on PATH does not see it).
+const PYTHON: &str = "/usr/bin/python3";
+
+/// Dumps an HDF5 file as JSON: every dataset's shape, dtype and values (floats as their IEEE bit
+/// patterns, so nothing is lost to decimal printing), every group, every attribute.
+const H5_DUMP: &str = r#"
+import json, sys, h5py, numpy as np
+out = {"datasets": {}, "groups": ["/"], "attrs": {}}
+with h5py.File(sys.argv[1], "r") as f:
+    def visit(name, obj):
+        path = "/" + name
+        for k, v in obj.attrs.items():
+            v = np.asarray(v)
+            out["attrs"].setdefault(path, {})[k] = {
+                "dtype": v.dtype.str, "shape": list(v.shape),
+                "bits": v.astype("<f8").view("<u8").ravel().tolist()}
+        if isinstance(obj, h5py.Dataset):
+            a = obj[()]
+            d = {"shape": list(a.shape), "dtype": a.dtype.str}
+            if a.dtype.kind == "f":
+                d["bits"] = a.astype("<f8").view("<u8").ravel().tolist()
+            else:
+                d["ints"] = a.ravel().tolist()
+            out["datasets"][path] = d
+        else:
+            out["groups"].append(path)
+    f.visititems(visit)
+json.dump(out, sys.stdout)
+"#;
+
+/// One dataset as h5py reads it.
+#[derive(Debug)]
+struct Ds {
+    shape: Vec<usize>,
+    /// numpy dtype string, e.g. `<f8`, `<i4`.
+    dtype: String,
+    /// Float values (empty for integer datasets).
+    f64s: Vec<f64>,
+    /// Integer values (empty for float datasets).
+    ints: Vec<i64>,
+}
+
+/// One attribute as h5py reads it: dtype, shape, values.
+type Attr = (String, Vec<usize>, Vec<f64>);
+
+/// An HDF5 file as h5py reads it.
+struct H5Dump {
+    datasets: BTreeMap<String, Ds>,
+    groups: Vec<String>,
+    /// `(object path, attribute name)` -> the attribute.
+    attrs: BTreeMap<(String, String), Attr>,
+}
+
+impl H5Dump {
+    fn read(path: &Path) -> H5Dump {
+        let out = std::process::Command::new(PYTHON)
+            .args(["-c", H5_DUMP])
+            .arg(path)
+            .output()
+            .unwrap_or_else(|e| panic!("cannot run {PYTHON}: {e}"));
+        assert!(
+            out.status.success(),
+            "h5py cannot read {}: {}",
+            path.display(),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let bits = |v: &serde_json::Value| -> Vec<f64> {
+            v.as_array()
+                .map(|a| {
+                    a.iter()
+                        .map(|b| f64::from_bits(b.as_u64().unwrap()))
+                        .collect()
+                })
+                .unwrap_or_default()
+        };
+        let shape = |v: &serde_json::Value| -> Vec<usize> {
+            v.as_array()
+                .unwrap()
+                .iter()
+                .map(|d| d.as_u64().unwrap() as usize)
+                .collect()
+        };
+        let datasets = v["datasets"]
+            .as_object()
+            .unwrap()
+            .iter()
+            .map(|(k, d)| {
+                let ints = d["ints"]
+                    .as_array()
+                    .map(|a| a.iter().map(|i| i.as_i64().unwrap()).collect())
+                    .unwrap_or_default();
+                let ds = Ds {
+                    shape: shape(&d["shape"]),
+                    dtype: d["dtype"].as_str().unwrap().to_string(),
+                    f64s: bits(&d["bits"]),
+                    ints,
+                };
+                (k.clone(), ds)
+            })
+            .collect();
+        let groups = v["groups"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|g| g.as_str().unwrap().to_string())
+            .collect();
+        let mut attrs = BTreeMap::new();
+        for (obj, list) in v["attrs"].as_object().unwrap() {
+            for (name, a) in list.as_object().unwrap() {
+                let value = (
+                    a["dtype"].as_str().unwrap().to_string(),
+                    shape(&a["shape"]),
+                    bits(&a["bits"]),
+                );
+                attrs.insert((obj.clone(), name.clone()), value);
+            }
+        }
+        H5Dump {
+            datasets,
+            groups,
+            attrs,
+        }
+    }
+
+    fn ds(&self, path: &str) -> &Ds {
+        self.datasets
+            .get(path)
+            .unwrap_or_else(|| panic!("no dataset {path}; the file has {:?}", self.datasets.keys()))
+    }
+
+    /// Shape and values of a float dataset (checked to be 64-bit little-endian).
+    fn f64(&self, path: &str) -> (Vec<usize>, Vec<f64>) {
+        let ds = self.ds(path);
+        assert_eq!(ds.dtype, "<f8", "{path}");
+        (ds.shape.clone(), ds.f64s.clone())
+    }
+
+    /// A scalar `f64` attribute.
+    fn attr_f64(&self, obj: &str, name: &str) -> f64 {
+        let (dtype, shape, v) = self
+            .attrs
+            .get(&(obj.to_string(), name.to_string()))
+            .unwrap_or_else(|| panic!("no attribute {name} on {obj}"));
+        assert_eq!((dtype.as_str(), shape.len(), v.len()), ("<f8", 0, 1));
+        v[0]
+    }
 }
 
 fn check_series(dir: &Path, name: &str, ct: CellType, coords: &[[f64; 3]], cells: &[usize]) {
     let npc = ct.nodes_per_cell();
     let (n, m) = (coords.len(), cells.len() / npc);
-    let f = ::hdf5::File::open(dir.join(format!("{name}.h5"))).unwrap();
-    let (shape, geo) = read_f64(&f, "/mesh/geometry");
+    let f = H5Dump::read(&dir.join(format!("{name}.h5")));
+    let (shape, geo) = f.f64("/mesh/geometry");
     assert_eq!(shape, vec![n, 3]);
     assert_eq!(geo, coords.iter().flatten().copied().collect::<Vec<_>>());
-    let topo = f.dataset("/mesh/topology").unwrap();
-    assert_eq!(topo.shape(), vec![m, npc]);
-    let topo = topo.read_raw::<i64>().unwrap();
+    let topo = f.ds("/mesh/topology");
+    assert_eq!(topo.shape, vec![m, npc]);
+    // PETSc's 32-bit PetscInt, as the XDMF says (Precision="4").
+    assert_eq!(topo.dtype, "<i4");
+    let topo = &topo.ints;
     let expected: Vec<i64> = cells
         .chunks(npc)
         .flat_map(|c| ct.gmsh_of_xdmf().iter().map(|&g| c[g] as i64))
         .collect();
-    assert_eq!(topo, expected);
+    assert_eq!(topo, &expected);
     if ct == CellType::Tet10 {
         // XDMF/VTK order: node 8 on edge 1-3, node 9 on edge 2-3.
         assert_eq!(&topo[..], &[0, 1, 2, 3, 4, 5, 6, 7, 9, 8]);
@@ -139,23 +332,26 @@ fn check_series(dir: &Path, name: &str, ct: CellType, coords: &[[f64; 3]], cells
         assert_eq!(coords[topo[9] as usize], [0.0, 0.5, 0.5]);
     }
     for (step, time) in [(0usize, 0.0), (1, 0.5)] {
-        let g = f.group(&format!("step_{step}")).unwrap();
-        let t: f64 = g.attr("time").unwrap().read_scalar().unwrap();
-        assert_eq!(t, time);
-        let (shape, u) = read_f64(&f, &format!("/step_{step}/displacement"));
+        assert_eq!(f.attr_f64(&format!("/step_{step}"), "time"), time);
+        let (shape, u) = f.f64(&format!("/step_{step}/displacement"));
         assert_eq!(shape, vec![n, 3]);
         assert_eq!(u, displacement(coords, step));
-        let (shape, p) = read_f64(&f, &format!("/step_{step}/pressure"));
+        let (shape, p) = f.f64(&format!("/step_{step}/pressure"));
         assert_eq!(shape, vec![n]);
         assert_eq!(p, vec![1e5 * (step + 1) as f64; n]);
-        let (shape, s) = read_f64(&f, &format!("/step_{step}/stress"));
+        let (shape, s) = f.f64(&format!("/step_{step}/stress"));
         assert_eq!(shape, vec![m, 9]);
         assert_eq!(s, stress(m, step));
-        let (shape, vm) = read_f64(&f, &format!("/step_{step}/von_mises"));
+        let (shape, vm) = f.f64(&format!("/step_{step}/von_mises"));
         assert_eq!(shape, vec![m]);
         assert_eq!(vm, von_mises(m, step));
     }
-    assert!(f.group("step_2").is_err());
+    // Exactly the mesh and the two steps: nothing else in the file.
+    let mut groups = f.groups.clone();
+    groups.sort();
+    assert_eq!(groups, ["/", "/mesh", "/step_0", "/step_1"]);
+    assert_eq!(f.datasets.len(), 2 + 2 * 4, "{:?}", f.datasets.keys());
+    assert_eq!(f.attrs.len(), 2, "{:?}", f.attrs.keys());
 }
 
 /// One XML element of the minimal parser below.
@@ -300,7 +496,7 @@ fn check_xdmf(dir: &Path, text: &str, n_steps: usize) {
         .expect("temporal collection");
     assert_eq!(elems.iter().filter(|e| e.name == "Time").count(), n_steps);
     let _ = collection;
-    let mut files: BTreeMap<String, ::hdf5::File> = BTreeMap::new();
+    let mut files: BTreeMap<String, H5Dump> = BTreeMap::new();
     for item in elems.iter().filter(|e| e.name == "DataItem") {
         let (file, path) = item
             .text
@@ -310,15 +506,27 @@ fn check_xdmf(dir: &Path, text: &str, n_steps: usize) {
         assert!(!file.contains('/'), "h5 reference {file} must be relative");
         let f = files
             .entry(file.to_string())
-            .or_insert_with(|| ::hdf5::File::open(dir.join(file)).unwrap());
+            .or_insert_with(|| H5Dump::read(&dir.join(file)));
         let ds = f
-            .dataset(path)
-            .unwrap_or_else(|e| panic!("xdmf refers to missing {file}:{path}: {e}"));
+            .datasets
+            .get(path)
+            .unwrap_or_else(|| panic!("xdmf refers to missing {file}:{path}"));
         let dims: Vec<usize> = item.attrs["Dimensions"]
             .split_whitespace()
             .map(|d| d.parse().unwrap())
             .collect();
-        assert_eq!(ds.shape(), dims, "{path}");
+        assert_eq!(ds.shape, dims, "{path}");
+        // NumberType and Precision say how to read the data: they must match the dataset.
+        let dtype = match (
+            item.attrs["NumberType"].as_str(),
+            item.attrs["Precision"].as_str(),
+        ) {
+            ("Float", "8") => "<f8",
+            ("Int", "4") => "<i4",
+            ("Int", "8") => "<i8",
+            other => panic!("unexpected number type {other:?} for {path}"),
+        };
+        assert_eq!(ds.dtype, dtype, "{path}");
         let parent = &elems[item.parent.unwrap()];
         assert!(["Topology", "Geometry", "Attribute"].contains(&parent.name.as_str()));
     }
@@ -328,7 +536,10 @@ fn check_xdmf(dir: &Path, text: &str, n_steps: usize) {
 
 #[test]
 fn writer_round_trip_and_errors() {
-    let world = test_world();
+    with_petsc(round_trip_and_errors);
+}
+
+fn round_trip_and_errors(world: &SimpleCommunicator, petsc: &Petsc) {
     assert_eq!(world.size(), 1, "run the unit tests on one rank");
     let tmp = tempfile::tempdir().unwrap();
     let dir = std::env::var_os("POROFRAC_OUTPUT_TEST_DIR")
@@ -337,10 +548,10 @@ fn writer_round_trip_and_errors() {
 
     // Round trip, tri6 and tet10.
     let (c, e) = tri6_mesh();
-    write_series(&world, &dir, "tri6", CellType::Tri6, &c, &e);
+    write_series(world, petsc, &dir, "tri6", CellType::Tri6, &c, &e);
     check_series(&dir, "tri6", CellType::Tri6, &c, &e);
     let (c, e) = tet10_mesh();
-    write_series(&world, &dir, "tet10", CellType::Tet10, &c, &e);
+    write_series(world, petsc, &dir, "tet10", CellType::Tet10, &c, &e);
     check_series(&dir, "tet10", CellType::Tet10, &c, &e);
 
     // A topology change: step 0 on a tri3 square, step 1 on a tet4.
@@ -358,7 +569,8 @@ fn writer_round_trip_and_errors() {
             [0.0, 0.0, 1.0],
         ];
         let mut w = Writer::create(
-            &world,
+            world,
+            petsc,
             &dir,
             "remesh",
             CellType::Tri3,
@@ -387,9 +599,12 @@ fn writer_round_trip_and_errors() {
         assert!(text.contains("remesh.h5:/mesh_1/topology"));
         assert!(text.contains(r#"TopologyType="Tetrahedron" NumberOfElements="1""#));
         w.close().unwrap();
-        let f = ::hdf5::File::open(dir.join("remesh.h5")).unwrap();
-        assert_eq!(f.dataset("/mesh_1/topology").unwrap().shape(), vec![1, 4]);
-        assert_eq!(f.dataset("/mesh/topology").unwrap().shape(), vec![2, 3]);
+        let f = H5Dump::read(&dir.join("remesh.h5"));
+        assert_eq!(f.ds("/mesh_1/topology").shape, vec![1, 4]);
+        assert_eq!(f.ds("/mesh_1/topology").ints, vec![0, 1, 2, 3]);
+        assert_eq!(f.ds("/mesh/topology").shape, vec![2, 3]);
+        assert_eq!(f.f64("/mesh_1/geometry"), (vec![4, 3], tet.concat()));
+        assert_eq!(f.f64("/step_1/von_mises"), (vec![1], vec![7.0]));
     }
 
     // Errors: name the file, leave the writer usable, never break the previous index.
@@ -397,7 +612,8 @@ fn writer_round_trip_and_errors() {
     std::fs::write(&blocker, b"x").unwrap();
     let (c, e) = tri6_mesh();
     let err = Writer::create(
-        &world,
+        world,
+        petsc,
         &blocker.join("sub"),
         "x",
         CellType::Tri6,
@@ -421,20 +637,92 @@ fn writer_round_trip_and_errors() {
     );
     assert!(err.to_string().contains("a_file/sub"), "{err}");
 
-    let err =
-        Writer::create(&world, &dir, "bad/name", CellType::Tri6, 9, 0, &c, 2, 0, &e).unwrap_err();
+    let err = Writer::create(
+        world,
+        petsc,
+        &dir,
+        "bad/name",
+        CellType::Tri6,
+        9,
+        0,
+        &c,
+        2,
+        0,
+        &e,
+    )
+    .unwrap_err();
     assert!(matches!(err, OutputError::Invalid { .. }), "{err}");
-    let err = Writer::create(&world, &dir, "x", CellType::Tri6, 10, 0, &c, 2, 0, &e).unwrap_err();
-    assert!(err.to_string().contains("add up to 9"), "{err}");
     let err =
-        Writer::create(&world, &dir, "x", CellType::Tri6, 9, 0, &c, 2, 0, &e[..11]).unwrap_err();
+        Writer::create(world, petsc, &dir, "x", CellType::Tri6, 10, 0, &c, 2, 0, &e).unwrap_err();
+    assert!(err.to_string().contains("add up to 9"), "{err}");
+    let err = Writer::create(
+        world,
+        petsc,
+        &dir,
+        "x",
+        CellType::Tri6,
+        9,
+        0,
+        &c,
+        2,
+        0,
+        &e[..11],
+    )
+    .unwrap_err();
     assert!(err.to_string().contains("multiple of 6"), "{err}");
+    let err = Writer::create(
+        world,
+        petsc,
+        &dir,
+        "x",
+        CellType::Tri6,
+        1 << 28,
+        0,
+        &c,
+        2,
+        0,
+        &e,
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("32-bit"), "{err}");
     assert!(
         !dir.join("x.h5").exists(),
         "bad arguments must not create files"
     );
+    // HDF5 cannot create the file (a directory is in the way): PETSc's error, naming the file.
+    std::fs::create_dir_all(dir.join("squat.h5")).unwrap();
+    let err = Writer::create(
+        world,
+        petsc,
+        &dir,
+        "squat",
+        CellType::Tri6,
+        9,
+        0,
+        &c,
+        2,
+        0,
+        &e,
+    )
+    .unwrap_err();
+    assert!(matches!(err, OutputError::Hdf5 { .. }), "{err}");
+    assert!(err.to_string().contains("squat.h5"), "{err}");
+    assert!(err.to_string().contains("creating the file"), "{err}");
 
-    let mut w = Writer::create(&world, &dir, "errors", CellType::Tri6, 9, 0, &c, 2, 0, &e).unwrap();
+    let mut w = Writer::create(
+        world,
+        petsc,
+        &dir,
+        "errors",
+        CellType::Tri6,
+        9,
+        0,
+        &c,
+        2,
+        0,
+        &e,
+    )
+    .unwrap();
     assert!(matches!(
         w.point_field("p", 1, &[0.0; 9]),
         Err(OutputError::Invalid { .. })

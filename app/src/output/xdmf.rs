@@ -14,6 +14,10 @@ use std::fs::{self, File};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
+/// Bytes per topology entry: PETSc writes connectivity as its integer type (`PetscInt`, 4 in
+/// Debian's build).
+const TOPOLOGY_PRECISION: usize = std::mem::size_of::<petsc::Int>();
+
 /// A mesh stored in the HDF5 file (geometry and topology datasets under one group).
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct MeshRef {
@@ -146,9 +150,10 @@ impl Document {
             );
             let _ = writeln!(
                 x,
-                r#"          <DataItem Dimensions="{} {}" NumberType="Int" Precision="8" Format="HDF">{}:{}/topology</DataItem>"#,
+                r#"          <DataItem Dimensions="{} {}" NumberType="Int" Precision="{}" Format="HDF">{}:{}/topology</DataItem>"#,
                 mesh.n_cells,
                 mesh.nodes_per_cell,
+                TOPOLOGY_PRECISION,
                 h5,
                 escape(&mesh.group)
             );
@@ -284,7 +289,7 @@ mod tests {
             x.contains(r#"<Grid Name="a&amp;b" GridType="Collection" CollectionType="Temporal">"#)
         );
         assert!(x.contains(r#"<Time Value="1e-7"/>"#));
-        assert!(x.contains(r#"Dimensions="2 6" NumberType="Int" Precision="8" Format="HDF">a&amp;b.h5:/mesh/topology<"#));
+        assert!(x.contains(r#"Dimensions="2 6" NumberType="Int" Precision="4" Format="HDF">a&amp;b.h5:/mesh/topology<"#));
         assert!(x.contains(r#"Dimensions="9" NumberType="Float" Precision="8" Format="HDF">a&amp;b.h5:/step_0/pressure<"#));
         assert!(x.contains(r#"<Attribute Name="stress" AttributeType="Tensor" Center="Cell">"#));
         assert_eq!(x.matches("<Grid ").count(), 2);

@@ -2,7 +2,7 @@
 //! cached per kind, DOF gathering and field values at quadrature points, for cells
 //! ([`CellEval`]) and facets ([`FacetEval`]). Buffers are reused from entity to entity.
 
-use super::{Basis, CellSet, DofValues, FacetPoint, FacetSet, Field, FieldPoint, Point};
+use super::{Basis, CellSet, DofValues, FacetPoint, FacetSet, Field, FieldPoint, Point, TimeLevel};
 use crate::fe::{CellKind, FacetTabulation, FeError, FieldTabulation, Tabulation};
 
 /// What the element loop (see [`super::driver`]) needs of an evaluator.
@@ -65,20 +65,41 @@ pub(crate) struct Gathered {
     pub dofs: Vec<Vec<usize>>,
     pub vals: Vec<Vec<f64>>,
     pub fp: Vec<FieldPoint>,
+    /// DOF values and fields at the point in the state at t_n (transient cell loops only;
+    /// empty otherwise).
+    pub prev_vals: Vec<Vec<f64>>,
+    pub prev_fp: Vec<FieldPoint>,
 }
 
 impl Gathered {
-    fn new(fields: &[Field<'_>]) -> Self {
+    fn new(fields: &[Field<'_>], with_previous: bool) -> Self {
+        let fp: Vec<FieldPoint> = fields
+            .iter()
+            .map(|f| FieldPoint {
+                ncomp: f.ncomp,
+                ..FieldPoint::default()
+            })
+            .collect();
+        let (prev_vals, prev_fp) = if with_previous {
+            (vec![Vec::new(); fields.len()], fp.clone())
+        } else {
+            (Vec::new(), Vec::new())
+        };
         Gathered {
             dofs: vec![Vec::new(); fields.len()],
             vals: vec![Vec::new(); fields.len()],
-            fp: fields
-                .iter()
-                .map(|f| FieldPoint {
-                    ncomp: f.ncomp,
-                    ..FieldPoint::default()
-                })
-                .collect(),
+            fp,
+            prev_vals,
+            prev_fp,
+        }
+    }
+
+    /// Values of the DOFs gathered last in the state `previous` (at t_n).
+    fn gather_previous(&mut self, previous: &dyn DofValues) {
+        for (dofs, vals) in self.dofs.iter().zip(self.prev_vals.iter_mut()) {
+            vals.clear();
+            vals.resize(dofs.len(), 0.0);
+            previous.gather(dofs, vals);
         }
     }
 
@@ -121,15 +142,27 @@ pub(crate) struct CellEval<'a> {
     fields: &'a [Field<'a>],
     tabs: KindCache<CellTabs>,
     pub g: Gathered,
+    time: Option<TimeLevel<'a>>,
 }
 
 impl<'a> CellEval<'a> {
+    /// A stationary evaluator (no previous state).
     pub fn new(set: CellSet<'a>, fields: &'a [Field<'a>]) -> Self {
+        CellEval::with_time(set, fields, None)
+    }
+
+    /// An evaluator that also evaluates the fields in `time.previous` when given.
+    pub fn with_time(
+        set: CellSet<'a>,
+        fields: &'a [Field<'a>],
+        time: Option<TimeLevel<'a>>,
+    ) -> Self {
         CellEval {
             set,
             fields,
             tabs: KindCache::new(),
-            g: Gathered::new(fields),
+            g: Gathered::new(fields, time.is_some()),
+            time,
         }
     }
 
@@ -148,6 +181,8 @@ impl<'a> CellEval<'a> {
             dim: tab.dim(),
             x: tab.x(q),
             fields: &self.g.fp,
+            previous: &self.g.prev_fp,
+            step: self.time.map(|t| t.step),
         }
     }
 }
@@ -175,6 +210,9 @@ impl EntityEval for CellEval<'_> {
             ft.update(&tabs.tab);
         }
         self.g.gather(fields, cell, kind, nodes, state);
+        if let Some(t) = self.time {
+            self.g.gather_previous(t.previous);
+        }
         Ok(())
     }
 
@@ -188,6 +226,10 @@ impl EntityEval for CellEval<'_> {
         for (f, fp) in self.g.fp.iter_mut().enumerate() {
             let ft = &tabs.ftabs[f];
             eval_field(fp, dim, ft.values(q), ft.grads(q), &self.g.vals[f]);
+        }
+        for (f, fp) in self.g.prev_fp.iter_mut().enumerate() {
+            let ft = &tabs.ftabs[f];
+            eval_field(fp, dim, ft.values(q), ft.grads(q), &self.g.prev_vals[f]);
         }
     }
 
@@ -211,7 +253,7 @@ impl<'a> FacetEval<'a> {
             set,
             fields,
             tabs: KindCache::new(),
-            g: Gathered::new(fields),
+            g: Gathered::new(fields, false),
         }
     }
 

@@ -13,7 +13,9 @@
 //! - one [`Field`] per unknown field (displacement, later pressure and temperature): its
 //!   number of components, its basis (the geometry's, or the P1 vertex basis) and a
 //!   [`CellDofs`] giving the global DOF numbers of the field on each entity;
-//! - the current state through [`DofValues`] (indexed by global DOF);
+//! - the current state through [`DofValues`] (indexed by global DOF) and, for transient
+//!   problems, a [`TimeLevel`]: the converged state at t_n (same numbering), dt and the
+//!   theta weight (stationary problems pass `None`);
 //! - sinks [`VectorSink`] / [`MatrixSink`] receiving `(rows, cols, values)` blocks with
 //!   the DOF numbers of [`CellDofs`] unchanged (a PETSc sink calls `VecSetValues` /
 //!   `MatSetValues` with `ADD_VALUES`; it may translate numbers, e.g. map a marker of
@@ -23,12 +25,14 @@ mod boundary;
 mod driver;
 mod eval;
 mod post;
+mod time;
 mod volume;
 
 pub use boundary::{
     assemble_boundary_jacobian, assemble_boundary_residual, BoundaryTerm, FacetPoint,
 };
 pub use post::{cell_averages, error_quadrature_degree, l2_error, radial_xy, L2Sums, PostError};
+pub use time::{TimeLevel, TimeStep, TimeStepError};
 pub use volume::{
     assemble_jacobian, assemble_residual, Couplings, FieldPoint, Point, PointJacobian,
     PointResidual, VolumeTerm,

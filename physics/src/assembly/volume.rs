@@ -2,7 +2,9 @@
 
 use super::driver::{element_loop, Plan};
 use super::eval::CellEval;
-use super::{AssemblyError, CellSet, DofValues, Field, MatrixSink, VectorSink};
+use super::{
+    AssemblyError, CellSet, DofValues, Field, MatrixSink, TimeLevel, TimeStep, VectorSink,
+};
 use crate::fe::{CellKind, MAX_NODES};
 use crate::kernels::{Tangent, Tensor, Vector};
 
@@ -26,6 +28,11 @@ pub struct Point<'a> {
     pub x: [f64; 3],
     /// All fields, in the order given to the assembly call.
     pub fields: &'a [FieldPoint],
+    /// The same fields in the state at t_n of a transient assembly (see [`TimeLevel`]);
+    /// empty in a stationary one.
+    pub previous: &'a [FieldPoint],
+    /// dt and theta of a transient assembly; `None` in a stationary one.
+    pub step: Option<TimeStep>,
 }
 
 /// Pointwise residual of the test field: terms add to `f0[c]` and `f1[c][d]`.
@@ -120,14 +127,40 @@ pub trait VolumeTerm {
     fn jacobian(&self, cell: usize, trial: usize, p: &Point<'_>, j: &mut PointJacobian) {
         let _ = (cell, trial, p, j);
     }
+    /// True if the term is a rate that needs the state at t_n and dt ([`Point::previous`]
+    /// and [`Point::step`]); assembling it without a [`TimeLevel`] is a set-up error.
+    /// Default false.
+    fn needs_time_level(&self) -> bool {
+        false
+    }
+}
+
+/// `Err(Setup)` if a term needs a time level and none was given.
+fn check_time_level<E>(
+    terms: &[&dyn VolumeTerm],
+    time: Option<TimeLevel<'_>>,
+) -> Result<(), AssemblyError<E>> {
+    if time.is_some() {
+        return Ok(());
+    }
+    match terms.iter().position(|t| t.needs_time_level()) {
+        Some(k) => Err(AssemblyError::Setup(format!(
+            "volume term {k} is a rate term that needs the previous state, dt and theta \
+             (a TimeLevel), but the assembly is stationary"
+        ))),
+        None => Ok(()),
+    }
 }
 
 /// Add the residual of `terms` over the cells of `set` into `sink`, evaluating `fields`
-/// at `state`. Each cell adds one block per test field, with that field's DOFs.
+/// at `state` (t_{n+1} in a transient problem). `time` is the previous state, dt and theta
+/// of a transient assembly, `None` for a stationary one. Each cell adds one block per test
+/// field, with that field's DOFs.
 pub fn assemble_residual<V, S>(
     set: &CellSet<'_>,
     fields: &[Field<'_>],
     state: &V,
+    time: Option<TimeLevel<'_>>,
     terms: &[&dyn VolumeTerm],
     sink: &mut S,
 ) -> Result<(), AssemblyError<S::Error>>
@@ -136,6 +169,7 @@ where
     S: VectorSink + ?Sized,
 {
     let plan = Plan::residual("volume", fields, terms)?;
+    check_time_level(terms, time)?;
     let at_point = |cell: usize, q: usize, ev: &CellEval<'_>, k: usize, out: &mut [f64]| {
         let b = &plan.blocks[k];
         let p = ev.point(q);
@@ -157,19 +191,21 @@ where
             }
         }
     };
-    let mut ev = CellEval::new(*set, fields);
+    let mut ev = CellEval::with_time(*set, fields, time);
     element_loop(&mut ev, set.cells, state, &plan, at_point, |rows, _, v| {
         sink.add(rows, v)
     })
 }
 
-/// Add the Jacobian dR/du of `terms` over the cells of `set` into `sink`, linearised at
-/// `state`. Each cell adds one block per coupled (test field, trial field) pair, with
-/// rows the test field's DOFs and columns the trial field's.
+/// Add the Jacobian dR/du_{n+1} of `terms` over the cells of `set` into `sink`,
+/// linearised at `state`, with `time` as for [`assemble_residual`] (the state at t_n is
+/// data: it has no Jacobian). Each cell adds one block per coupled (test field, trial
+/// field) pair, with rows the test field's DOFs and columns the trial field's.
 pub fn assemble_jacobian<V, S>(
     set: &CellSet<'_>,
     fields: &[Field<'_>],
     state: &V,
+    time: Option<TimeLevel<'_>>,
     terms: &[&dyn VolumeTerm],
     sink: &mut S,
 ) -> Result<(), AssemblyError<S::Error>>
@@ -178,6 +214,7 @@ where
     S: MatrixSink + ?Sized,
 {
     let plan = Plan::jacobian("volume", fields, terms, |t, j| t.couplings(j).any())?;
+    check_time_level(terms, time)?;
     // (trial field, union of the couplings of the block's terms) per block.
     let blocks: Vec<(usize, Couplings)> = plan
         .blocks
@@ -203,7 +240,7 @@ where
         let trial = (fj.values(q), fj.grads(q), fields[j].ncomp);
         add_block(ke, ev.tab().jxw(q), p.dim, &pj, cp, test, trial);
     };
-    let mut ev = CellEval::new(*set, fields);
+    let mut ev = CellEval::with_time(*set, fields, time);
     element_loop(
         &mut ev,
         set.cells,

@@ -2,11 +2,13 @@
 //! the cell kinds of `porofrac-mesh` ([`CellKind`]: gmsh node order, edges, facets).
 
 mod facet;
+mod locate;
 mod quadrature;
 mod shape;
 mod tabulation;
 
 pub use facet::FacetTabulation;
+pub use locate::{locate_point, LocatedPoint};
 pub use porofrac_mesh::CellKind;
 pub use quadrature::{gauss_legendre, QuadratureRule};
 pub use shape::{reference_nodes, shape_gradients, shape_values, MAX_NODES};

@@ -6,11 +6,23 @@
 //! `R = int( v . f0 + grad v : f1 ) + int_Gamma( v . f0_boundary )`, and the Jacobian
 //! blocks are `g0 = df0/du`, `g1 = df0/d(grad u)`, `g2 = df1/du`, `g3 = df1/d(grad u)`.
 //! Arrays are fixed 3-sized; in 2D only the leading 2 x 2 entries are used.
+//!
+//! Poroelasticity (u, p): the momentum balance has [`elasticity`] (effective stress),
+//! [`biot_coupling`] (-b p I) and [`body_force`]; the fluid mass balance (1/s per unit
+//! volume) has [`storage`], [`strain_rate`], [`darcy`], [`fluid_source`] and, on
+//! boundaries, [`fluid_flux`].
+//!
 //! Index conventions (c, e: test and trial components; d, f: test and trial derivative
 //! directions): `f1[c][d]`, `g1[c][e][f]`, `g2[c][e][d]`, `g3[c][e][d][f]`.
 
+pub mod biot_coupling;
 pub mod body_force;
+pub mod darcy;
 pub mod elasticity;
+pub mod fluid_flux;
+pub mod fluid_source;
+pub mod storage;
+pub mod strain_rate;
 pub mod traction;
 
 /// A 3-vector.

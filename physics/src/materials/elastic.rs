@@ -28,6 +28,18 @@ impl Elastic {
         })
     }
 
+    /// From the shear modulus `g` (Pa, > 0) and Poisson's ratio `nu` (in (-1, 0.5)):
+    /// E = 2 G (1 + nu).
+    pub fn from_shear_poisson(g: f64, nu: f64) -> Result<Elastic, MaterialError> {
+        if !(g.is_finite() && g > 0.0) {
+            return Err(MaterialError::ShearModulus(g));
+        }
+        if !(nu > -1.0 && nu < 0.5) {
+            return Err(MaterialError::PoissonRatio(nu));
+        }
+        Elastic::from_young_poisson(2.0 * g * (1.0 + nu), nu)
+    }
+
     /// Young's modulus E (Pa).
     pub fn young(&self) -> f64 {
         self.young
@@ -83,5 +95,15 @@ mod tests {
         }
         let err = Elastic::from_young_poisson(1e9, 0.5).unwrap_err();
         assert!(err.to_string().contains("nu = 0.5"), "{err}");
+        let err = Elastic::from_shear_poisson(-3e9, 0.2).unwrap_err();
+        assert!(err.to_string().contains("got G = -3"), "{err}");
+        assert!(Elastic::from_shear_poisson(3e9, 0.5).is_err());
+    }
+
+    #[test]
+    fn from_shear_modulus() {
+        let m = Elastic::from_shear_poisson(4e9, 0.25).unwrap();
+        assert!((m.mu() - 4e9).abs() < 1e-3);
+        assert!((m.young() - 10e9).abs() < 1e-3);
     }
 }

@@ -6,13 +6,44 @@
 //! 2 (order - 1) (at least 1), body force `order` for constant and 2 order for
 //! position-dependent densities, facet loads 2 order. Every term has
 //! `with_quadrature_degree` to override, and `on_field` to choose its displacement field.
+//!
+//! # Quasi-static Biot poroelasticity (Taylor-Hood: u P2, p P1 on the vertices)
+//!
+//! With fields `[u, p]` = `[Field::vector(dim, ..), Field::vertex_scalar(..)]` (the
+//! poroelastic terms default to u = 0, p = 1; `on_fields(u, p)` changes that) and
+//! `mat(cell) -> Poroelastic`:
+//! - momentum (test u, N): [`Elasticity`] on `mat(c).drained()` (effective stress),
+//!   [`BiotCoupling`] (-b p I), [`BodyForce::gravity`] with `mat(c).bulk_density()`;
+//!   boundary [`Traction`] / [`Pressure`] (total traction). Enforced at t_{n+1}.
+//! - fluid mass (test p, m^3/s): [`Storage`] ((p - p_n)/(M dt)), [`StrainRate`]
+//!   (b (div u - div u_n)/dt), [`Darcy`] (theta-weighted flux), [`FluidSource`] (-Q);
+//!   boundary [`FluidFlux`] (outward qbar); point sources by [`point_source_residual`].
+//!
+//! [`Storage`] and [`StrainRate`] need a [`crate::assembly::TimeLevel`] (state at t_n,
+//! dt, theta) in `assemble_residual` / `assemble_jacobian`. The system is linear: one
+//! Newton step from any guess solves it. The Jacobian is not symmetric as written
+//! (g2_up = -b I, g1_pu = (b/dt) I); multiplying the p rows by -dt symmetrises it.
 
+mod biot_coupling;
 mod body_force;
+mod darcy;
 mod elasticity;
+mod fluid_flux;
+mod fluid_source;
+mod poroelastic_post;
+mod storage;
+mod strain_rate;
 mod traction;
 
+pub use biot_coupling::BiotCoupling;
 pub use body_force::BodyForce;
+pub use darcy::Darcy;
 pub use elasticity::{cell_stress, Elasticity};
+pub use fluid_flux::FluidFlux;
+pub use fluid_source::{point_source_residual, FluidSource};
+pub use poroelastic_post::{cell_darcy_velocity, cell_poroelastic_stress, PoroelasticStress};
+pub use storage::Storage;
+pub use strain_rate::StrainRate;
 pub use traction::{Pressure, Traction};
 
 /// What every term is told besides its physics: the displacement field it tests (and, for
@@ -49,3 +80,57 @@ macro_rules! setup_builders {
 }
 
 setup_builders!(BodyForce, Elasticity, Pressure, Traction);
+
+/// The fields of a poroelastic term, displacement `u` and pressure `p` (default 0 and 1),
+/// and an optional quadrature degree override.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+struct PoroSetup {
+    u: usize,
+    p: usize,
+    degree: Option<usize>,
+}
+
+impl Default for PoroSetup {
+    fn default() -> Self {
+        PoroSetup {
+            u: 0,
+            p: 1,
+            degree: None,
+        }
+    }
+}
+
+impl PoroSetup {
+    /// The quadrature degree: the override if any, else `default`.
+    fn degree(&self, default: usize) -> usize {
+        self.degree.unwrap_or(default)
+    }
+}
+
+/// The builder methods of the poroelastic terms, each of which has `setup: PoroSetup`.
+macro_rules! poro_builders {
+    ($($term:ident),+) => {$(
+        impl<F> $term<F> {
+            /// Use fields `u` (displacement) and `p` (pore pressure) of the assembly call.
+            pub fn on_fields(mut self, u: usize, p: usize) -> Self {
+                self.setup.u = u;
+                self.setup.p = p;
+                self
+            }
+            /// Override the quadrature degree.
+            pub fn with_quadrature_degree(mut self, degree: usize) -> Self {
+                self.setup.degree = Some(degree);
+                self
+            }
+        }
+    )+};
+}
+
+poro_builders!(
+    BiotCoupling,
+    Darcy,
+    FluidFlux,
+    FluidSource,
+    Storage,
+    StrainRate
+);

@@ -422,3 +422,113 @@ pub fn jacobi_eigenvalues(a: &[f64], n: usize) -> Vec<f64> {
     ev.sort_by(|a, b| a.partial_cmp(b).unwrap());
     ev
 }
+
+/// Rectangle [0, width] x [0, height] split into nx x ny rectangles, each into two
+/// triangles (Tri3 or Tri6, straight-sided).
+pub fn rectangle(nx: usize, ny: usize, width: f64, height: f64, kind: CellKind) -> Mesh {
+    let k = kind.order();
+    let (mx, my) = (k * nx + 1, k * ny + 1);
+    let idx = |i: usize, j: usize| j * mx + i;
+    let mut coords = vec![[0.0; 3]; mx * my];
+    let mut on_boundary = vec![false; mx * my];
+    for j in 0..my {
+        for i in 0..mx {
+            coords[idx(i, j)] = [
+                width * i as f64 / (mx - 1) as f64,
+                height * j as f64 / (my - 1) as f64,
+                0.0,
+            ];
+            on_boundary[idx(i, j)] = i == 0 || j == 0 || i == mx - 1 || j == my - 1;
+        }
+    }
+    let mut cells = Vec::new();
+    for bj in 0..ny {
+        for bi in 0..nx {
+            let (i0, j0) = (k * bi, k * bj);
+            let c = [(i0, j0), (i0 + k, j0), (i0 + k, j0 + k), (i0, j0 + k)];
+            for tri in [[c[0], c[1], c[2]], [c[0], c[2], c[3]]] {
+                for v in tri {
+                    cells.push(idx(v.0, v.1));
+                }
+                if k == 2 {
+                    for &[a, b] in kind.edges() {
+                        cells.push(idx((tri[a].0 + tri[b].0) / 2, (tri[a].1 + tri[b].1) / 2));
+                    }
+                }
+            }
+        }
+    }
+    Mesh::new(kind, coords, cells, on_boundary)
+}
+
+/// Number the vertices of the mesh (the nodes carrying P1 fields) 0.. in node order:
+/// `map[node]` is the vertex number (`usize::MAX` for mid-edge nodes), and the count.
+pub fn vertex_numbering(mesh: &Mesh) -> (Vec<usize>, usize) {
+    let mut is_vertex = vec![false; mesh.coords.len()];
+    for c in 0..mesh.num_cells() {
+        for &n in &mesh.cell(c)[..mesh.kind.n_vertices()] {
+            is_vertex[n] = true;
+        }
+    }
+    let mut map = vec![usize::MAX; mesh.coords.len()];
+    let mut count = 0;
+    for (n, v) in is_vertex.iter().enumerate() {
+        if *v {
+            map[n] = count;
+            count += 1;
+        }
+    }
+    (map, count)
+}
+
+/// Dense LU factorisation with partial pivoting (row-major n x n), for small systems.
+pub struct Lu {
+    n: usize,
+    a: Vec<f64>,
+    piv: Vec<usize>,
+}
+
+impl Lu {
+    pub fn new(mut a: Vec<f64>, n: usize) -> Lu {
+        assert_eq!(a.len(), n * n);
+        let mut piv: Vec<usize> = (0..n).collect();
+        for k in 0..n {
+            let p = (k..n)
+                .max_by(|&i, &j| a[i * n + k].abs().partial_cmp(&a[j * n + k].abs()).unwrap())
+                .unwrap();
+            assert!(a[p * n + k] != 0.0, "singular matrix at column {k}");
+            if p != k {
+                for j in 0..n {
+                    a.swap(k * n + j, p * n + j);
+                }
+                piv.swap(k, p);
+            }
+            let akk = a[k * n + k];
+            for i in k + 1..n {
+                let l = a[i * n + k] / akk;
+                if l == 0.0 {
+                    continue;
+                }
+                a[i * n + k] = l;
+                for j in k + 1..n {
+                    a[i * n + j] -= l * a[k * n + j];
+                }
+            }
+        }
+        Lu { n, a, piv }
+    }
+
+    pub fn solve(&self, b: &[f64]) -> Vec<f64> {
+        let n = self.n;
+        let mut x: Vec<f64> = self.piv.iter().map(|&p| b[p]).collect();
+        for i in 0..n {
+            let s: f64 = (0..i).map(|j| self.a[i * n + j] * x[j]).sum();
+            x[i] -= s;
+        }
+        for i in (0..n).rev() {
+            let s: f64 = (i + 1..n).map(|j| self.a[i * n + j] * x[j]).sum();
+            x[i] = (x[i] - s) / self.a[i * n + i];
+        }
+        x
+    }
+}

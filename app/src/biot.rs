@@ -1,0 +1,518 @@
+//! Biot poroelasticity driver: Taylor-Hood u (P2) - p (P1), theta time stepping, one PETSc SNES
+//! solve per time step (the problem is linear: one Newton step), output and history per step.
+//!
+//! At each step, with the Dirichlet values of t_{n+1} put into the iterate, SNES solves
+//! R(x; x_n) = 0, where R is assembled from one pointwise term per PDE term (physics::terms) and
+//! constrained rows read x_i - g_i (their columns eliminated so du = 0 there).
+
+use crate::config::{BcKind, Case, FluidBcKind, ProbeAt, ProbeField, SourceAt};
+use crate::discretization::{Discretization, MeshEntities};
+use crate::history::History;
+use crate::parallel::{agree, Fatal};
+use crate::regions::{constraints, owned_facets, per_cell};
+use crate::results::Results;
+use crate::solver;
+use crate::state::{LocalValues, MatSink, VecSink};
+use crate::summary::{MeshReport, Report, SolutionReport, SolverReport};
+use mpi::collective::SystemOperation;
+use mpi::topology::SimpleCommunicator;
+use mpi::traits::*;
+use petsc::{IndexSet, InsertMode, Matrix, Petsc, Snes, Vector};
+use porofrac_mesh::{Field as MeshField, Mesh, Support};
+use porofrac_physics::assembly::{
+    assemble_boundary_residual, assemble_jacobian, assemble_residual, BoundaryTerm, ByNode,
+    CellSet, DofValues, FacetSet, Field, TimeLevel, TimeStep, VolumeTerm,
+};
+use porofrac_physics::fe::locate_point;
+use porofrac_physics::kernels::elasticity::von_mises;
+use porofrac_physics::materials::{
+    Biot, Elastic, Permeability, Poroelastic, PoroelasticParameters,
+};
+use porofrac_physics::terms::{
+    cell_darcy_velocity, cell_poroelastic_stress, point_source_residual, BiotCoupling, BodyForce,
+    Darcy, Elasticity, FluidFlux, Pressure, Storage, StrainRate, Traction,
+};
+use std::path::Path;
+use std::time::Instant;
+
+/// Field indices in the DOF map.
+const U: usize = 0;
+const P: usize = 1;
+
+/// The material of a `[[material]]` table (model biot).
+fn poroelastic(m: &crate::config::Material) -> Result<Poroelastic, String> {
+    let poro = m
+        .poro
+        .as_ref()
+        .ok_or("model biot needs the pore and fluid properties")?;
+    let k = poro.permeability;
+    let permeability = if poro.permeability_components == 1 {
+        Permeability::Isotropic(k[0])
+    } else {
+        Permeability::Tensor([[k[0], 0.0, 0.0], [0.0, k[1], 0.0], [0.0, 0.0, k[2]]])
+    };
+    Poroelastic::new(PoroelasticParameters {
+        drained: Elastic::from_young_poisson(m.youngs_modulus, m.poisson_ratio)
+            .map_err(|e| e.to_string())?,
+        biot: Biot::Coefficient(poro.biot_coefficient),
+        fluid_modulus: poro.fluid_bulk_modulus,
+        porosity: poro.porosity,
+        permeability,
+        viscosity: poro.fluid_viscosity,
+        solid_density: poro.solid_density,
+        fluid_density: poro.fluid_density,
+    })
+    .map_err(|e| e.to_string())
+}
+
+/// A point source located in its cell: the cell's vertex pressure DOFs and their weights.
+struct PointSource {
+    cell: usize,
+    dofs: Vec<usize>,
+    located: porofrac_physics::fe::LocatedPoint,
+    rate: f64,
+    function: crate::config::TimeFunction,
+}
+
+/// The cell containing `x` (the lowest-numbered one on a shared facet), if any.
+fn find_cell(mesh: &Mesh, x: &[f64; 3]) -> Option<(usize, porofrac_physics::fe::LocatedPoint)> {
+    (0..mesh.cells.len()).find_map(|c| {
+        let coords: Vec<[f64; 3]> = mesh
+            .cells
+            .nodes(c)
+            .iter()
+            .map(|&n| mesh.coords[n])
+            .collect();
+        locate_point(mesh.cells.kind, &coords, x, 1e-10).map(|l| (c, l))
+    })
+}
+
+/// A probe resolved to the DOFs it averages (one DOF for a point probe: the nearest node).
+struct ProbeDofs {
+    dofs: Vec<usize>,
+}
+
+fn resolve_probes(case: &Case, disc: &Discretization) -> Vec<ProbeDofs> {
+    let mesh = &disc.mesh;
+    case.probes
+        .iter()
+        .map(|probe| {
+            let (field, comp) = match probe.field {
+                ProbeField::Pressure => (P, 0),
+                ProbeField::Displacement(c) => (U, c),
+            };
+            let dof = |n: usize| disc.dofs.dof(field, n, comp);
+            let dofs = match &probe.at {
+                ProbeAt::Point(x) => {
+                    let d2 = |n: usize| {
+                        (0..3)
+                            .map(|i| (mesh.coords[n][i] - x[i]).powi(2))
+                            .sum::<f64>()
+                    };
+                    let nearest = (0..mesh.coords.len())
+                        .filter(|&n| dof(n).is_some())
+                        .min_by(|&a, &b| d2(a).total_cmp(&d2(b)))
+                        .expect("the mesh has nodes");
+                    vec![dof(nearest).unwrap()]
+                }
+                ProbeAt::Average(group) => {
+                    let g = mesh
+                        .group(group)
+                        .expect("groups were checked against the mesh");
+                    mesh.group_nodes(g).into_iter().filter_map(dof).collect()
+                }
+            };
+            ProbeDofs { dofs }
+        })
+        .collect()
+}
+
+/// Probe values: the mean of the probe's DOF values, each DOF read on the rank owning it.
+fn probe_values(
+    world: &SimpleCommunicator,
+    disc: &Discretization,
+    probes: &[ProbeDofs],
+    state: &LocalValues,
+) -> Vec<f64> {
+    let owned = disc.dofs.owned_range(disc.rank);
+    let local: Vec<f64> = probes
+        .iter()
+        .map(|p| {
+            p.dofs
+                .iter()
+                .filter(|d| owned.contains(d))
+                .map(|&d| state.value(d))
+                .sum::<f64>()
+                / p.dofs.len() as f64
+        })
+        .collect();
+    let mut global = vec![0.0; local.len()];
+    if !local.is_empty() {
+        world.all_reduce_into(&local[..], &mut global[..], SystemOperation::sum());
+    }
+    global
+}
+
+/// Solves the case's Biot problem over `[time]` and writes the time series. Collective.
+pub fn run(
+    world: &SimpleCommunicator,
+    petsc: &Petsc,
+    case: &Case,
+    mesh: Mesh,
+    out_dir: &Path,
+) -> Result<Report, Fatal> {
+    let start = Instant::now();
+    let time = case.time.as_ref().expect("model biot has [time]");
+    let dim = mesh.dim;
+    let fields = vec![
+        MeshField::new("displacement", dim, Support::AllNodes),
+        MeshField::new("pressure", 1, Support::Vertices),
+    ];
+    let disc = Discretization::new(world, mesh, fields)?;
+    let (mesh, dofs, rank) = (&disc.mesh, &disc.dofs, disc.rank);
+    let materials = agree(world, per_cell(case, mesh, poroelastic))?;
+    if rank == 0 {
+        println!(
+            "porofrac: {}",
+            materials[0].describe().replace('\n', "\n  ")
+        );
+    }
+
+    // Point sources, located once (every rank finds the same cell; its owner adds the load).
+    let mut sources = Vec::new();
+    for s in &case.sources {
+        let SourceAt::Point(x) = &s.at else {
+            return Err(Fatal::input(case.error_at(
+                &s.loc,
+                "sources over a group are not available yet; give a point",
+            )));
+        };
+        let (cell, located) = find_cell(mesh, x).ok_or_else(|| {
+            Fatal::input(case.error_at(
+                &s.loc,
+                format!(
+                    "source point ({}, {}, {}) is outside the mesh",
+                    x[0], x[1], x[2]
+                ),
+            ))
+        })?;
+        let mut pd = Vec::new();
+        dofs.cell_dofs(P, mesh, cell, &mut pd);
+        sources.push(PointSource {
+            cell,
+            dofs: pd,
+            located,
+            rate: s.rate,
+            function: s.function.clone(),
+        });
+    }
+    let probes = resolve_probes(case, &disc);
+
+    // Discretisation seen by the physics crate.
+    let owned_cells = disc.owned_cells();
+    let cells = MeshEntities::cells(mesh);
+    let facets = MeshEntities::facets(mesh);
+    let udofs = ByNode(|node, c| {
+        dofs.dof(U, node, c)
+            .expect("every node carries displacement")
+    });
+    let pdofs = ByNode(|node, _| dofs.dof(P, node, 0).expect("every vertex carries pressure"));
+    let fe_fields = [Field::vector(dim, &udofs), Field::vertex_scalar(&pdofs)];
+    let set = CellSet {
+        coords: &mesh.coords,
+        topology: &cells,
+        cells: &owned_cells,
+    };
+    let gravity = case.physics.gravity.clone().unwrap_or_default();
+    let g = [0, 1, 2].map(|d| gravity.get(d).copied().unwrap_or(0.0));
+    let mat = |c: usize| materials[c];
+    let elastic = Elasticity::new(|c| materials[c].drained());
+    let coupling = BiotCoupling::new(mat);
+    let storage = Storage::new(mat);
+    let strain_rate = StrainRate::new(mat);
+    let darcy = Darcy::new(mat, g);
+    let weight = BodyForce::gravity(|c| materials[c].bulk_density(), g);
+    let mut volume_terms: Vec<&dyn VolumeTerm> =
+        vec![&elastic, &coupling, &storage, &strain_rate, &darcy];
+    if g.iter().any(|&x| x != 0.0) {
+        volume_terms.push(&weight);
+    }
+
+    // PETSc objects.
+    let owned = dofs.owned_range(rank);
+    let (n_local, n_global) = (owned.len(), dofs.n_global());
+    let ghosts = dofs.ghost_dofs(mesh, &disc.cell_part, rank);
+    let (d_nnz, o_nnz) = dofs.preallocation(mesh, rank);
+    let mut jac = Matrix::new_aij(
+        petsc, n_local, n_local, n_global, n_global, 1, &d_nnz, &o_nnz,
+    )?;
+    let mut x = Vector::new_ghost(petsc, n_local, n_global, &ghosts)?;
+    let is_u = IndexSet::new_general(petsc, &dofs.field_owned_dofs(U, rank))?;
+    let is_p = IndexSet::new_general(petsc, &dofs.field_owned_dofs(P, rank))?;
+
+    // Initial state: u = 0, p from [initial].
+    let (p_rows, p_vals): (Vec<usize>, Vec<f64>) = dofs
+        .owned_nodes(rank)
+        .iter()
+        .filter_map(|&n| {
+            dofs.dof(P, n, 0)
+                .map(|d| (d, case.initial.pore_pressure_at(mesh.coords[n])))
+        })
+        .unzip();
+    x.set_values(&p_rows, &p_vals, InsertMode::Insert)?;
+    x.assemble()?;
+    x.ghost_update()?;
+
+    let mut results = Results::create(world, petsc, &disc, out_dir, &case.name)?;
+    let mut history = History::create(
+        world,
+        out_dir,
+        &case
+            .probes
+            .iter()
+            .map(|p| p.name.clone())
+            .collect::<Vec<_>>(),
+    )?;
+    let write_fields = |results: &mut Results, t: f64, state: &LocalValues| -> Result<(), Fatal> {
+        let stress = agree(
+            world,
+            cell_poroelastic_stress(&set, &fe_fields, U, P, state, mat).map_err(Fatal::runtime),
+        )?;
+        let q = agree(
+            world,
+            cell_darcy_velocity(&set, &fe_fields, P, state, mat, g).map_err(Fatal::runtime),
+        )?;
+        let flat =
+            |f: &dyn Fn(&porofrac_physics::terms::PoroelasticStress) -> [[f64; 3]; 3]| -> Vec<f64> {
+                stress
+                    .iter()
+                    .flat_map(|s| f(s).into_iter().flatten())
+                    .collect()
+            };
+        let total = flat(&|s| s.total);
+        let effective = flat(&|s| s.effective);
+        let vm: Vec<f64> = stress.iter().map(|s| von_mises(&s.total)).collect();
+        let q: Vec<f64> = q.into_iter().flatten().collect();
+        results.write_step(
+            t,
+            &[("displacement", U, state), ("pressure", P, state)],
+            &[
+                ("stress", 9, &total),
+                ("effective_stress", 9, &effective),
+                ("von_mises", 1, &vm),
+                ("darcy_velocity", 3, &q),
+            ],
+        )
+    };
+    write_fields(&mut results, 0.0, &LocalValues::new(&x, &ghosts)?)?;
+
+    solver::apply_options(
+        solver::LINEAR_NEWTON,
+        case.solver.preset.as_str(),
+        &case.petsc_options(),
+    )?;
+    let nsteps = (time.t_end / time.dt - 1e-9).ceil() as usize;
+    let (mut newton_total, mut krylov_total) = (0usize, 0usize);
+    let mut last = SolverReport::default();
+    // Newton stops once |F| falls below 1e-10 of the largest initial residual seen (the loads'
+    // scale): the momentum and mass rows carry different units, and after the loading step the
+    // initial residual of a step can be many orders below the round-off floor of the momentum rows.
+    let mut residual_scale = 0.0f64;
+    for step in 1..=nsteps {
+        let t_prev = (step - 1) as f64 * time.dt;
+        let t = (step as f64 * time.dt).min(time.t_end);
+        let dt = t - t_prev;
+        let t_theta = t_prev + time.theta * dt;
+        let prev = LocalValues::new(&x, &ghosts)?;
+        let level = TimeStep::new(dt, time.theta).map_err(Fatal::input)?;
+
+        // Boundary loads: tractions at t_{n+1} (momentum is taken there), fluxes at t_{n+theta}.
+        let mut loads: Vec<(Vec<usize>, Box<dyn BoundaryTerm>)> = Vec::new();
+        for bc in &case.bcs {
+            let f = bc.function.eval(t);
+            let term: Box<dyn BoundaryTerm> = match &bc.kind {
+                BcKind::Pressure(p) => {
+                    let p = p * f;
+                    Box::new(Pressure::new(move |_, _| p))
+                }
+                BcKind::Traction(v) => {
+                    let v = [0, 1, 2].map(|d| v.get(d).copied().unwrap_or(0.0) * f);
+                    Box::new(Traction::new(move |_, _| v))
+                }
+                BcKind::Displacement(_) => continue,
+            };
+            loads.push((owned_facets(&disc, &bc.group), term));
+        }
+        for bc in &case.fluid_bcs {
+            if let FluidBcKind::FluidFlux(q) = bc.kind {
+                let q = q * bc.function.eval(t_theta);
+                loads.push((
+                    owned_facets(&disc, &bc.group),
+                    Box::new(FluidFlux::new(move |_, _| q)),
+                ));
+            }
+        }
+        let (fixed, fixed_values) = constraints(case, &disc, t);
+        x.set_values(&fixed, &fixed_values, InsertMode::Insert)?;
+        x.assemble()?;
+
+        let residual = |xk: &Vector, f: &mut Vector| -> Result<(), String> {
+            let e = |e: &dyn std::fmt::Display| e.to_string();
+            let state = LocalValues::new(xk, &ghosts).map_err(|x| e(&x))?;
+            f.zero().map_err(|x| e(&x))?;
+            let tl = Some(TimeLevel::new(&prev, level));
+            let assembled =
+                assemble_residual(&set, &fe_fields, &state, tl, &volume_terms, &mut VecSink(f));
+            let mut result = assembled.map_err(|x| e(&x));
+            for (mine, term) in &loads {
+                let fset = FacetSet {
+                    coords: &mesh.coords,
+                    topology: &facets,
+                    facets: mine,
+                };
+                if result.is_ok() {
+                    result = assemble_boundary_residual(
+                        &fset,
+                        &fe_fields,
+                        &state,
+                        &[term.as_ref()],
+                        &mut VecSink(f),
+                    )
+                    .map_err(|x| e(&x));
+                }
+            }
+            for s in sources.iter().filter(|s| disc.cell_part[s.cell] == rank) {
+                let vals = point_source_residual(s.rate * s.function.eval(t_theta), &s.located);
+                f.set_values(&s.dofs, &vals, InsertMode::Add)
+                    .map_err(|x| e(&x))?;
+            }
+            // Assembly is collective: every rank gets here, even after a local failure.
+            f.assemble().map_err(|x| e(&x))?;
+            result?;
+            let start = owned.start;
+            let xa = xk.with_array(|a| a.to_vec()).map_err(|x| e(&x))?;
+            f.with_array_mut(|fa| {
+                for (&d, &gv) in fixed.iter().zip(&fixed_values) {
+                    fa[d - start] = xa[d - start] - gv;
+                }
+            })
+            .map_err(|x| e(&x))
+        };
+        let jacobian = |xk: &Vector, a: &mut Matrix| -> Result<(), String> {
+            let e = |e: &dyn std::fmt::Display| e.to_string();
+            let state = LocalValues::new(xk, &ghosts).map_err(|x| e(&x))?;
+            a.zero_entries().map_err(|x| e(&x))?;
+            let tl = Some(TimeLevel::new(&prev, level));
+            let result =
+                assemble_jacobian(&set, &fe_fields, &state, tl, &volume_terms, &mut MatSink(a))
+                    .map_err(|x| e(&x));
+            a.assemble().map_err(|x| e(&x))?;
+            result?;
+            a.zero_rows_columns(&fixed, 1.0, None, None)
+                .map_err(|x| e(&x))
+        };
+        let mut f0 = x.duplicate()?;
+        residual(&x, &mut f0).map_err(Fatal::runtime)?;
+        residual_scale = residual_scale.max(f0.norm2()?);
+        let report = {
+            let mut snes = Snes::new(petsc)?;
+            snes.set_tolerances(Some(1e-10 * residual_scale), None, None, None, None)?;
+            snes.set_function(None, residual)?;
+            snes.set_jacobian(&mut jac, jacobian)?;
+            snes.set_from_options()?;
+            {
+                let mut ksp = snes.ksp()?;
+                ksp.set_fieldsplit_is("u", &is_u)?;
+                ksp.set_fieldsplit_is("p", &is_p)?;
+            }
+            snes.solve(&mut x)
+                .map_err(|e| Fatal::runtime(format!("time step {step} (t = {t:.6e} s): {e}")))?;
+            let ksp = snes.ksp()?;
+            let report = SolverReport {
+                ksp_type: ksp.ksp_type()?,
+                pc_type: ksp.pc_type()?,
+                iterations: snes.linear_iterations()?,
+                residual_norm: snes.function_norm()?,
+                converged_reason: snes.converged_reason()?,
+                reason: snes.reason_name()?,
+            };
+            let newton = snes.iterations()?;
+            if report.converged_reason < 0 {
+                return Err(Fatal::runtime(format!(
+                    "time step {step} (t = {t:.6e} s): Newton did not converge ({}) after {newton} iterations, |F| = {:.3e}",
+                    report.reason, report.residual_norm
+                )));
+            }
+            newton_total += newton;
+            krylov_total += report.iterations;
+            history_row(
+                world,
+                &mut history,
+                &disc,
+                &probes,
+                &x,
+                &ghosts,
+                t,
+                dt,
+                newton,
+                report.iterations,
+            )?;
+            report
+        };
+        x.ghost_update()?;
+        let is_output = time.output_every.is_some_and(|k| step % k == 0)
+            || time
+                .output_times
+                .iter()
+                .any(|&to| (to - t).abs() <= 1e-9 * to.abs().max(time.dt))
+            || step == nsteps;
+        if is_output {
+            write_fields(&mut results, t, &LocalValues::new(&x, &ghosts)?)?;
+        }
+        last = report;
+    }
+    results.close()?;
+    if rank == 0 {
+        println!(
+            "porofrac: {n_global} DOFs on {} ranks, {nsteps} steps to t = {:.6e} s: {newton_total} Newton and {krylov_total} Krylov iterations ({} + {})",
+            disc.nranks, time.t_end, last.ksp_type, last.pc_type
+        );
+    }
+    Ok(Report {
+        dofs: n_global,
+        mesh: MeshReport {
+            kind: mesh.cells.kind.name().to_string(),
+            nodes: mesh.coords.len(),
+            cells: mesh.cells.len(),
+        },
+        cells_assembled: owned_cells.len(),
+        assembly_mallocs: jac.info()?.mallocs,
+        solver: last,
+        solution: SolutionReport {
+            displacement_max_abs: 0.0,
+            displacement_l2: 0.0,
+            von_mises_max: 0.0,
+        },
+        errors: None,
+        timings: vec![("time_loop".to_string(), start.elapsed().as_secs_f64())],
+    })
+}
+
+#[allow(clippy::too_many_arguments)]
+fn history_row(
+    world: &SimpleCommunicator,
+    history: &mut History,
+    disc: &Discretization,
+    probes: &[ProbeDofs],
+    x: &Vector,
+    ghosts: &[usize],
+    t: f64,
+    dt: f64,
+    newton: usize,
+    krylov: usize,
+) -> Result<(), Fatal> {
+    let state = LocalValues::new(x, ghosts)?;
+    let mut row = vec![t, dt, newton as f64, krylov as f64];
+    row.extend(probe_values(world, disc, probes, &state));
+    history.row(world, &row)
+}

@@ -1,0 +1,97 @@
+//! Per-cell data from the case's `[[material]]` tables and per-DOF data from its `[[bc]]` tables,
+//! shared by the drivers.
+
+use crate::config::{BcKind, Case, FluidBcKind, Material};
+use crate::discretization::Discretization;
+use crate::parallel::Fatal;
+use porofrac_mesh::Mesh;
+
+/// `build(material)` for every cell, from the `[[material]]` whose group holds the cell (or the
+/// one for all cells). A cell no material covers, or a material `build` rejects, is an input error
+/// naming the file (and the material's line).
+pub fn per_cell<T: Clone>(
+    case: &Case,
+    mesh: &Mesh,
+    build: impl Fn(&Material) -> Result<T, String>,
+) -> Result<Vec<T>, Fatal> {
+    let mut cells: Vec<Option<T>> = vec![None; mesh.cells.len()];
+    for m in &case.materials {
+        let value = build(m).map_err(|err| Fatal::input(case.error_at(&m.loc, err)))?;
+        match &m.group {
+            None => cells.iter_mut().for_each(|x| *x = Some(value.clone())),
+            Some(g) => {
+                let group = mesh.group(g).expect("groups were checked against the mesh");
+                for &c in &group.entities {
+                    cells[c] = Some(value.clone());
+                }
+            }
+        }
+    }
+    if let Some(c) = cells.iter().position(Option::is_none) {
+        let regions: Vec<&str> = mesh
+            .groups
+            .iter()
+            .filter(|g| g.dim == mesh.dim && g.entities.binary_search(&c).is_ok())
+            .map(|g| g.name.as_str())
+            .collect();
+        return Err(Fatal::input(format!(
+            "{}: cell {c} (in {}) has no [[material]]; give one for every region, or one without a group for all cells",
+            case.path.display(),
+            if regions.is_empty() { "no physical group".to_string() } else { format!("group {}", regions.join(", ")) }
+        )));
+    }
+    Ok(cells.into_iter().flatten().collect())
+}
+
+/// The owned constrained DOFs and their values at time `t` (s): displacement components on
+/// field 0 and, when the DOF map has a second field, pore pressure on field 1 (its vertex nodes).
+/// A DOF named by several conditions keeps the value of the last one.
+pub fn constraints(case: &Case, disc: &Discretization, t: f64) -> (Vec<usize>, Vec<f64>) {
+    let owned = disc.dofs.owned_range(disc.rank);
+    let mut fixed: Vec<(usize, f64)> = Vec::new();
+    let mut fix = |group: &str, field: usize, comp: usize, value: f64| {
+        let group = disc
+            .mesh
+            .group(group)
+            .expect("groups were checked against the mesh");
+        for node in disc.mesh.group_nodes(group) {
+            if let Some(dof) = disc.dofs.dof(field, node, comp) {
+                if owned.contains(&dof) {
+                    fixed.push((dof, value));
+                }
+            }
+        }
+    };
+    for bc in &case.bcs {
+        if let BcKind::Displacement(components) = &bc.kind {
+            for (c, value) in components.iter().enumerate().take(disc.mesh.dim) {
+                if let Some(v) = value {
+                    fix(&bc.group, 0, c, v * bc.function.eval(t));
+                }
+            }
+        }
+    }
+    for bc in &case.fluid_bcs {
+        if let FluidBcKind::PorePressure(p) = bc.kind {
+            fix(&bc.group, 1, 0, p * bc.function.eval(t));
+        }
+    }
+    fixed.reverse();
+    fixed.sort_by_key(|&(d, _)| d);
+    fixed.dedup_by_key(|&mut (d, _)| d);
+    fixed.into_iter().unzip()
+}
+
+/// The facets of `group` this rank assembles.
+pub fn owned_facets(disc: &Discretization, group: &str) -> Vec<usize> {
+    let group = disc
+        .mesh
+        .group(group)
+        .expect("groups were checked against the mesh");
+    group
+        .entities
+        .iter()
+        .copied()
+        .filter(|&f| disc.owns_facet(f))
+        .collect()
+}
