@@ -314,9 +314,10 @@ pub fn run(
     let nsteps = (time.t_end / time.dt - 1e-9).ceil() as usize;
     let (mut newton_total, mut krylov_total) = (0usize, 0usize);
     let mut last = SolverReport::default();
-    // Newton stops once |F| falls below 1e-10 of the largest initial residual seen (the loads'
-    // scale): the momentum and mass rows carry different units, and after the loading step the
-    // initial residual of a step can be many orders below the round-off floor of the momentum rows.
+    // Newton stops once |F| falls below 1e-12 of the largest initial residual seen (the scale of
+    // the loads): the momentum and mass rows carry different units, and once the load is on, the
+    // initial residual of a step is many orders below it, while the round-off floor of the
+    // momentum rows grows with the internal forces (about 1e-13 of the load scale).
     let mut residual_scale = 0.0f64;
     for step in 1..=nsteps {
         let t_prev = (step - 1) as f64 * time.dt;
@@ -416,7 +417,7 @@ pub fn run(
         residual_scale = residual_scale.max(f0.norm2()?);
         let report = {
             let mut snes = Snes::new(petsc)?;
-            snes.set_tolerances(Some(1e-10 * residual_scale), None, None, None, None)?;
+            snes.set_tolerances(Some(1e-12 * residual_scale), None, None, None, None)?;
             snes.set_function(None, residual)?;
             snes.set_jacobian(&mut jac, jacobian)?;
             snes.set_from_options()?;

@@ -18,6 +18,22 @@ pub struct Results<'a> {
     world: &'a SimpleCommunicator,
     disc: &'a Discretization,
     writer: Writer,
+    /// For each mid-edge node: the two vertices of its edge (a P1 field is linear along it).
+    edge_ends: Vec<Option<[usize; 2]>>,
+}
+
+/// The edge endpoints of every mid-edge node of the mesh.
+fn edge_ends(mesh: &porofrac_mesh::Mesh) -> Vec<Option<[usize; 2]>> {
+    let kind = mesh.cells.kind;
+    let mut ends = vec![None; mesh.coords.len()];
+    if kind.order() == 2 {
+        for cell in mesh.cells.iter() {
+            for (e, [a, b]) in kind.edges().iter().enumerate() {
+                ends[cell[kind.n_vertices() + e]] = Some([cell[*a], cell[*b]]);
+            }
+        }
+    }
+    ends
 }
 
 impl<'a> Results<'a> {
@@ -78,12 +94,14 @@ impl<'a> Results<'a> {
             world,
             disc,
             writer,
+            edge_ends: edge_ends(mesh),
         })
     }
 
     /// Writes one time step (s): the point fields, each (name, DOF-map field, values), as
     /// 3-component vectors or scalars, and the cell fields (name, components, rows of the rank's
-    /// own cells in cell order).
+    /// own cells in cell order). A field on the vertices (P1 on a P2 mesh) is written on the
+    /// mid-edge nodes too, as the mean of the edge's vertices (its value there).
     pub fn write_step(
         &mut self,
         time: f64,
@@ -101,18 +119,25 @@ impl<'a> Results<'a> {
         cell_fields: &[(&str, usize, &[f64])],
     ) -> Result<(), OutputError> {
         let (dofs, rank) = (&self.disc.dofs, self.disc.rank);
+        let edge_ends = &self.edge_ends;
         self.writer.begin_step(time)?;
         for &(name, field, values) in point_fields {
             let ncomp = dofs.fields()[field].ncomp;
             let width = if ncomp == 1 { 1 } else { 3 };
+            let at = move |n: usize, c: usize| match (dofs.dof(field, n, c), edge_ends[n]) {
+                (Some(d), _) => values.value(d),
+                (None, Some([a, b])) => match (dofs.dof(field, a, c), dofs.dof(field, b, c)) {
+                    (Some(da), Some(db)) => 0.5 * (values.value(da) + values.value(db)),
+                    _ => 0.0,
+                },
+                (None, None) => 0.0,
+            };
             let rows: Vec<f64> = dofs
                 .owned_nodes(rank)
                 .iter()
                 .flat_map(|&n| {
-                    (0..width).map(move |c| match dofs.dof(field, n, c) {
-                        Some(d) if c < ncomp => values.value(d),
-                        _ => 0.0, // 2D vectors are padded with z = 0 for ParaView
-                    })
+                    // 2D vectors are padded with z = 0 for ParaView.
+                    (0..width).map(move |c| if c < ncomp { at(n, c) } else { 0.0 })
                 })
                 .collect();
             self.writer.point_field(name, width, &rows)?;

@@ -1,0 +1,167 @@
+//! Requirement (Biot, issue 3): Terzaghi's consolidation (cases/terzaghi) matches the series
+//! solution: pore pressure within 1 % of p0 (max over the column) at T_v = 0.01, 0.1, 0.5 and 1,
+//! settlement within 1 %; the first step after loading is undrained without oscillation (a
+//! monotone profile within 1 % of p0); and 1, 2 and 3 ranks give the same history to 1e-7.
+
+use porofrac::exact::Terzaghi;
+use porofrac_tests::*;
+
+/// The case's column: E = 10 MPa, nu = 0.25, b = 1, M = K_w/n = 2.2 GPa/0.3, k/mu = 1e-9,
+/// sigma0 = 10 kPa, H = 10 m (cases/terzaghi/case.toml).
+fn reference() -> Terzaghi {
+    Terzaghi::new(1e7 / 1.5, 4e6, 1.0, 2.2e9 / 0.3, 1e-9, 1e4, 10.0)
+}
+
+struct Series {
+    coords: Vec<[f64; 3]>,
+    steps: Vec<(f64, Vec<serde_json::Value>)>,
+}
+
+fn read_field(run: &CaseRun, field: &str) -> Series {
+    let h5 = run.out.join("terzaghi.h5");
+    let r = command(
+        PYTHON,
+        &[
+            script("dump_field.py").to_str().unwrap(),
+            h5.to_str().unwrap(),
+            field,
+        ],
+        120,
+    )
+    .ok();
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let coords = v["coords"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| [0, 1, 2].map(|i| c[i].as_f64().unwrap()))
+        .collect();
+    let steps = v["steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| {
+            (
+                s["time"].as_f64().unwrap(),
+                s["values"].as_array().unwrap().clone(),
+            )
+        })
+        .collect();
+    Series { coords, steps }
+}
+
+#[test]
+fn terzaghi_matches_the_series_solution() {
+    let run = run_case("terzaghi", &[], 2, &[]);
+    let tz = reference();
+    let p = read_field(&run, "pressure");
+    let u = read_field(&run, "displacement");
+    let top = (0..p.coords.len())
+        .max_by(|&a, &b| p.coords[a][1].total_cmp(&p.coords[b][1]))
+        .unwrap();
+    let mut checked = Vec::new();
+    for ((t, values), (_, disp)) in p.steps.iter().zip(&u.steps) {
+        if *t == 0.0 {
+            continue;
+        }
+        let tv = tz.time_factor(*t);
+        let pressure: Vec<f64> = values.iter().map(|v| v.as_f64().unwrap()).collect();
+        if (tv - 5e-4).abs() < 1e-6 {
+            // First step after loading: undrained, no overshoot, and the profile along every
+            // vertical line of nodes nondecreasing with depth (no oscillation).
+            let max = pressure.iter().copied().fold(f64::MIN, f64::max);
+            assert!(
+                (max - tz.p0).abs() < 0.01 * tz.p0,
+                "first step: max p {max}, p0 {}",
+                tz.p0
+            );
+            let mut columns: std::collections::BTreeMap<i64, Vec<(f64, f64)>> = Default::default();
+            for (c, &v) in p.coords.iter().zip(&pressure) {
+                columns
+                    .entry((c[0] * 1e6).round() as i64)
+                    .or_default()
+                    .push((tz.height - c[1], v));
+            }
+            for (x, mut line) in columns {
+                line.sort_by(|a, b| a.0.total_cmp(&b.0));
+                // Taylor-Hood leaves a bump of 8e-8 p0 here at c_v dt/h^2 = 1.25 (the small-step
+                // limit of Rodrigo et al. 2016 grows to percents only below c_v dt/h^2 = 0.3).
+                let monotone = line.windows(2).all(|w| w[1].1 >= w[0].1 - 1e-6 * tz.p0);
+                assert!(
+                    monotone,
+                    "first step: profile at x = {} m not monotone: {line:?}",
+                    x as f64 * 1e-6
+                );
+            }
+            checked.push(tv);
+            continue;
+        }
+        let err = p
+            .coords
+            .iter()
+            .zip(&pressure)
+            .map(|(c, &v)| (v - tz.pressure(tz.height - c[1], *t)).abs())
+            .fold(0.0, f64::max)
+            / tz.p0;
+        let settlement = -disp[top][1].as_f64().unwrap();
+        let s_err = (settlement - tz.settlement(*t)).abs() / tz.settlement(*t);
+        eprintln!(
+            "T_v = {tv:.4}: max |p - p_series| / p0 = {err:.2e}, settlement error {s_err:.2e}"
+        );
+        // 1 % is the requirement; the measured errors are 0.7 % at T_v = 0.01 and below 0.1 % after.
+        assert!(err < 0.01, "T_v = {tv}: pressure error {err} of p0");
+        assert!(s_err < 0.01, "T_v = {tv}: settlement error {s_err}");
+        checked.push(tv);
+    }
+    let expected = [5e-4, 0.01, 0.1, 0.5, 1.0];
+    assert_eq!(checked.len(), expected.len(), "output times {checked:?}");
+    for (a, b) in checked.iter().zip(expected) {
+        assert!(
+            (a - b).abs() < 1e-3 * b,
+            "output at T_v = {a}, expected {b}"
+        );
+    }
+    // The problem is linear: one Newton step per time step.
+    let history = std::fs::read_to_string(run.out.join("history.csv")).unwrap();
+    assert!(history.lines().skip(1).all(|l| l
+        .split(',')
+        .nth(2)
+        .map(|n| n.parse::<f64>().unwrap())
+        == Some(1.0)));
+}
+
+/// The probe columns (settlement, base pressure) of history.csv.
+fn probe_history(run: &CaseRun) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(run.out.join("history.csv")).unwrap();
+    let mut lines = text.lines();
+    assert!(lines
+        .next()
+        .unwrap()
+        .starts_with("time,dt,newton_its,krylov_its,settlement,base_pressure"));
+    lines
+        .map(|l| l.split(',').skip(4).map(|v| v.parse().unwrap()).collect())
+        .collect()
+}
+
+#[test]
+fn terzaghi_history_is_the_same_on_1_2_3_ranks() {
+    let runs: Vec<CaseRun> = (1..=3).map(|n| run_case("terzaghi", &[], n, &[])).collect();
+    let reference = probe_history(&runs[0]);
+    for (n, run) in (2..=3).zip(&runs[1..]) {
+        let other = probe_history(run);
+        assert_eq!(other.len(), reference.len());
+        for (col, name) in ["settlement", "base_pressure"].iter().enumerate() {
+            let scale = reference.iter().map(|r| r[col].abs()).fold(0.0, f64::max);
+            let diff = reference
+                .iter()
+                .zip(&other)
+                .map(|(a, b)| (a[col] - b[col]).abs())
+                .fold(0.0, f64::max);
+            // MUMPS on different partitions: differences at round-off, far below 1e-7.
+            assert!(
+                diff <= 1e-7 * scale,
+                "{name} on {n} ranks differs by {diff:.3e} (scale {scale:.3e})"
+            );
+        }
+    }
+}
