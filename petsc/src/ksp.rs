@@ -33,6 +33,18 @@ impl Ksp {
         })
     }
 
+    /// A handle on a KSP that another PETSc object owns (e.g. the one inside a SNES), holding a
+    /// reference of its own: dropping the handle releases that reference only.
+    pub(crate) fn from_shared(raw: sys::KSP) -> Result<Self> {
+        // SAFETY: `raw` is a valid KSP; the extra reference keeps it alive while this handle
+        // exists, and `Drop` (KSPDestroy) gives it back.
+        unsafe { chk!(PetscObjectReference(raw.cast()))? };
+        Ok(Ksp {
+            raw,
+            _not_send: NotSend::default(),
+        })
+    }
+
     /// Uses `a` as the operator and to build the preconditioner. The KSP keeps its own reference,
     /// so `a` may be dropped first; after changing `a`'s values call this again before solving.
     pub fn set_operators(&mut self, a: &Matrix) -> Result<()> {

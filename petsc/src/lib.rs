@@ -56,7 +56,7 @@ pub use index_set::IndexSet;
 pub use init::Petsc;
 pub use ksp::Ksp;
 pub use matrix::{MatInfo, Matrix};
-pub use snes::{Snes, SnesKsp};
+pub use snes::Snes;
 pub use vector::Vector;
 pub use viewer::{hdf5_version, Viewer};
 

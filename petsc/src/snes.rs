@@ -37,8 +37,8 @@ use petsc_sys as sys;
 
 use crate::error::{check, chk};
 use crate::{
-    alive, comm, cstring, to_int, to_usize, type_name, Error, IndexSet, Matrix, NotSend, Petsc,
-    Result, Vector,
+    alive, comm, cstring, to_int, to_usize, type_name, Error, Ksp, Matrix, NotSend, Petsc, Result,
+    Vector,
 };
 
 /// What a residual or Jacobian closure returns: `Err(message)` aborts the solve.
@@ -262,16 +262,14 @@ impl<'a> Snes<'a> {
         unsafe { chk!(SNESSetFromOptions(self.raw)) }
     }
 
-    /// The linear solver of the Newton steps (owned by the SNES; created if needed), e.g. to
-    /// register field-split index sets after [`Snes::set_from_options`].
-    pub fn ksp(&mut self) -> Result<SnesKsp<'_>> {
+    /// The linear solver of the Newton steps (owned by the SNES, created if needed; the handle
+    /// holds a reference of its own), e.g. to register field-split index sets after
+    /// [`Snes::set_from_options`].
+    pub fn ksp(&mut self) -> Result<Ksp> {
         let mut raw: sys::KSP = std::ptr::null_mut();
-        // SAFETY: valid SNES; returns a KSP owned by the SNES, which `SnesKsp` does not destroy.
+        // SAFETY: valid SNES; returns the KSP the SNES owns; `Ksp::from_shared` references it.
         unsafe { chk!(SNESGetKSP(self.raw, &mut raw))? };
-        Ok(SnesKsp {
-            raw,
-            _snes: PhantomData,
-        })
+        Ksp::from_shared(raw)
     }
 
     /// Solves `F(x) = 0` starting from the content of `x` (collective; `SNESSolve` without
@@ -381,116 +379,6 @@ impl Drop for Snes<'_> {
         // SAFETY: `self.cb` came from `Box::into_raw` in `new` and is freed only here. If PETSc
         // was finalised first the SNES is leaked, but finalised PETSc calls nothing back.
         drop(unsafe { Box::from_raw(self.cb) });
-    }
-}
-
-/// The linear solver inside a [`Snes`] (borrowed: the SNES owns and destroys it).
-pub struct SnesKsp<'s> {
-    raw: sys::KSP,
-    _snes: PhantomData<&'s mut ()>,
-}
-
-impl SnesKsp<'_> {
-    /// Sets the Krylov method, e.g. `"cg"`, `"gmres"`, `"preonly"`.
-    pub fn set_type(&mut self, ksp_type: &str) -> Result<()> {
-        let c = cstring(ksp_type)?;
-        // SAFETY: valid KSP; `c` is NUL-terminated and alive for the call.
-        unsafe { chk!(KSPSetType(self.raw, c.as_ptr())) }
-    }
-
-    /// Sets the preconditioner type, e.g. `"jacobi"`, `"gamg"`, `"lu"`, `"fieldsplit"`.
-    pub fn set_pc_type(&mut self, pc_type: &str) -> Result<()> {
-        let c = cstring(pc_type)?;
-        let pc = self.pc()?;
-        // SAFETY: `pc` is this KSP's PC; `c` is NUL-terminated and alive for the call.
-        unsafe { chk!(PCSetType(pc, c.as_ptr())) }
-    }
-
-    /// Tolerances of each linear solve; `None` keeps PETSc's current value.
-    pub fn set_tolerances(
-        &mut self,
-        rtol: Option<f64>,
-        atol: Option<f64>,
-        dtol: Option<f64>,
-        max_its: Option<usize>,
-    ) -> Result<()> {
-        let def = f64::from(sys::PETSC_DEFAULT);
-        let its = max_its.map_or(Ok(sys::PETSC_DEFAULT), to_int)?;
-        // SAFETY: valid KSP; plain values.
-        unsafe {
-            chk!(KSPSetTolerances(
-                self.raw,
-                rtol.unwrap_or(def),
-                atol.unwrap_or(def),
-                dtol.unwrap_or(def),
-                its
-            ))
-        }
-    }
-
-    /// Defines field `name` of a `fieldsplit` preconditioner by the global rows in `is`
-    /// (PCFieldSplitSetIS; see [`crate::Ksp::set_fieldsplit_is`]). The PC type must already be
-    /// `fieldsplit` (set it, or call [`Snes::set_from_options`], first); call it before the solve.
-    pub fn set_fieldsplit_is(&mut self, name: &str, is: &IndexSet) -> Result<()> {
-        let c = cstring(name)?;
-        let pc = self.pc()?;
-        // SAFETY: `pc` and `is` are valid; `c` is NUL-terminated and copied; PETSc references `is`.
-        unsafe { chk!(PCFieldSplitSetIS(pc, c.as_ptr(), is.raw())) }
-    }
-
-    /// The Krylov method name (`""` until set or set up).
-    pub fn ksp_type(&self) -> Result<String> {
-        let mut t: sys::KSPType = std::ptr::null();
-        // SAFETY: valid KSP; the type name is a static string or NULL.
-        unsafe {
-            chk!(KSPGetType(self.raw, &mut t))?;
-            Ok(type_name(t))
-        }
-    }
-
-    /// The preconditioner name (`""` until set or set up).
-    pub fn pc_type(&self) -> Result<String> {
-        let pc = self.pc()?;
-        let mut t: sys::PCType = std::ptr::null();
-        // SAFETY: `pc` is this KSP's PC; the type name is a static string or NULL.
-        unsafe {
-            chk!(PCGetType(pc, &mut t))?;
-            Ok(type_name(t))
-        }
-    }
-
-    /// Iterations of the last linear solve (of the last Newton step).
-    pub fn iterations(&self) -> Result<usize> {
-        let mut n = 0;
-        // SAFETY: valid KSP; `n` is written.
-        unsafe { chk!(KSPGetIterationNumber(self.raw, &mut n))? };
-        Ok(to_usize(n))
-    }
-
-    /// `KSPConvergedReason` of the last linear solve.
-    pub fn converged_reason(&self) -> Result<i32> {
-        let mut r: sys::KSPConvergedReason = 0;
-        // SAFETY: valid KSP; `r` is written.
-        unsafe { chk!(KSPGetConvergedReason(self.raw, &mut r))? };
-        Ok(r)
-    }
-
-    fn pc(&self) -> Result<sys::PC> {
-        let mut pc: sys::PC = std::ptr::null_mut();
-        // SAFETY: valid KSP; returns a PC owned by the KSP (not destroyed by us).
-        unsafe { chk!(KSPGetPC(self.raw, &mut pc))? };
-        Ok(pc)
-    }
-
-    /// The raw handle (owned by the SNES).
-    pub fn raw(&self) -> sys::KSP {
-        self.raw
-    }
-}
-
-impl std::fmt::Debug for SnesKsp<'_> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_tuple("SnesKsp").field(&self.raw).finish()
     }
 }
 
