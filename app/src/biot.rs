@@ -9,6 +9,7 @@ use crate::config::{BcKind, Case, FluidBcKind, ProbeAt, ProbeField, SourceAt};
 use crate::discretization::{Discretization, MeshEntities};
 use crate::history::History;
 use crate::parallel::{agree, Fatal};
+use crate::progress::Progress;
 use crate::regions::{constraints, owned_facets, per_cell};
 use crate::results::Results;
 use crate::solver;
@@ -160,6 +161,7 @@ pub fn run(
     case: &Case,
     mesh: Mesh,
     out_dir: &Path,
+    quiet: bool,
 ) -> Result<Report, Fatal> {
     let start = Instant::now();
     let time = case.time.as_ref().expect("model biot has [time]");
@@ -171,7 +173,7 @@ pub fn run(
     let disc = Discretization::new(world, mesh, fields)?;
     let (mesh, dofs, rank) = (&disc.mesh, &disc.dofs, disc.rank);
     let materials = agree(world, per_cell(case, mesh, poroelastic))?;
-    if rank == 0 {
+    if rank == 0 && !quiet {
         println!(
             "porofrac: {}",
             materials[0].describe().replace('\n', "\n  ")
@@ -247,8 +249,27 @@ pub fn run(
         petsc, n_local, n_local, n_global, n_global, 1, &d_nnz, &o_nnz,
     )?;
     let mut x = Vector::new_ghost(petsc, n_local, n_global, &ghosts)?;
-    let is_u = IndexSet::new_general(petsc, &dofs.field_owned_dofs(U, rank))?;
+    let u_owned = dofs.field_owned_range(U, rank);
+    let mut is_u = IndexSet::new_general(petsc, &dofs.field_owned_dofs(U, rank))?;
     let is_p = IndexSet::new_general(petsc, &dofs.field_owned_dofs(P, rank))?;
+    // The u split (nodes of `dim` interlaced rows) carries the rigid-body near-null space, which
+    // PCFIELDSPLIT attaches to its sub-matrix for GAMG / BoomerAMG (DESIGN.md s.6).
+    {
+        let n_u: usize = (0..disc.nranks)
+            .map(|r| dofs.field_owned_range(U, r).len())
+            .sum();
+        let mut coords = Vector::new_mpi(petsc, u_owned.len(), n_u)?;
+        coords.set_block_size(dim)?;
+        coords.with_array_mut(|c| {
+            for &n in dofs.owned_nodes(rank) {
+                for (k, &xk) in mesh.coords[n].iter().take(dim).enumerate() {
+                    c[dofs.dof(U, n, k).expect("every node carries u") - u_owned.start] = xk;
+                }
+            }
+        })?;
+        is_u.set_block_size(dim)?;
+        is_u.compose_near_null_space(&coords)?;
+    }
 
     // Initial state: u = 0, p from [initial].
     let (p_rows, p_vals): (Vec<usize>, Vec<f64>) = dofs
@@ -313,6 +334,7 @@ pub fn run(
     )?;
     let nsteps = (time.t_end / time.dt - 1e-9).ceil() as usize;
     let (mut newton_total, mut krylov_total) = (0usize, 0usize);
+    let mut progress = Progress::new(rank, quiet, nsteps);
     let mut last = SolverReport::default();
     // Newton stops once |F| falls below 1e-12 of the largest initial residual seen (the scale of
     // the loads): the momentum and mass rows carry different units, and once the load is on, the
@@ -470,10 +492,12 @@ pub fn run(
         if is_output {
             write_fields(&mut results, t, &LocalValues::new(&x, &ghosts)?)?;
         }
+        progress.step(step, t, dt, newton_total, krylov_total, is_output);
         last = report;
     }
+    progress.finish();
     results.close()?;
-    if rank == 0 {
+    if rank == 0 && !quiet {
         println!(
             "porofrac: {n_global} DOFs on {} ranks, {nsteps} steps to t = {:.6e} s: {newton_total} Newton and {krylov_total} Krylov iterations ({} + {})",
             disc.nranks, time.t_end, last.ksp_type, last.pc_type

@@ -53,12 +53,14 @@ fn load_case_and_mesh(
     Ok((case, mesh, out_dir))
 }
 
-/// `porofrac run CASE.toml [--out DIR] [PETSc options...]`.
+/// `porofrac run CASE.toml [--out DIR] [--quiet] [PETSc options...]`: `quiet` silences the
+/// progress report and the messages on stdout.
 pub fn run(
     world: &SimpleCommunicator,
     case_file: &Path,
     out: Option<&Path>,
     petsc_args: &[String],
+    quiet: bool,
 ) -> Result<(), Fatal> {
     let start = Instant::now();
     let mut args = vec!["porofrac".to_string()];
@@ -68,7 +70,7 @@ pub fn run(
     let t_mesh = start.elapsed().as_secs_f64();
     let result = match case.physics.model {
         Model::Elasticity => elasticity::run(world, &petsc, &case, mesh, &out_dir),
-        Model::Biot => biot::run(world, &petsc, &case, mesh, &out_dir),
+        Model::Biot => biot::run(world, &petsc, &case, mesh, &out_dir, quiet),
     };
     let mut report = agree(world, result)?;
     report.timings.insert(0, ("mesh".into(), t_mesh));
@@ -77,7 +79,7 @@ pub fn run(
         .push(("total".into(), start.elapsed().as_secs_f64()));
     let written = summary::write(world, &out_dir, &case, &report);
     agree(world, written)?;
-    if world.rank() == 0 {
+    if world.rank() == 0 && !quiet {
         println!(
             "porofrac: wrote {}",
             out_dir.join(format!("{}.xdmf", case.name)).display()

@@ -1,5 +1,8 @@
 //! Closed-form reference solutions the cases declare under `[exact]` (see ../shared/VERIFICATION.md).
 
+pub mod cryer;
+pub mod mandel;
+
 use crate::config::{Case, Exact};
 use std::f64::consts::PI;
 

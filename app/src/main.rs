@@ -14,13 +14,17 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run a case: `mpirun -n N porofrac run case.toml [--out DIR] [PETSc options...]`.
+    /// Run a case: `mpirun -n N porofrac run case.toml [--out DIR] [--quiet] [PETSc options...]`.
     Run {
         /// The case file (case.toml).
         case: PathBuf,
         /// Output folder (default: [output] dir of the case, or out/<case name>).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Print nothing on stdout: no progress bar or log lines, no messages (errors still go
+        /// to stderr).
+        #[arg(long)]
+        quiet: bool,
         /// PETSc options, passed to PetscInitialize (e.g. -ksp_monitor -log_view).
         #[arg(
             trailing_var_arg = true,
@@ -51,9 +55,12 @@ fn main() -> ExitCode {
     porofrac::parallel::abort_all_ranks_on_panic();
     let world = universe.world();
     let result = match cli.command {
-        Command::Run { case, out, petsc } => {
-            porofrac::commands::run(&world, &case, out.as_deref(), &petsc)
-        }
+        Command::Run {
+            case,
+            out,
+            quiet,
+            petsc,
+        } => porofrac::commands::run(&world, &case, out.as_deref(), &petsc, quiet),
         Command::Check { case, ranks } => porofrac::commands::check(&world, &case, ranks),
         Command::Info => porofrac::commands::info(&world),
     };

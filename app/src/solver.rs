@@ -14,20 +14,30 @@ pub fn preset_options(preset: &str) -> &'static [(&'static str, &'static str)] {
             ("pc_type", "lu"),
             ("pc_factor_mat_solver_type", "mumps"),
         ],
-        // Coupled u-p systems: FGMRES on a full Schur-complement factorisation, AMG on the
-        // displacement block, BoomerAMG on the pressure Schur complement (selfp approximation).
+        // Coupled u-p systems (Biot): FGMRES on a full Schur-complement factorisation with the
+        // selfp approximation S ~ A11 - A10 diag(A00)^-1 A01, smoothed-aggregation GAMG on both
+        // blocks (the u block carries the rigid-body near-null space and block size dim, composed
+        // on its index set). The system is symmetrically scaled by its diagonal first: momentum
+        // and mass rows differ by some 15 orders of magnitude in SI units, and unscaled, once the
+        // undrained step is done, the 2-norm of the momentum rows hides the mass residual and the
+        // Krylov method stalls. SOR smoothing suits the P2 displacement block better than Jacobi.
+        // Tuned on cases/terzaghi and a 3D column (ci/bench-biot): iterations per solve stay flat
+        // from the undrained to the drained step and over the mesh sizes.
         "fieldsplit" => &[
             ("ksp_type", "fgmres"),
             ("ksp_rtol", "1e-10"),
             ("ksp_max_it", "500"),
+            ("ksp_diagonal_scale", "true"),
+            ("ksp_diagonal_scale_fix", "true"),
             ("pc_type", "fieldsplit"),
             ("pc_fieldsplit_type", "schur"),
             ("pc_fieldsplit_schur_fact_type", "full"),
             ("pc_fieldsplit_schur_precondition", "selfp"),
             ("fieldsplit_u_ksp_type", "preonly"),
             ("fieldsplit_u_pc_type", "gamg"),
+            ("fieldsplit_u_mg_levels_pc_type", "sor"),
             ("fieldsplit_p_ksp_type", "preonly"),
-            ("fieldsplit_p_pc_type", "hypre"),
+            ("fieldsplit_p_pc_type", "gamg"),
         ],
         // CG + smoothed-aggregation GAMG; the rigid-body near-null space is attached to the matrix.
         // The relative tolerance applies to the true (unpreconditioned) residual.

@@ -615,6 +615,110 @@ fn check_fieldsplit(ctx: &Ctx) -> Check {
     Ok(())
 }
 
+fn check_fieldsplit_near_null_space(ctx: &Ctx) -> Check {
+    // N nodes on a line, 3 rows each (u_x, u_y, p interlaced): a vector Laplacian on u and the
+    // identity on p. The rigid-body modes composed on the u index set (block size 2) must reach
+    // the u split's sub-matrix, where GAMG uses them.
+    let (nl, lo) = ctx.split(N);
+    let (lo3, hi3) = (3 * lo, 3 * (lo + nl));
+    let cols = |r: usize| -> Vec<usize> {
+        let (j, c) = (r / 3, r % 3);
+        if c == 2 {
+            vec![r]
+        } else {
+            (j.saturating_sub(1)..(j + 2).min(N))
+                .map(|k| 3 * k + c)
+                .collect()
+        }
+    };
+    let (d, o) = nnz(lo3, hi3, cols);
+    let mut a = p(Matrix::new_aij(
+        &ctx.petsc,
+        3 * nl,
+        3 * nl,
+        3 * N,
+        3 * N,
+        1,
+        &d,
+        &o,
+    ))?;
+    for r in lo3..hi3 {
+        let cs = cols(r);
+        let vals: Vec<f64> = cs
+            .iter()
+            .map(|&c| if c == r { 2.0 } else { -1.0 })
+            .collect();
+        p(a.add_values(&[r], &cs, &vals))?;
+    }
+    p(a.assemble())?;
+    let (mut x, mut b) = p(a.create_vecs())?;
+    p(b.set(1.0))?;
+    let u_rows: Vec<usize> = (lo3..hi3).filter(|r| r % 3 != 2).collect();
+    let p_rows: Vec<usize> = (lo3..hi3).filter(|r| r % 3 == 2).collect();
+    let mut is_u = p(IndexSet::new_general(&ctx.petsc, &u_rows))?;
+    let is_p = p(IndexSet::new_general(&ctx.petsc, &p_rows))?;
+    p(is_u.set_block_size(2))?;
+    ensure!(
+        p(is_u.near_null_space_size())?.is_none(),
+        "null space before compose"
+    );
+    let mut coords = p(Vector::new_mpi(&ctx.petsc, 2 * nl, 2 * N))?;
+    p(coords.set_block_size(2))?;
+    p(coords.with_array_mut(|c| {
+        for (k, node) in c.chunks_mut(2).enumerate() {
+            let x = (lo + k) as f64;
+            node[0] = x;
+            node[1] = 0.5 * x * x;
+        }
+    }))?;
+    p(is_u.compose_near_null_space(&coords))?;
+    drop(coords);
+    ensure!(
+        p(is_u.near_null_space_size())? == Some(3),
+        "composed near null space {:?}",
+        p(is_u.near_null_space_size())?
+    );
+    for (k, v) in [
+        ("ksp_type", "fgmres"),
+        ("ksp_rtol", "1e-10"),
+        ("pc_type", "fieldsplit"),
+        ("pc_fieldsplit_type", "additive"),
+        ("fieldsplit_u_ksp_type", "preonly"),
+        ("fieldsplit_u_pc_type", "gamg"),
+        ("fieldsplit_p_ksp_type", "preonly"),
+        ("fieldsplit_p_pc_type", "jacobi"),
+        ("ksp_view", ""),
+    ] {
+        let value = (!v.is_empty()).then_some(v);
+        p(options::set_value(&format!("fsn_{k}"), value))?;
+    }
+    let mut ksp = p(Ksp::new(&ctx.petsc))?;
+    p(ksp.set_options_prefix("fsn_"))?;
+    p(ksp.set_operators(&a))?;
+    p(ksp.set_from_options())?;
+    p(ksp.set_fieldsplit_is("u", &is_u))?;
+    p(ksp.set_fieldsplit_is("p", &is_p))?;
+    drop((is_u, is_p));
+    let (solved, view) = capture_output(|| ksp.solve(&b, &mut x));
+    p(solved)?;
+    ensure!(p(ksp.converged_reason())? > 0, "{}", p(ksp.reason_name())?);
+    // KSPView prints (on rank 0) the u split's matrix with its block size and null space.
+    if ctx.rank == 0 {
+        let u_view = view
+            .split("Split number 1")
+            .next()
+            .unwrap_or_default()
+            .split("Split number 0")
+            .nth(1)
+            .unwrap_or_default();
+        ensure!(
+            u_view.contains("has attached near null space") && u_view.contains("bs=2"),
+            "u split without the near null space or block size 2:\n{view}"
+        );
+    }
+    Ok(())
+}
+
 /// Debian's python with h5py (DESIGN.md s.2; the `python3` first on PATH does not see it).
 const PYTHON: &str = "/usr/bin/python3";
 
@@ -936,7 +1040,7 @@ fn main() {
         size: world.size() as usize,
     };
 
-    let checks: [(&str, CheckFn); 9] = [
+    let checks: [(&str, CheckFn); 10] = [
         ("version_and_init", check_version_and_init),
         ("options", check_options),
         ("poisson_cg_jacobi", check_poisson),
@@ -945,6 +1049,10 @@ fn main() {
         ("dirichlet_zero_rows_columns", check_dirichlet),
         ("rigid_body_near_null_space", check_rigid_body),
         ("fieldsplit_is", check_fieldsplit),
+        (
+            "fieldsplit_near_null_space",
+            check_fieldsplit_near_null_space,
+        ),
         ("hdf5_viewer", check_viewer),
     ];
     let (mut passed, mut failed) = (0, 0);

@@ -59,8 +59,8 @@ pub enum MaterialError {
     /// Fluid viscosity not positive.
     #[error("fluid viscosity mu_w must be positive and finite, got mu_w = {0} Pa s")]
     Viscosity(f64),
-    /// A density not positive.
-    #[error("{name} must be positive and finite, got {value} kg/m^3")]
+    /// A negative or non-finite density.
+    #[error("{name} must be non-negative and finite, got {value} kg/m^3")]
     Density {
         /// Which density (e.g. "solid density rho_s").
         name: &'static str,

@@ -165,7 +165,8 @@ impl Poroelastic {
             ("solid density rho_s", p.solid_density),
             ("fluid density rho_w", p.fluid_density),
         ] {
-            if !positive(value) {
+            // Zero is allowed: densities matter only under gravity.
+            if !(value.is_finite() && value >= 0.0) {
                 return Err(MaterialError::Density { name, value });
             }
         }
@@ -514,12 +515,19 @@ mod tests {
         let mut p = params();
         p.fluid_density = -1.0;
         assert!(
-            msg(p).contains("fluid density rho_w must be positive"),
+            msg(p).contains("fluid density rho_w must be non-negative"),
             "{}",
             msg(p)
         );
         let mut p = params();
-        p.solid_density = 0.0;
+        p.solid_density = f64::NAN;
         assert!(msg(p).contains("solid density rho_s"), "{}", msg(p));
+        let mut p = params();
+        p.solid_density = 0.0;
+        p.fluid_density = 0.0;
+        assert!(
+            Poroelastic::new(p).is_ok(),
+            "zero densities are valid without gravity"
+        );
     }
 }

@@ -1,0 +1,85 @@
+//! Progress of a time loop on rank 0: an indicatif bar (simulated time, dt, step, Newton and
+//! Krylov iterations) when stdout is a terminal, one log line per output step otherwise, nothing
+//! with `porofrac run --quiet` or on the other ranks.
+//!
+//! Note: under Open MPI's mpirun every rank's stdout is a pseudo-terminal even when mpirun's own
+//! stdout is a file or a pipe, so `mpirun ... > log` gets the bar (its redraws), not the lines.
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
+
+/// How progress is shown.
+enum Mode {
+    Silent,
+    Bar(ProgressBar),
+    Lines,
+}
+
+/// Reports the steps of one time loop.
+pub struct Progress {
+    mode: Mode,
+    nsteps: usize,
+    /// Newton and Krylov totals at the previous step (the step's share is the difference).
+    newton: usize,
+    krylov: usize,
+}
+
+impl Progress {
+    /// Progress of a loop of `nsteps` steps, shown on rank 0 unless `quiet`.
+    pub fn new(rank: usize, quiet: bool, nsteps: usize) -> Progress {
+        let mode = if quiet || rank != 0 {
+            Mode::Silent
+        } else if std::io::stdout().is_terminal() {
+            let bar =
+                ProgressBar::with_draw_target(Some(nsteps as u64), ProgressDrawTarget::stdout());
+            let style = ProgressStyle::with_template("step {pos}/{len} {msg} {wide_bar} {eta}")
+                .expect("the template is valid");
+            bar.set_style(style);
+            Mode::Bar(bar)
+        } else {
+            Mode::Lines
+        };
+        Progress {
+            mode,
+            nsteps,
+            newton: 0,
+            krylov: 0,
+        }
+    }
+
+    /// After step `step` reached `t` (s) with step `dt` (s), `newton` and `krylov` being the
+    /// iteration totals so far; `output` when the step was written (a log line without a terminal).
+    pub fn step(
+        &mut self,
+        step: usize,
+        t: f64,
+        dt: f64,
+        newton: usize,
+        krylov: usize,
+        output: bool,
+    ) {
+        let (dn, dk) = (newton - self.newton, krylov - self.krylov);
+        (self.newton, self.krylov) = (newton, krylov);
+        match &self.mode {
+            Mode::Silent => {}
+            Mode::Bar(bar) => {
+                bar.set_position(step as u64);
+                bar.set_message(format!(
+                    "t = {t:.4e} s, dt = {dt:.2e} s, Newton {dn}, Krylov {dk}"
+                ));
+            }
+            Mode::Lines if output => println!(
+                "porofrac: step {step}/{}: t = {t:.6e} s, dt = {dt:.6e} s, Newton {dn}, Krylov {dk} (totals {newton}, {krylov})",
+                self.nsteps
+            ),
+            Mode::Lines => {}
+        }
+    }
+
+    /// Ends the bar (it stays on screen at its last state).
+    pub fn finish(&self) {
+        if let Mode::Bar(bar) = &self.mode {
+            bar.finish();
+        }
+    }
+}

@@ -1,0 +1,169 @@
+//! Requirement (Biot, issue 3, acceptance "bad input"): a permeability <= 0, a Biot coefficient
+//! outside (n, 1], a non-positive fluid modulus, a dt <= 0 and a source outside the mesh each get
+//! a clear error: exit code 2, exactly one `porofrac: error:` line naming the file, the line and
+//! the key, no panic or backtrace, and every rank exits (run under `mpirun -n 2`; a hang would hit
+//! the timeout and fail the test). Each case is a variant of cases/terzaghi/case.toml.
+
+use porofrac_tests::*;
+use std::path::Path;
+
+/// Runs `porofrac run` on 2 ranks and checks the failure is a clean input error whose message
+/// contains every string of `expect`.
+fn assert_input_error(case_file: &Path, expect: &[&str]) {
+    let out = case_file.parent().unwrap().join("out");
+    let r = mpirun(
+        2,
+        &[
+            "run",
+            case_file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        120,
+    );
+    assert!(
+        r.code.is_some(),
+        "porofrac hung (killed after the timeout)\nstderr:\n{}",
+        r.stderr
+    );
+    assert_eq!(
+        r.code,
+        Some(2),
+        "exit code\nstdout:\n{}\nstderr:\n{}",
+        r.stdout,
+        r.stderr
+    );
+    for bad in ["panicked", "RUST_BACKTRACE", "stack backtrace", "MPI_ABORT"] {
+        assert!(
+            !r.stderr.contains(bad),
+            "stderr shows {bad:?}:\n{}",
+            r.stderr
+        );
+    }
+    let errors: Vec<&str> = r
+        .stderr
+        .lines()
+        .filter(|l| l.starts_with("porofrac: error:"))
+        .collect();
+    assert_eq!(
+        errors.len(),
+        1,
+        "expected exactly one error message (from one rank):\n{}",
+        r.stderr
+    );
+    for e in expect {
+        assert!(errors[0].contains(e), "message lacks {e:?}:\n{}", errors[0]);
+    }
+}
+
+/// The line of cases/terzaghi/case.toml (1-based) holding `text` (the variant keeps the lines).
+fn line_of(text: &str) -> usize {
+    let src = std::fs::read_to_string(case("terzaghi")).unwrap();
+    1 + src
+        .lines()
+        .position(|l| l.contains(text))
+        .unwrap_or_else(|| panic!("cases/terzaghi/case.toml has no {text:?}"))
+}
+
+/// Checks that the variant of terzaghi with `old` replaced by `new` (on the same line) fails with
+/// a message naming case.toml, that line and `key`.
+fn assert_rejected(old: &str, new: &str, key: &str) {
+    let d = tempfile::tempdir().unwrap();
+    let f = case_variant("terzaghi", d.path(), &[(old, new)]);
+    let at = format!("case.toml:{}:", line_of(old));
+    assert_input_error(&f, &[&at, key]);
+}
+
+#[test]
+fn zero_permeability_is_rejected() {
+    assert_rejected(
+        "permeability = \"1e-12 m^2\"",
+        "permeability = \"0 m^2\"",
+        "[[material]] permeability",
+    );
+}
+
+#[test]
+fn negative_permeability_is_rejected() {
+    assert_rejected(
+        "permeability = \"1e-12 m^2\"",
+        "permeability = \"-1e-12 m^2\"",
+        "[[material]] permeability",
+    );
+}
+
+#[test]
+fn biot_coefficient_at_the_porosity_is_rejected() {
+    // (n, 1] is open at n = 0.3: b = n itself is out.
+    assert_rejected(
+        "biot_coefficient = 1.0",
+        "biot_coefficient = 0.3",
+        "[[material]] biot_coefficient",
+    );
+}
+
+#[test]
+fn biot_coefficient_above_one_is_rejected() {
+    assert_rejected(
+        "biot_coefficient = 1.0",
+        "biot_coefficient = 1.01",
+        "[[material]] biot_coefficient",
+    );
+}
+
+#[test]
+fn zero_fluid_modulus_is_rejected() {
+    assert_rejected(
+        "fluid_bulk_modulus = \"2.2 GPa\"",
+        "fluid_bulk_modulus = \"0 GPa\"",
+        "[[material]] fluid_bulk_modulus",
+    );
+}
+
+#[test]
+fn negative_fluid_modulus_is_rejected() {
+    assert_rejected(
+        "fluid_bulk_modulus = \"2.2 GPa\"",
+        "fluid_bulk_modulus = \"-2.2 GPa\"",
+        "[[material]] fluid_bulk_modulus",
+    );
+}
+
+#[test]
+fn zero_dt_is_rejected() {
+    assert_rejected("dt = \"4.1735 s\"", "dt = \"0 s\"", "[time] dt");
+}
+
+#[test]
+fn negative_dt_is_rejected() {
+    assert_rejected("dt = \"4.1735 s\"", "dt = \"-4.1735 s\"", "[time] dt");
+}
+
+#[test]
+fn source_outside_the_mesh_is_rejected() {
+    // The column is 0 <= x <= 1, 0 <= y <= 10 m: (5, 5) is beside it. The check runs after the
+    // mesh is loaded (biot.rs locates the point in its cell), collectively on every rank.
+    let d = tempfile::tempdir().unwrap();
+    let anchor = "[[probe]]\nname = \"settlement\"";
+    let f = case_variant(
+        "terzaghi",
+        d.path(),
+        &[(
+            anchor,
+            &format!("[[source]]\npoint = [5.0, 5.0]\nrate = \"1e-6 m^3/s\"\n\n{anchor}"),
+        )],
+    );
+    let text = std::fs::read_to_string(&f).unwrap();
+    let line = 1 + text
+        .lines()
+        .position(|l| l.starts_with("point = [5.0, 5.0]"))
+        .unwrap();
+    assert_input_error(
+        &f,
+        &[
+            &format!("case.toml:{line}:"),
+            "[[source]] point",
+            "outside the mesh",
+        ],
+    );
+}
