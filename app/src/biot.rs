@@ -31,7 +31,7 @@ use porofrac_physics::materials::{
 };
 use porofrac_physics::terms::{
     cell_darcy_velocity, cell_poroelastic_stress, point_source_residual, BiotCoupling, BodyForce,
-    Darcy, Elasticity, FluidFlux, Pressure, Storage, StrainRate, Traction,
+    Darcy, Elasticity, FluidFlux, InitialStress, Pressure, Storage, StrainRate, Traction,
 };
 use std::path::Path;
 use std::time::Instant;
@@ -238,6 +238,19 @@ pub fn run(
         vec![&elastic, &coupling, &storage, &strain_rate, &darcy];
     if g.iter().any(|&x| x != 0.0) {
         volume_terms.push(&weight);
+    }
+    // The in-situ state of [initial]: the model starts in equilibrium with it (zero displacement).
+    let initial = &case.initial;
+    let [sxx, syy, szz, sxy, syz, sxz] = initial.stress;
+    let sigma0 = [[sxx, sxy, sxz], [sxy, syy, syz], [sxz, syz, szz]];
+    let in_situ = InitialStress::new(mat, |_, x: &[f64; 3]| {
+        (sigma0, initial.pore_pressure_at(*x))
+    });
+    let has_in_situ_state = initial.stress.iter().any(|&s| s != 0.0)
+        || initial.pore_pressure != 0.0
+        || initial.pore_pressure_gradient != 0.0;
+    if has_in_situ_state {
+        volume_terms.push(&in_situ);
     }
 
     // PETSc objects.

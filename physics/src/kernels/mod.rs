@@ -21,6 +21,7 @@ pub mod darcy;
 pub mod elasticity;
 pub mod fluid_flux;
 pub mod fluid_source;
+pub mod initial_stress;
 pub mod storage;
 pub mod strain_rate;
 pub mod traction;

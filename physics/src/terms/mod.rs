@@ -13,7 +13,8 @@
 //! poroelastic terms default to u = 0, p = 1; `on_fields(u, p)` changes that) and
 //! `mat(cell) -> Poroelastic`:
 //! - momentum (test u, N): [`Elasticity`] on `mat(c).drained()` (effective stress),
-//!   [`BiotCoupling`] (-b p I), [`BodyForce::gravity`] with `mat(c).bulk_density()`;
+//!   [`BiotCoupling`] (-b p I), [`BodyForce::gravity`] with `mat(c).bulk_density()`,
+//!   [`InitialStress`] (the in-situ state, so that the model starts in equilibrium);
 //!   boundary [`Traction`] / [`Pressure`] (total traction). Enforced at t_{n+1}.
 //! - fluid mass (test p, m^3/s): [`Storage`] ((p - p_n)/(M dt)), [`StrainRate`]
 //!   (b (div u - div u_n)/dt), [`Darcy`] (theta-weighted flux), [`FluidSource`] (-Q);
@@ -30,6 +31,7 @@ mod darcy;
 mod elasticity;
 mod fluid_flux;
 mod fluid_source;
+mod initial_stress;
 mod poroelastic_post;
 mod storage;
 mod strain_rate;
@@ -41,6 +43,7 @@ pub use darcy::Darcy;
 pub use elasticity::{cell_stress, Elasticity};
 pub use fluid_flux::FluidFlux;
 pub use fluid_source::{point_source_residual, FluidSource};
+pub use initial_stress::InitialStress;
 pub use poroelastic_post::{cell_darcy_velocity, cell_poroelastic_stress, PoroelasticStress};
 pub use storage::Storage;
 pub use strain_rate::StrainRate;
