@@ -24,7 +24,7 @@ use porofrac_physics::assembly::{
     assemble_boundary_residual, assemble_jacobian, assemble_residual, BoundaryTerm, ByNode,
     CellSet, DofValues, FacetSet, Field, TimeLevel, TimeStep, VolumeTerm,
 };
-use porofrac_physics::fe::locate_point;
+use porofrac_physics::fe::{locate_point, shape_values};
 use porofrac_physics::kernels::elasticity::von_mises;
 use porofrac_physics::materials::{
     Biot, Elastic, Permeability, Poroelastic, PoroelasticParameters,
@@ -88,47 +88,66 @@ fn find_cell(mesh: &Mesh, x: &[f64; 3]) -> Option<(usize, porofrac_physics::fe::
     })
 }
 
-/// A probe resolved to the DOFs it averages (one DOF for a point probe: the nearest node).
+/// A probe resolved to a weighted sum of DOF values: the field's shape functions at a point
+/// (read on the rank owning the cell that holds the point), or the mean over a group's nodes
+/// (each DOF read on the rank owning it).
 struct ProbeDofs {
-    dofs: Vec<usize>,
+    terms: Vec<(usize, f64)>,
+    /// The rank that reads every term (point probes); `None`: each DOF's owner.
+    reader: Option<usize>,
 }
 
-fn resolve_probes(case: &Case, disc: &Discretization) -> Vec<ProbeDofs> {
+fn resolve_probes(case: &Case, disc: &Discretization) -> Result<Vec<ProbeDofs>, Fatal> {
     let mesh = &disc.mesh;
-    case.probes
-        .iter()
-        .map(|probe| {
-            let (field, comp) = match probe.field {
-                ProbeField::Pressure => (P, 0),
-                ProbeField::Displacement(c) => (U, c),
-            };
-            let dof = |n: usize| disc.dofs.dof(field, n, comp);
-            let dofs = match &probe.at {
-                ProbeAt::Point(x) => {
-                    let d2 = |n: usize| {
-                        (0..3)
-                            .map(|i| (mesh.coords[n][i] - x[i]).powi(2))
-                            .sum::<f64>()
-                    };
-                    let nearest = (0..mesh.coords.len())
-                        .filter(|&n| dof(n).is_some())
-                        .min_by(|&a, &b| d2(a).total_cmp(&d2(b)))
-                        .expect("the mesh has nodes");
-                    vec![dof(nearest).unwrap()]
+    let mut out = Vec::new();
+    for probe in &case.probes {
+        let (field, comp) = match probe.field {
+            ProbeField::Pressure => (P, 0),
+            ProbeField::Displacement(c) => (U, c),
+        };
+        let dof = |n: usize| disc.dofs.dof(field, n, comp);
+        out.push(match &probe.at {
+            ProbeAt::Point(x) => {
+                let (cell, located) = find_cell(mesh, x).ok_or_else(|| {
+                    Fatal::input(
+                        case.error_at(&probe.loc, format!("probe point {x:?} is outside the mesh")),
+                    )
+                })?;
+                let nodes = mesh.cells.nodes(cell);
+                let weights: Vec<f64> = if field == P {
+                    located.vertex_values().to_vec()
+                } else {
+                    let mut n = vec![0.0; nodes.len()];
+                    shape_values(mesh.cells.kind, &located.xi, &mut n);
+                    n
+                };
+                let terms = nodes
+                    .iter()
+                    .zip(weights)
+                    .filter_map(|(&n, w)| dof(n).map(|d| (d, w)))
+                    .collect();
+                ProbeDofs {
+                    terms,
+                    reader: Some(disc.cell_part[cell]),
                 }
-                ProbeAt::Average(group) => {
-                    let g = mesh
-                        .group(group)
-                        .expect("groups were checked against the mesh");
-                    mesh.group_nodes(g).into_iter().filter_map(dof).collect()
+            }
+            ProbeAt::Average(group) => {
+                let g = mesh
+                    .group(group)
+                    .expect("groups were checked against the mesh");
+                let dofs: Vec<usize> = mesh.group_nodes(g).into_iter().filter_map(dof).collect();
+                let w = 1.0 / dofs.len() as f64;
+                ProbeDofs {
+                    terms: dofs.into_iter().map(|d| (d, w)).collect(),
+                    reader: None,
                 }
-            };
-            ProbeDofs { dofs }
-        })
-        .collect()
+            }
+        });
+    }
+    Ok(out)
 }
 
-/// Probe values: the mean of the probe's DOF values, each DOF read on the rank owning it.
+/// Probe values (collective).
 fn probe_values(
     world: &SimpleCommunicator,
     disc: &Discretization,
@@ -139,12 +158,14 @@ fn probe_values(
     let local: Vec<f64> = probes
         .iter()
         .map(|p| {
-            p.dofs
+            p.terms
                 .iter()
-                .filter(|d| owned.contains(d))
-                .map(|&d| state.value(d))
+                .filter(|(d, _)| match p.reader {
+                    Some(r) => r == disc.rank,
+                    None => owned.contains(d),
+                })
+                .map(|&(d, w)| w * state.value(d))
                 .sum::<f64>()
-                / p.dofs.len() as f64
         })
         .collect();
     let mut global = vec![0.0; local.len()];
@@ -208,7 +229,7 @@ pub fn run(
             function: s.function.clone(),
         });
     }
-    let probes = resolve_probes(case, &disc);
+    let probes = agree(world, resolve_probes(case, &disc))?;
 
     // Discretisation seen by the physics crate.
     let owned_cells = disc.owned_cells();
