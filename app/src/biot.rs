@@ -5,12 +5,12 @@
 //! R(x; x_n) = 0, where R is assembled from one pointwise term per PDE term (physics::terms) and
 //! constrained rows read x_i - g_i (their columns eliminated so du = 0 there).
 
-use crate::config::{BcKind, Case, FluidBcKind, ProbeAt, ProbeField, SourceAt};
+use crate::config::{Case, FluidBcKind, ProbeAt, ProbeField, SourceAt};
 use crate::discretization::{Discretization, MeshEntities};
 use crate::history::History;
 use crate::parallel::{agree, Fatal};
 use crate::progress::Progress;
-use crate::regions::{constraints, owned_facets, per_cell};
+use crate::regions::{constraints, displacement_loads, gravity, owned_facets, per_cell};
 use crate::results::Results;
 use crate::solver;
 use crate::state::{LocalValues, MatSink, VecSink};
@@ -21,8 +21,8 @@ use mpi::traits::*;
 use petsc::{IndexSet, InsertMode, Matrix, Petsc, Snes, Vector};
 use porofrac_mesh::{Field as MeshField, Mesh, Support};
 use porofrac_physics::assembly::{
-    assemble_boundary_residual, assemble_jacobian, assemble_residual, BoundaryTerm, ByNode,
-    CellSet, DofValues, FacetSet, Field, TimeLevel, TimeStep, VolumeTerm,
+    assemble_boundary_residual, assemble_jacobian, assemble_residual, ByNode, CellSet, DofValues,
+    FacetSet, Field, TimeLevel, TimeStep, VolumeTerm,
 };
 use porofrac_physics::fe::{locate_point, shape_values};
 use porofrac_physics::kernels::elasticity::von_mises;
@@ -31,7 +31,7 @@ use porofrac_physics::materials::{
 };
 use porofrac_physics::terms::{
     cell_darcy_velocity, cell_poroelastic_stress, point_source_residual, BiotCoupling, BodyForce,
-    Darcy, Elasticity, FluidFlux, InitialStress, Pressure, Storage, StrainRate, Traction,
+    Darcy, Elasticity, FluidFlux, InitialStress, Storage, StrainRate,
 };
 use std::path::Path;
 use std::time::Instant;
@@ -246,8 +246,7 @@ pub fn run(
         topology: &cells,
         cells: &owned_cells,
     };
-    let gravity = case.physics.gravity.clone().unwrap_or_default();
-    let g = [0, 1, 2].map(|d| gravity.get(d).copied().unwrap_or(0.0));
+    let g = gravity(case);
     let mat = |c: usize| materials[c];
     let elastic = Elasticity::new(|c| materials[c].drained());
     let coupling = BiotCoupling::new(mat);
@@ -384,22 +383,7 @@ pub fn run(
         let level = TimeStep::new(dt, time.theta).map_err(Fatal::input)?;
 
         // Boundary loads: tractions at t_{n+1} (momentum is taken there), fluxes at t_{n+theta}.
-        let mut loads: Vec<(Vec<usize>, Box<dyn BoundaryTerm>)> = Vec::new();
-        for bc in &case.bcs {
-            let f = bc.function.eval(t);
-            let term: Box<dyn BoundaryTerm> = match &bc.kind {
-                BcKind::Pressure(p) => {
-                    let p = p * f;
-                    Box::new(Pressure::new(move |_, _| p))
-                }
-                BcKind::Traction(v) => {
-                    let v = [0, 1, 2].map(|d| v.get(d).copied().unwrap_or(0.0) * f);
-                    Box::new(Traction::new(move |_, _| v))
-                }
-                BcKind::Displacement(_) => continue,
-            };
-            loads.push((owned_facets(&disc, &bc.group), term));
-        }
+        let mut loads = displacement_loads(case, &disc, t);
         for bc in &case.fluid_bcs {
             if let FluidBcKind::FluidFlux(q) = bc.kind {
                 let q = q * bc.function.eval(t_theta);

@@ -3,11 +3,11 @@
 //! A linear problem solved the Newton way, as later nonlinear physics will be: with u0 carrying
 //! the Dirichlet values, solve J du = -R(u0) with du = 0 on constrained DOFs, then u = u0 + du.
 
-use crate::config::{BcKind, Case};
+use crate::config::Case;
 use crate::discretization::{Discretization, MeshEntities};
 use crate::exact::Reference;
 use crate::parallel::{agree, Fatal};
-use crate::regions::{constraints, owned_facets, per_cell};
+use crate::regions::{constraints, displacement_loads, gravity, per_cell};
 use crate::results::Results;
 use crate::solver;
 use crate::state::{LocalValues, MatSink, VecSink};
@@ -18,12 +18,12 @@ use mpi::traits::*;
 use petsc::{InsertMode, Matrix, Petsc, Vector};
 use porofrac_mesh::{Field as MeshField, Mesh, Support};
 use porofrac_physics::assembly::{
-    assemble_boundary_residual, assemble_jacobian, assemble_residual, l2_error, radial_xy,
-    BoundaryTerm, ByNode, CellSet, FacetSet, Field, L2Sums, VolumeTerm,
+    assemble_boundary_residual, assemble_jacobian, assemble_residual, l2_error, radial_xy, ByNode,
+    CellSet, FacetSet, Field, L2Sums, VolumeTerm,
 };
 use porofrac_physics::kernels::elasticity::von_mises;
 use porofrac_physics::materials::Elastic;
-use porofrac_physics::terms::{cell_stress, BodyForce, Elasticity, Pressure, Traction};
+use porofrac_physics::terms::{cell_stress, BodyForce, Elasticity};
 use std::path::Path;
 use std::time::Instant;
 
@@ -78,8 +78,7 @@ pub fn run(
         cells: &owned_cells,
     };
     let elastic = Elasticity::new(|c| materials[c]);
-    let gravity = case.physics.gravity.clone().unwrap_or_default();
-    let g = [0, 1, 2].map(|d| gravity.get(d).copied().unwrap_or(0.0));
+    let g = gravity(case);
     let weight = BodyForce::gravity(|c| density[c], g);
     let mut volume_terms: Vec<&dyn VolumeTerm> = vec![&elastic];
     if g.iter().any(|&x| x != 0.0) {
@@ -116,23 +115,11 @@ pub fn run(
             &mut VecSink(&mut residual),
         )
         .map_err(fail)?;
-        for bc in &case.bcs {
-            let mine = owned_facets(&disc, &bc.group);
+        for (mine, term) in displacement_loads(case, &disc, 0.0) {
             let fset = FacetSet {
                 coords: &mesh.coords,
                 topology: &facets,
                 facets: &mine,
-            };
-            let term: Box<dyn BoundaryTerm> = match &bc.kind {
-                BcKind::Pressure(p) => {
-                    let p = *p;
-                    Box::new(Pressure::new(move |_, _| p))
-                }
-                BcKind::Traction(t) => {
-                    let t = [0, 1, 2].map(|d| t.get(d).copied().unwrap_or(0.0));
-                    Box::new(Traction::new(move |_, _| t))
-                }
-                BcKind::Displacement(_) => continue,
             };
             assemble_boundary_residual(
                 &fset,

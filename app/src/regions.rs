@@ -5,6 +5,40 @@ use crate::config::{BcKind, Case, FluidBcKind, Material};
 use crate::discretization::Discretization;
 use crate::parallel::Fatal;
 use porofrac_mesh::Mesh;
+use porofrac_physics::assembly::BoundaryTerm;
+use porofrac_physics::terms::{Pressure, Traction};
+
+/// The case's gravity vector, m/s^2 (zero when `[physics] gravity` is absent).
+pub fn gravity(case: &Case) -> [f64; 3] {
+    let g = case.physics.gravity.as_deref().unwrap_or_default();
+    [0, 1, 2].map(|d| g.get(d).copied().unwrap_or(0.0))
+}
+
+/// The pressure and traction conditions at time `t` (s) as boundary terms on the displacement,
+/// each with the facets of its group this rank assembles.
+pub fn displacement_loads(
+    case: &Case,
+    disc: &Discretization,
+    t: f64,
+) -> Vec<(Vec<usize>, Box<dyn BoundaryTerm>)> {
+    let mut loads: Vec<(Vec<usize>, Box<dyn BoundaryTerm>)> = Vec::new();
+    for bc in &case.bcs {
+        let f = bc.function.eval(t);
+        let term: Box<dyn BoundaryTerm> = match &bc.kind {
+            BcKind::Pressure(p) => {
+                let p = p * f;
+                Box::new(Pressure::new(move |_, _| p))
+            }
+            BcKind::Traction(v) => {
+                let v = [0, 1, 2].map(|d| v.get(d).copied().unwrap_or(0.0) * f);
+                Box::new(Traction::new(move |_, _| v))
+            }
+            BcKind::Displacement(_) => continue,
+        };
+        loads.push((owned_facets(disc, &bc.group), term));
+    }
+    loads
+}
 
 /// `build(material)` for every cell, from the `[[material]]` whose group holds the cell (or the
 /// one for all cells). A cell no material covers, or a material `build` rejects, is an input error
