@@ -20,12 +20,15 @@ pub fn preset_options(preset: &str) -> &'static [(&'static str, &'static str)] {
         // on its index set). The system is symmetrically scaled by its diagonal first: momentum
         // and mass rows differ by some 15 orders of magnitude in SI units, and unscaled, once the
         // undrained step is done, the 2-norm of the momentum rows hides the mass residual and the
-        // Krylov method stalls. SOR smoothing suits the P2 displacement block better than Jacobi.
-        // Tuned on cases/terzaghi and a 3D column (ci/bench-biot): iterations per solve stay flat
-        // from the undrained to the drained step and over the mesh sizes.
+        // Krylov method stalls; scaled, the tolerance must be tight (1e-14 of the scaled
+        // right-hand side) for the momentum rows to meet Newton's test in one step. Three
+        // Chebyshev-Jacobi sweeps per level on the P2 displacement block (SOR fails in 3D).
+        // Tuned on cases/terzaghi (40-43 iterations per solve from the undrained to the drained
+        // step) and the 3D box of ci/bench-biot, where they still grow with the mesh (56 at 51k
+        // DOFs, 102 at 405k): work in progress.
         "fieldsplit" => &[
             ("ksp_type", "fgmres"),
-            ("ksp_rtol", "1e-10"),
+            ("ksp_rtol", "1e-14"),
             ("ksp_max_it", "500"),
             ("ksp_diagonal_scale", "true"),
             ("ksp_diagonal_scale_fix", "true"),
@@ -35,7 +38,7 @@ pub fn preset_options(preset: &str) -> &'static [(&'static str, &'static str)] {
             ("pc_fieldsplit_schur_precondition", "selfp"),
             ("fieldsplit_u_ksp_type", "preonly"),
             ("fieldsplit_u_pc_type", "gamg"),
-            ("fieldsplit_u_mg_levels_pc_type", "sor"),
+            ("fieldsplit_u_mg_levels_ksp_max_it", "3"),
             ("fieldsplit_p_ksp_type", "preonly"),
             ("fieldsplit_p_pc_type", "gamg"),
         ],
