@@ -14,7 +14,7 @@ use crate::regions::{constraints, displacement_loads, gravity, owned_facets, per
 use crate::results::Results;
 use crate::solver;
 use crate::state::{LocalValues, MatSink, VecSink};
-use crate::summary::{MeshReport, Report, SolutionReport, SolverReport};
+use crate::summary::{MeshReport, Report, SolverReport};
 use mpi::collective::SystemOperation;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
@@ -531,11 +531,7 @@ pub fn run(
         cells_assembled: owned_cells.len(),
         assembly_mallocs: jac.info()?.mallocs,
         solver: last,
-        solution: SolutionReport {
-            displacement_max_abs: 0.0,
-            displacement_l2: 0.0,
-            von_mises_max: 0.0,
-        },
+        solution: None,
         errors: None,
         timings: vec![("time_loop".to_string(), start.elapsed().as_secs_f64())],
     })

@@ -241,7 +241,7 @@ pub fn run(
         cells_assembled: owned_cells.len(),
         assembly_mallocs: mallocs,
         solver: report,
-        solution,
+        solution: Some(solution),
         errors,
         timings: timer.0,
     })

@@ -70,8 +70,8 @@ pub struct Report {
     pub assembly_mallocs: u64,
     /// Linear solver outcome.
     pub solver: SolverReport,
-    /// Norms of the solution.
-    pub solution: SolutionReport,
+    /// Norms of the solution (stationary runs).
+    pub solution: Option<SolutionReport>,
     /// Errors against the exact solution, when the case declares one.
     pub errors: Option<ErrorReport>,
     /// Wall time per phase on this rank, s.
@@ -87,7 +87,8 @@ struct Summary<'a> {
     cells_assembled_per_rank: Vec<u64>,
     assembly_mallocs: u64,
     solver: &'a SolverReport,
-    solution: &'a SolutionReport,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    solution: &'a Option<SolutionReport>,
     errors: &'a Option<ErrorReport>,
     /// Wall time per phase, the maximum over ranks, s.
     wall_time_s: serde_json::Map<String, serde_json::Value>,
