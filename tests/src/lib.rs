@@ -213,3 +213,96 @@ pub fn run_case(name: &str, edits: &[(&str, &str)], ranks: usize, args: &[&str])
         summary,
     }
 }
+
+/// Runs `porofrac run CASE` on 2 ranks and checks the failure is a clean input error: exit code 2
+/// (not a hang: the timeout would show), exactly one `porofrac: error:` line (from one rank)
+/// containing every string of `expect`, and no panic, backtrace or MPI_ABORT.
+pub fn assert_input_error(case_file: &Path, expect: &[&str]) {
+    let out = case_file.parent().unwrap().join("out");
+    let r = mpirun(
+        2,
+        &[
+            "run",
+            case_file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        120,
+    );
+    assert!(
+        r.code.is_some(),
+        "porofrac hung (killed after the timeout)\nstderr:\n{}",
+        r.stderr
+    );
+    assert_eq!(
+        r.code,
+        Some(2),
+        "exit code\nstdout:\n{}\nstderr:\n{}",
+        r.stdout,
+        r.stderr
+    );
+    for bad in ["panicked", "RUST_BACKTRACE", "stack backtrace", "MPI_ABORT"] {
+        assert!(
+            !r.stderr.contains(bad),
+            "stderr shows {bad:?}:\n{}",
+            r.stderr
+        );
+    }
+    let errors: Vec<&str> = r
+        .stderr
+        .lines()
+        .filter(|l| l.starts_with("porofrac: error:"))
+        .collect();
+    assert_eq!(
+        errors.len(),
+        1,
+        "expected exactly one error message (from one rank):\n{}",
+        r.stderr
+    );
+    for e in expect {
+        assert!(errors[0].contains(e), "message lacks {e:?}:\n{}", errors[0]);
+    }
+}
+
+/// A point field of a run's time series, read back from `<out>/<case>.h5` with h5py
+/// (tests/python/dump_field.py).
+pub struct FieldSeries {
+    /// Node coordinates, m.
+    pub coords: Vec<[f64; 3]>,
+    /// (time in s, one value per node: a number, or a list for vectors) per output step.
+    pub steps: Vec<(f64, Vec<serde_json::Value>)>,
+}
+
+/// Reads point field `field` of the run of case `case`.
+pub fn read_field(run: &CaseRun, case: &str, field: &str) -> FieldSeries {
+    let h5 = run.out.join(format!("{case}.h5"));
+    let r = command(
+        PYTHON,
+        &[
+            script("dump_field.py").to_str().unwrap(),
+            h5.to_str().unwrap(),
+            field,
+        ],
+        120,
+    )
+    .ok();
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let coords = v["coords"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| [0, 1, 2].map(|i| c[i].as_f64().unwrap()))
+        .collect();
+    let steps = v["steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| {
+            (
+                s["time"].as_f64().unwrap(),
+                s["values"].as_array().unwrap().clone(),
+            )
+        })
+        .collect();
+    FieldSeries { coords, steps }
+}

@@ -5,55 +5,6 @@
 use porofrac_tests::*;
 use std::path::Path;
 
-/// Runs `porofrac run` on 2 ranks and checks the failure is a clean input error whose message
-/// contains every string of `expect`.
-fn assert_input_error(case_file: &Path, expect: &[&str]) {
-    let out = case_file.parent().unwrap().join("out");
-    let r = mpirun(
-        2,
-        &[
-            "run",
-            case_file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        120,
-    );
-    assert!(
-        r.code.is_some(),
-        "porofrac hung (killed after the timeout)\nstderr:\n{}",
-        r.stderr
-    );
-    assert_eq!(
-        r.code,
-        Some(2),
-        "exit code\nstdout:\n{}\nstderr:\n{}",
-        r.stdout,
-        r.stderr
-    );
-    for bad in ["panicked", "RUST_BACKTRACE", "stack backtrace", "MPI_ABORT"] {
-        assert!(
-            !r.stderr.contains(bad),
-            "stderr shows {bad:?}:\n{}",
-            r.stderr
-        );
-    }
-    let errors: Vec<&str> = r
-        .stderr
-        .lines()
-        .filter(|l| l.starts_with("porofrac: error:"))
-        .collect();
-    assert_eq!(
-        errors.len(),
-        1,
-        "expected exactly one error message (from one rank):\n{}",
-        r.stderr
-    );
-    for e in expect {
-        assert!(errors[0].contains(e), "message lacks {e:?}:\n{}", errors[0]);
-    }
-}
-
 fn variant(dir: &Path, edits: &[(&str, &str)]) -> std::path::PathBuf {
     case_variant("lame-2d", dir, edits)
 }

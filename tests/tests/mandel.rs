@@ -32,44 +32,6 @@ fn reference() -> (Case, Mandel) {
     (case, mandel)
 }
 
-struct Series {
-    coords: Vec<[f64; 3]>,
-    steps: Vec<(f64, Vec<serde_json::Value>)>,
-}
-
-fn read_field(run: &CaseRun, field: &str) -> Series {
-    let h5 = run.out.join("mandel.h5");
-    let r = command(
-        PYTHON,
-        &[
-            script("dump_field.py").to_str().unwrap(),
-            h5.to_str().unwrap(),
-            field,
-        ],
-        120,
-    )
-    .ok();
-    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
-    let coords = v["coords"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| [0, 1, 2].map(|i| c[i].as_f64().unwrap()))
-        .collect();
-    let steps = v["steps"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|s| {
-            (
-                s["time"].as_f64().unwrap(),
-                s["values"].as_array().unwrap().clone(),
-            )
-        })
-        .collect();
-    Series { coords, steps }
-}
-
 /// history.csv: the times and the probe columns (p_centre, ux_face).
 fn probe_history(run: &CaseRun) -> Vec<[f64; 3]> {
     let text = std::fs::read_to_string(run.out.join("history.csv")).unwrap();
@@ -157,8 +119,8 @@ fn mandel_matches_the_series_and_shows_the_mandel_cryer_rise() {
     assert!(last[1] < 0.5 * p0, "no decay: {} at the end", last[1]);
 
     // Profiles along the mid-line y = 0 and u_x on the face x = a.
-    let p = read_field(&run, "pressure");
-    let u = read_field(&run, "displacement");
+    let p = read_field(&run, "mandel", "pressure");
+    let u = read_field(&run, "mandel", "displacement");
     let mid: Vec<usize> = (0..p.coords.len())
         .filter(|&i| p.coords[i][1].abs() < 1e-9)
         .collect();

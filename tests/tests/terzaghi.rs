@@ -12,50 +12,12 @@ fn reference() -> Terzaghi {
     Terzaghi::new(1e7 / 1.5, 4e6, 1.0, 2.2e9 / 0.3, 1e-9, 1e4, 10.0)
 }
 
-struct Series {
-    coords: Vec<[f64; 3]>,
-    steps: Vec<(f64, Vec<serde_json::Value>)>,
-}
-
-fn read_field(run: &CaseRun, field: &str) -> Series {
-    let h5 = run.out.join("terzaghi.h5");
-    let r = command(
-        PYTHON,
-        &[
-            script("dump_field.py").to_str().unwrap(),
-            h5.to_str().unwrap(),
-            field,
-        ],
-        120,
-    )
-    .ok();
-    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
-    let coords = v["coords"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| [0, 1, 2].map(|i| c[i].as_f64().unwrap()))
-        .collect();
-    let steps = v["steps"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|s| {
-            (
-                s["time"].as_f64().unwrap(),
-                s["values"].as_array().unwrap().clone(),
-            )
-        })
-        .collect();
-    Series { coords, steps }
-}
-
 #[test]
 fn terzaghi_matches_the_series_solution() {
     let run = run_case("terzaghi", &[], 2, &[]);
     let tz = reference();
-    let p = read_field(&run, "pressure");
-    let u = read_field(&run, "displacement");
+    let p = read_field(&run, "terzaghi", "pressure");
+    let u = read_field(&run, "terzaghi", "displacement");
     let top = (0..p.coords.len())
         .max_by(|&a, &b| p.coords[a][1].total_cmp(&p.coords[b][1]))
         .unwrap();
