@@ -650,20 +650,7 @@ fn check_domain_backtracking(ctx: &Ctx) -> Check {
 }
 
 fn main() {
-    if !porofrac_tests::under_mpirun() {
-        for ranks in [2, 3] {
-            let run = porofrac_tests::relaunch_under_mpirun(ranks, &[], 300);
-            print!("{}", run.stdout);
-            eprint!("{}", run.stderr);
-            if run.code != Some(0) {
-                eprintln!(
-                    "snes: the checks failed on {ranks} ranks (exit {:?})",
-                    run.code
-                );
-                std::process::exit(1);
-            }
-        }
-    }
+    porofrac_tests::run_also_on_2_and_3_ranks("snes");
     let universe = mpi::initialize().expect("MPI initialisation failed");
     let world = universe.world();
     // PETSc gets the program name and the options with their values (`-nl_snes_type newtontr`);
@@ -689,33 +676,13 @@ fn main() {
         ("nan_residual_diverges", check_nan_residual),
         ("domain_error_backtracks", check_domain_backtracking),
     ];
-    let (mut passed, mut failed) = (0, 0);
-    for (name, check) in checks {
-        let result = check(&ctx);
-        if let Err(msg) = &result {
-            eprintln!("[rank {}] {name}: FAILED: {msg}", ctx.rank);
-        }
-        let local_fail = i32::from(result.is_err());
-        let mut any_fail = 0;
-        world.all_reduce_into(&local_fail, &mut any_fail, SystemOperation::max());
-        if any_fail == 0 {
-            passed += 1;
-        } else {
-            failed += 1;
-        }
-        if ctx.rank == 0 {
-            println!(
-                "test {name} ... {}",
-                if any_fail == 0 { "ok" } else { "FAILED" }
-            );
-        }
-    }
-    if ctx.rank == 0 {
-        println!(
-            "snes ({} ranks): {passed} passed, {failed} failed",
-            ctx.size
-        );
-    }
+    let any_rank = |flag: bool| {
+        let (local, mut any) = (i32::from(flag), 0);
+        world.all_reduce_into(&local, &mut any, SystemOperation::max());
+        any != 0
+    };
+    let mut failed =
+        porofrac_tests::run_checks("snes", &ctx, ctx.rank, ctx.size, &checks, any_rank);
     let Ctx { petsc, .. } = ctx;
     if let Err(e) = petsc.finalize() {
         eprintln!("PetscFinalize: {e}");

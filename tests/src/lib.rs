@@ -306,3 +306,63 @@ pub fn read_field(run: &CaseRun, case: &str, field: &str) -> FieldSeries {
         .collect();
     FieldSeries { coords, steps }
 }
+
+/// The multi-rank half of a `harness = false` MPI test binary (`name` for messages): when not
+/// started by mpirun, runs this binary on 2 and then 3 ranks and exits 1 if either fails; under
+/// mpirun it returns at once (the caller then runs its checks on this launch's ranks).
+pub fn run_also_on_2_and_3_ranks(name: &str) {
+    if under_mpirun() {
+        return;
+    }
+    for ranks in [2, 3] {
+        let run = relaunch_under_mpirun(ranks, &[], 300);
+        print!("{}", run.stdout);
+        eprint!("{}", run.stderr);
+        if run.code != Some(0) {
+            eprintln!(
+                "{name}: the checks failed on {ranks} ranks (exit {:?})",
+                run.code
+            );
+            std::process::exit(1);
+        }
+    }
+}
+
+/// One check of a `harness = false` MPI test: its name and the function run on every rank.
+pub type Check<C> = (&'static str, fn(&C) -> Result<(), String>);
+
+/// Runs the named checks of a `harness = false` MPI test on this rank, printing one libtest-style
+/// line per check on rank 0 and `name (N ranks): P passed, F failed`; `any_rank` tells whether a
+/// flag is set on any rank (an all-reduce), so a check fails when it fails anywhere. Returns the
+/// number of failed checks.
+pub fn run_checks<C>(
+    name: &str,
+    ctx: &C,
+    rank: usize,
+    size: usize,
+    checks: &[Check<C>],
+    any_rank: impl Fn(bool) -> bool,
+) -> usize {
+    let mut failed = 0;
+    for (check_name, check) in checks {
+        let result = check(ctx);
+        if let Err(msg) = &result {
+            eprintln!("[rank {rank}] {check_name}: FAILED: {msg}");
+        }
+        let any_failed = any_rank(result.is_err());
+        failed += usize::from(any_failed);
+        if rank == 0 {
+            println!(
+                "test {check_name} ... {}",
+                if any_failed { "FAILED" } else { "ok" }
+            );
+        }
+    }
+    if rank == 0 {
+        println!(
+            "{name} ({size} ranks): {} passed, {failed} failed",
+            checks.len() - failed
+        );
+    }
+    failed
+}
