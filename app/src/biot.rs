@@ -24,14 +24,14 @@ use porofrac_physics::assembly::{
     assemble_boundary_residual, assemble_jacobian, assemble_residual, ByNode, CellSet, DofValues,
     FacetSet, Field, TimeLevel, TimeStep, VolumeTerm,
 };
-use porofrac_physics::fe::{locate_point, shape_values};
+use porofrac_physics::fe::{locate_point, shape_values, FacetTabulation, Tabulation};
 use porofrac_physics::kernels::elasticity::von_mises;
 use porofrac_physics::materials::{
     Biot, Elastic, Permeability, Poroelastic, PoroelasticParameters,
 };
 use porofrac_physics::terms::{
     cell_darcy_velocity, cell_poroelastic_stress, point_source_residual, BiotCoupling, BodyForce,
-    Darcy, Elasticity, FluidFlux, InitialStress, Storage, StrainRate,
+    Darcy, Elasticity, FluidFlux, FluidSource, InitialStress, Storage, StrainRate,
 };
 use std::path::Path;
 use std::time::Instant;
@@ -73,6 +73,39 @@ struct PointSource {
     located: porofrac_physics::fe::LocatedPoint,
     rate: f64,
     function: crate::config::TimeFunction,
+}
+
+/// A source spread evenly over a physical group: its facets (an inflow) or its cells.
+struct GroupSource {
+    group: String,
+    on_cells: bool,
+    /// Area (m^2, or m per unit thickness in 2D) or volume (m^3, or m^2) of the group.
+    measure: f64,
+    rate: f64,
+    function: crate::config::TimeFunction,
+}
+
+/// The total size of a group's facets or cells (computed alike on every rank: the mesh is
+/// replicated).
+fn group_measure(mesh: &Mesh, group: &porofrac_mesh::Group) -> Result<f64, Fatal> {
+    let fail = |e: porofrac_physics::fe::FeError| Fatal::input(e);
+    let mut total = 0.0;
+    if group.dim == mesh.dim {
+        let mut tab = Tabulation::new(mesh.cells.kind, 2).map_err(fail)?;
+        for &c in &group.entities {
+            tab.reinit_gather(c, mesh.cells.nodes(c), &mesh.coords)
+                .map_err(fail)?;
+            total += tab.measure();
+        }
+    } else if group.dim + 1 == mesh.dim {
+        let mut tab = FacetTabulation::new(mesh.facets.kind, 2).map_err(fail)?;
+        for &f in &group.entities {
+            tab.reinit_gather(f, mesh.facets.nodes(f), &mesh.coords)
+                .map_err(fail)?;
+            total += tab.measure();
+        }
+    }
+    Ok(total)
 }
 
 /// The cell containing `x` (the lowest-numbered one on a shared facet), if any.
@@ -201,14 +234,33 @@ pub fn run(
         );
     }
 
-    // Point sources, located once (every rank finds the same cell; its owner adds the load).
+    // Point sources, located once (every rank finds the same cell; its owner adds the load), and
+    // sources spread evenly over a group of facets (as an inflow) or cells (as a volume source).
     let mut sources = Vec::new();
+    let mut group_sources = Vec::new();
     for s in &case.sources {
-        let SourceAt::Point(x) = &s.at else {
-            return Err(Fatal::input(case.error_at(
-                &s.loc,
-                "sources over a group are not available yet; give a point",
-            )));
+        let x = match &s.at {
+            SourceAt::Point(x) => x,
+            SourceAt::Group(name) => {
+                let group = mesh
+                    .group(name)
+                    .expect("groups were checked against the mesh");
+                let measure = agree(world, group_measure(mesh, group))?;
+                if measure.is_nan() || measure <= 0.0 || group.dim + 1 < mesh.dim {
+                    return Err(Fatal::input(case.error_at(
+                        &s.loc,
+                        format!("source group \"{name}\" needs facets or cells of positive size (it has dimension {})", group.dim),
+                    )));
+                }
+                group_sources.push(GroupSource {
+                    group: name.clone(),
+                    on_cells: group.dim == mesh.dim,
+                    measure,
+                    rate: s.rate,
+                    function: s.function.clone(),
+                });
+                continue;
+            }
         };
         let (cell, located) = find_cell(mesh, x).ok_or_else(|| {
             Fatal::input(case.error_at(
@@ -384,6 +436,28 @@ pub fn run(
 
         // Boundary loads: tractions at t_{n+1} (momentum is taken there), fluxes at t_{n+theta}.
         let mut loads = displacement_loads(case, &disc, t);
+        let mut cell_sources = Vec::new();
+        for g in &group_sources {
+            let density = g.rate * g.function.eval(t_theta) / g.measure;
+            if g.on_cells {
+                let cells = &mesh.group(&g.group).expect("checked").entities;
+                cell_sources.push(FluidSource::new(move |c, _| {
+                    if cells.binary_search(&c).is_ok() {
+                        density
+                    } else {
+                        0.0
+                    }
+                }));
+            } else {
+                // Injection is an inflow: a negative outward flux.
+                loads.push((
+                    owned_facets(&disc, &g.group),
+                    Box::new(FluidFlux::new(move |_, _| -density)),
+                ));
+            }
+        }
+        let mut step_terms = volume_terms.clone();
+        step_terms.extend(cell_sources.iter().map(|s| s as &dyn VolumeTerm));
         for bc in &case.fluid_bcs {
             if let FluidBcKind::FluidFlux(q) = bc.kind {
                 let q = q * bc.function.eval(t_theta);
@@ -403,7 +477,7 @@ pub fn run(
             f.zero().map_err(|x| e(&x))?;
             let tl = Some(TimeLevel::new(&prev, level));
             let assembled =
-                assemble_residual(&set, &fe_fields, &state, tl, &volume_terms, &mut VecSink(f));
+                assemble_residual(&set, &fe_fields, &state, tl, &step_terms, &mut VecSink(f));
             let mut result = assembled.map_err(|x| e(&x));
             for (mine, term) in &loads {
                 let fset = FacetSet {
