@@ -8,39 +8,17 @@
 
 #![warn(clippy::undocumented_unsafe_blocks)]
 
+#[macro_use]
+mod common;
+
+use common::{capture_output, p, Check, CheckFn, Ctx};
+
 use std::cell::{Cell, RefCell};
 use std::f64::consts::PI;
-use std::fs::File;
-use std::io::Write;
-use std::os::fd::AsRawFd;
 
 use mpi::collective::SystemOperation;
 use mpi::traits::*;
-use petsc::{options, InsertMode, Matrix, Petsc, Snes, Vector};
-
-type Check = Result<(), String>;
-type CheckFn = fn(&Ctx) -> Check;
-
-/// Returns a failure naming the line unless `$cond` holds (a NaN comparison does not hold).
-macro_rules! ensure {
-    ($cond:expr, $($fmt:tt)+) => {{
-        let ok: bool = $cond;
-        if !ok {
-            return Err(format!("{}:{}: {}", file!(), line!(), format!($($fmt)+)));
-        }
-    }};
-}
-
-/// Converts a PETSc error into a check failure (or a closure's `Err`).
-fn p<T>(r: petsc::Result<T>) -> Result<T, String> {
-    r.map_err(|e| e.to_string())
-}
-
-struct Ctx {
-    petsc: Petsc,
-    rank: usize,
-    size: usize,
-}
+use petsc::{options, InsertMode, Matrix, Snes, Vector};
 
 /// `n` unknowns split contiguously over the ranks (as PETSC_DECIDE does); this rank owns
 /// `[lo, hi)`. Unknown `i` is the grid node `x_i = (i + 1) h`, `h = 1 / (n + 1)`, on (0, 1) with
@@ -55,13 +33,11 @@ struct Grid {
 
 impl Grid {
     fn new(ctx: &Ctx, n: usize) -> Grid {
-        let (q, r) = (n / ctx.size, n % ctx.size);
-        let lo = ctx.rank * q + ctx.rank.min(r);
-        let hi = lo + q + usize::from(ctx.rank < r);
+        let (n_local, lo) = ctx.split(n);
         Grid {
             n,
             lo,
-            hi,
+            hi: lo + n_local,
             h: 1.0 / (n + 1) as f64,
         }
     }
@@ -154,39 +130,6 @@ fn max_error(x: &Vector, exact: impl Fn(usize) -> f64) -> Result<f64, String> {
     let mut g = 0.0;
     mpi::topology::SimpleCommunicator::world().all_reduce_into(&e, &mut g, SystemOperation::max());
     Ok(g)
-}
-
-/// Runs `f` with file descriptors 1 and 2 redirected to a file; returns what was written.
-fn capture_output<R>(f: impl FnOnce() -> R) -> (R, String) {
-    let _ = std::io::stdout().flush();
-    let _ = std::io::stderr().flush();
-    let path = std::env::temp_dir().join(format!("petsc-snes-capture-{}", std::process::id()));
-    let file = File::create(&path).expect("create capture file");
-    // SAFETY: dup/dup2 on valid descriptors; the saved descriptors are restored before returning;
-    // no other thread writes meanwhile.
-    let saved = unsafe {
-        let saved = (libc::dup(1), libc::dup(2));
-        assert!(saved.0 >= 0 && saved.1 >= 0, "dup failed");
-        libc::dup2(file.as_raw_fd(), 1);
-        libc::dup2(file.as_raw_fd(), 2);
-        saved
-    };
-    let r = f();
-    let _ = std::io::stdout().flush();
-    let _ = std::io::stderr().flush();
-    // SAFETY: fflush(NULL) flushes all C streams (PETSc prints through them); then the original
-    // stdout and stderr are restored and the saved copies closed.
-    unsafe {
-        libc::fflush(std::ptr::null_mut());
-        libc::dup2(saved.0, 1);
-        libc::dup2(saved.1, 2);
-        libc::close(saved.0);
-        libc::close(saved.1);
-    }
-    drop(file);
-    let text = std::fs::read_to_string(&path).unwrap_or_default();
-    let _ = std::fs::remove_file(&path);
-    (r, text)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -650,24 +593,7 @@ fn check_domain_backtracking(ctx: &Ctx) -> Check {
 }
 
 fn main() {
-    porofrac_tests::run_also_on_2_and_3_ranks("snes");
-    let universe = mpi::initialize().expect("MPI initialisation failed");
-    let world = universe.world();
-    // PETSc gets the program name and the options with their values (`-nl_snes_type newtontr`);
-    // libtest-style `--flags` are dropped.
-    let args: Vec<String> = std::env::args()
-        .enumerate()
-        .filter(|(i, a)| *i == 0 || !a.starts_with("--"))
-        .map(|(_, a)| a)
-        .collect();
-    let petsc = Petsc::init(&world, &args).expect("PetscInitialize failed");
-    let ctx = Ctx {
-        petsc,
-        rank: world.rank() as usize,
-        size: world.size() as usize,
-    };
-
-    let checks: [(&str, CheckFn); 7] = [
+    let checks: &[(&str, CheckFn)] = &[
         ("nonlinear_newton_quadratic", check_nonlinear_newton),
         ("linear_one_newton_step", check_linear_one_step),
         ("residual_error_aborts", check_residual_error),
@@ -676,18 +602,6 @@ fn main() {
         ("nan_residual_diverges", check_nan_residual),
         ("domain_error_backtracks", check_domain_backtracking),
     ];
-    let any_rank = |flag: bool| {
-        let (local, mut any) = (i32::from(flag), 0);
-        world.all_reduce_into(&local, &mut any, SystemOperation::max());
-        any != 0
-    };
-    let mut failed =
-        porofrac_tests::run_checks("snes", &ctx, ctx.rank, ctx.size, &checks, any_rank);
-    let Ctx { petsc, .. } = ctx;
-    if let Err(e) = petsc.finalize() {
-        eprintln!("PetscFinalize: {e}");
-        failed += 1;
-    }
-    drop(universe);
-    std::process::exit(if failed == 0 { 0 } else { 1 });
+    // PETSc gets the options with their values (`-nl_snes_type newtontr`); `--flags` are dropped.
+    common::run("snes", |a| !a.starts_with("--"), checks);
 }

@@ -14,47 +14,14 @@
 
 #![warn(clippy::undocumented_unsafe_blocks)]
 
-use std::fs::File;
-use std::io::Write;
-use std::os::fd::AsRawFd;
+#[macro_use]
+mod common;
+
+use common::{capture_output, p, Check, CheckFn, Ctx};
 
 use mpi::collective::SystemOperation;
 use mpi::traits::*;
 use petsc::{options, Error, IndexSet, InsertMode, Ksp, Matrix, Petsc, Vector, Viewer};
-
-type Check = Result<(), String>;
-type CheckFn = fn(&Ctx) -> Check;
-
-/// Returns a failure naming the line unless `$cond` holds (a NaN comparison does not hold).
-macro_rules! ensure {
-    ($cond:expr, $($fmt:tt)+) => {{
-        let ok: bool = $cond;
-        if !ok {
-            return Err(format!("{}:{}: {}", file!(), line!(), format!($($fmt)+)));
-        }
-    }};
-}
-
-/// Converts a PETSc error into a check failure.
-fn p<T>(r: petsc::Result<T>) -> Result<T, String> {
-    r.map_err(|e| e.to_string())
-}
-
-struct Ctx {
-    petsc: Petsc,
-    rank: usize,
-    size: usize,
-}
-
-impl Ctx {
-    /// Contiguous split of `n` rows over the ranks (as PETSC_DECIDE does): `(n_local, start)`.
-    fn split(&self, n: usize) -> (usize, usize) {
-        let (q, r) = (n / self.size, n % self.size);
-        let n_local = q + usize::from(self.rank < r);
-        let start = self.rank * q + self.rank.min(r);
-        (n_local, start)
-    }
-}
 
 /// Exact preallocation for a matrix whose row `i` has nonzeros in `cols(i)`, rows and columns
 /// split alike with this rank owning `[lo, hi)`.
@@ -84,38 +51,6 @@ fn assemble_laplacian(
     p(a.assemble())?;
     p(b.assemble())?;
     Ok(())
-}
-
-/// Runs `f` with file descriptors 1 and 2 redirected to a file; returns what was written.
-fn capture_output<R>(f: impl FnOnce() -> R) -> (R, String) {
-    let _ = std::io::stdout().flush();
-    let _ = std::io::stderr().flush();
-    let path = std::env::temp_dir().join(format!("petsc-solve-capture-{}", std::process::id()));
-    let file = File::create(&path).expect("create capture file");
-    // SAFETY: dup/dup2/close/fflush on valid descriptors and on all C streams (NULL); the saved
-    // descriptors are restored before returning; no other thread writes meanwhile.
-    let saved = unsafe {
-        let saved = (libc::dup(1), libc::dup(2));
-        assert!(saved.0 >= 0 && saved.1 >= 0, "dup failed");
-        libc::dup2(file.as_raw_fd(), 1);
-        libc::dup2(file.as_raw_fd(), 2);
-        saved
-    };
-    let r = f();
-    let _ = std::io::stdout().flush();
-    let _ = std::io::stderr().flush();
-    // SAFETY: as above; restores the original stdout and stderr.
-    unsafe {
-        libc::fflush(std::ptr::null_mut());
-        libc::dup2(saved.0, 1);
-        libc::dup2(saved.1, 2);
-        libc::close(saved.0);
-        libc::close(saved.1);
-    }
-    drop(file);
-    let text = std::fs::read_to_string(&path).unwrap_or_default();
-    let _ = std::fs::remove_file(&path);
-    (r, text)
 }
 
 fn check_version_and_init(ctx: &Ctx) -> Check {
@@ -1011,23 +946,7 @@ fn add_laplacian(
 }
 
 fn main() {
-    porofrac_tests::run_also_on_2_and_3_ranks("solve");
-    let universe = mpi::initialize().expect("MPI initialisation failed");
-    let world = universe.world();
-    // PETSc gets the program name and single-dash options; libtest-style `--flags` are dropped.
-    let args: Vec<String> = std::env::args()
-        .enumerate()
-        .filter(|(i, a)| *i == 0 || (a.starts_with('-') && !a.starts_with("--")))
-        .map(|(_, a)| a)
-        .collect();
-    let petsc = Petsc::init(&world, &args).expect("PetscInitialize failed");
-    let ctx = Ctx {
-        petsc,
-        rank: world.rank() as usize,
-        size: world.size() as usize,
-    };
-
-    let checks: [(&str, CheckFn); 10] = [
+    let checks: &[(&str, CheckFn)] = &[
         ("version_and_init", check_version_and_init),
         ("options", check_options),
         ("poisson_cg_jacobi", check_poisson),
@@ -1042,18 +961,10 @@ fn main() {
         ),
         ("hdf5_viewer", check_viewer),
     ];
-    let any_rank = |flag: bool| {
-        let (local, mut any) = (i32::from(flag), 0);
-        world.all_reduce_into(&local, &mut any, SystemOperation::max());
-        any != 0
-    };
-    let mut failed =
-        porofrac_tests::run_checks("solve", &ctx, ctx.rank, ctx.size, &checks, any_rank);
-    let Ctx { petsc, .. } = ctx;
-    if let Err(e) = petsc.finalize() {
-        eprintln!("PetscFinalize: {e}");
-        failed += 1;
-    }
-    drop(universe);
-    std::process::exit(if failed == 0 { 0 } else { 1 });
+    // PETSc gets the single-dash options; libtest-style `--flags` are dropped.
+    common::run(
+        "solve",
+        |a| a.starts_with('-') && !a.starts_with("--"),
+        checks,
+    );
 }
