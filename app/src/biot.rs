@@ -327,34 +327,16 @@ pub fn run(
 
     // PETSc objects.
     let owned = dofs.owned_range(rank);
-    let (n_local, n_global) = (owned.len(), dofs.n_global());
-    let ghosts = dofs.ghost_dofs(mesh, &disc.cell_part, rank);
-    let (d_nnz, o_nnz) = dofs.preallocation(mesh, rank);
-    let mut jac = Matrix::new_aij(
-        petsc, n_local, n_local, n_global, n_global, 1, &d_nnz, &o_nnz,
-    )?;
-    let mut x = Vector::new_ghost(petsc, n_local, n_global, &ghosts)?;
-    let u_owned = dofs.field_owned_range(U, rank);
+    let n_global = dofs.n_global();
+    let ghosts = disc.ghosts();
+    let mut jac = disc.matrix(petsc, 1)?;
+    let mut x = disc.ghosted_vector(petsc, &ghosts)?;
     let mut is_u = IndexSet::new_general(petsc, &dofs.field_owned_dofs(U, rank))?;
     let is_p = IndexSet::new_general(petsc, &dofs.field_owned_dofs(P, rank))?;
     // The u split (nodes of `dim` interlaced rows) carries the rigid-body near-null space, which
     // PCFIELDSPLIT attaches to its sub-matrix for GAMG / BoomerAMG (DESIGN.md s.6).
-    {
-        let n_u: usize = (0..disc.nranks)
-            .map(|r| dofs.field_owned_range(U, r).len())
-            .sum();
-        let mut coords = Vector::new_mpi(petsc, u_owned.len(), n_u)?;
-        coords.set_block_size(dim)?;
-        coords.with_array_mut(|c| {
-            for &n in dofs.owned_nodes(rank) {
-                for (k, &xk) in mesh.coords[n].iter().take(dim).enumerate() {
-                    c[dofs.dof(U, n, k).expect("every node carries u") - u_owned.start] = xk;
-                }
-            }
-        })?;
-        is_u.set_block_size(dim)?;
-        is_u.compose_near_null_space(&coords)?;
-    }
+    is_u.set_block_size(dim)?;
+    is_u.compose_near_null_space(&disc.rigid_body_coordinates(petsc, U)?)?;
 
     // Initial state: u = 0, p from [initial].
     let (p_rows, p_vals): (Vec<usize>, Vec<f64>) = dofs

@@ -4,7 +4,7 @@
 use crate::parallel::{agree, Fatal};
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
-use petsc::{InsertMode, Petsc, Vector};
+use petsc::{Matrix, Petsc, Vector};
 use porofrac_mesh::{gmsh, partition_cells, CellKind, DofMap, Field, Mesh};
 use porofrac_physics::assembly::{FacetTopology, Topology};
 use std::path::Path;
@@ -50,25 +50,46 @@ impl Discretization {
         self.cell_part[self.mesh.facet_cell[f]] == self.rank
     }
 
-    /// Coordinates of the owned nodes of the vector field `field`, block size dim, in the row
-    /// layout of the whole DOF map: what MatNullSpaceCreateRigidBody needs for the rigid-body
-    /// modes of a matrix whose only field is that displacement. (With several fields the
-    /// near-null space belongs to the displacement block of a field split.)
+    /// The DOFs of this rank's ghost entries: DOFs it does not own that its cells touch.
+    pub fn ghosts(&self) -> Vec<usize> {
+        self.dofs.ghost_dofs(&self.mesh, &self.cell_part, self.rank)
+    }
+
+    /// The system matrix (MATAIJ) with exact preallocation over the DOF map, block size `bs`.
+    pub fn matrix(&self, petsc: &Petsc, bs: usize) -> petsc::Result<Matrix> {
+        let (n_local, n_global) = (self.dofs.owned_range(self.rank).len(), self.dofs.n_global());
+        let (d_nnz, o_nnz) = self.dofs.preallocation(&self.mesh, self.rank);
+        Matrix::new_aij(
+            petsc, n_local, n_local, n_global, n_global, bs, &d_nnz, &o_nnz,
+        )
+    }
+
+    /// A vector over the DOF map with the ghost entries `ghosts` (see [`Discretization::ghosts`]).
+    pub fn ghosted_vector(&self, petsc: &Petsc, ghosts: &[usize]) -> petsc::Result<Vector> {
+        let n_local = self.dofs.owned_range(self.rank).len();
+        Vector::new_ghost(petsc, n_local, self.dofs.n_global(), ghosts)
+    }
+
+    /// Coordinates of the owned nodes of the vector field `field`, block size dim, laid out as
+    /// that field's rows (its block of each rank's DOFs): what MatNullSpaceCreateRigidBody needs
+    /// for the rigid-body modes of the displacement matrix, or of its split when there are
+    /// several fields.
     pub fn rigid_body_coordinates(&self, petsc: &Petsc, field: usize) -> petsc::Result<Vector> {
-        let owned = self.dofs.owned_range(self.rank);
-        let mut v = Vector::new_mpi(petsc, owned.len(), self.dofs.n_global())?;
+        let owned = self.dofs.field_owned_range(field, self.rank);
+        let n_global = (0..self.nranks)
+            .map(|r| self.dofs.field_owned_range(field, r).len())
+            .sum();
+        let mut v = Vector::new_mpi(petsc, owned.len(), n_global)?;
         v.set_block_size(self.mesh.dim)?;
-        let (mut rows, mut vals) = (Vec::new(), Vec::new());
-        for &n in self.dofs.owned_nodes(self.rank) {
-            for c in 0..self.mesh.dim {
-                if let Some(dof) = self.dofs.dof(field, n, c) {
-                    rows.push(dof);
-                    vals.push(self.mesh.coords[n][c]);
+        v.with_array_mut(|c| {
+            for &n in self.dofs.owned_nodes(self.rank) {
+                for (k, &xk) in self.mesh.coords[n].iter().take(self.mesh.dim).enumerate() {
+                    if let Some(dof) = self.dofs.dof(field, n, k) {
+                        c[dof - owned.start] = xk;
+                    }
                 }
             }
-        }
-        v.set_values(&rows, &vals, InsertMode::Insert)?;
-        v.assemble()?;
+        })?;
         Ok(v)
     }
 }

@@ -15,7 +15,7 @@ use crate::summary::{ErrorReport, MeshReport, Report, SolutionReport};
 use mpi::collective::SystemOperation;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
-use petsc::{InsertMode, Matrix, Petsc, Vector};
+use petsc::{InsertMode, Petsc, Vector};
 use porofrac_mesh::{Field as MeshField, Mesh, Support};
 use porofrac_physics::assembly::{
     assemble_boundary_residual, assemble_jacobian, assemble_residual, l2_error, radial_xy, ByNode,
@@ -88,12 +88,9 @@ pub fn run(
     // PETSc objects: matrix with exact preallocation, ghosted solution, residual.
     let owned = dofs.owned_range(rank);
     let (n_local, n_global) = (owned.len(), dofs.n_global());
-    let ghosts = dofs.ghost_dofs(mesh, &disc.cell_part, rank);
-    let (d_nnz, o_nnz) = dofs.preallocation(mesh, rank);
-    let mut jac = Matrix::new_aij(
-        petsc, n_local, n_local, n_global, n_global, dim, &d_nnz, &o_nnz,
-    )?;
-    let mut u = Vector::new_ghost(petsc, n_local, n_global, &ghosts)?;
+    let ghosts = disc.ghosts();
+    let mut jac = disc.matrix(petsc, dim)?;
+    let mut u = disc.ghosted_vector(petsc, &ghosts)?;
     let mut residual = Vector::new_mpi(petsc, n_local, n_global)?;
 
     // u0: the Dirichlet values on constrained DOFs, zero elsewhere.
