@@ -5,26 +5,25 @@
 //! R(x; x_n) = 0, where R is assembled from one pointwise term per PDE term (physics::terms) and
 //! constrained rows read x_i - g_i (their columns eliminated so du = 0 there).
 
-use crate::config::{Case, FluidBcKind, ProbeAt, ProbeField, SourceAt};
+use crate::config::{Case, FluidBcKind, SourceAt};
 use crate::discretization::{Discretization, MeshEntities};
 use crate::history::History;
 use crate::parallel::{agree, Fatal};
+use crate::probes::{self, find_cell, ProbeDofs};
 use crate::progress::Progress;
 use crate::regions::{constraints, displacement_loads, gravity, owned_facets, per_cell};
 use crate::results::Results;
 use crate::solver;
 use crate::state::{LocalValues, MatSink, VecSink};
 use crate::summary::{MeshReport, Report, SolverReport};
-use mpi::collective::SystemOperation;
 use mpi::topology::SimpleCommunicator;
-use mpi::traits::*;
 use petsc::{IndexSet, InsertMode, Matrix, Petsc, Snes, Vector};
 use porofrac_mesh::{Field as MeshField, Mesh, Support};
 use porofrac_physics::assembly::{
-    assemble_boundary_residual, assemble_jacobian, assemble_residual, ByNode, CellSet, DofValues,
-    FacetSet, Field, TimeLevel, TimeStep, VolumeTerm,
+    assemble_boundary_residual, assemble_jacobian, assemble_residual, ByNode, CellSet, FacetSet,
+    Field, TimeLevel, TimeStep, VolumeTerm,
 };
-use porofrac_physics::fe::{locate_point, shape_values, FacetTabulation, Tabulation};
+use porofrac_physics::fe::{FacetTabulation, Tabulation};
 use porofrac_physics::kernels::elasticity::von_mises;
 use porofrac_physics::materials::{
     Biot, Elastic, Permeability, Poroelastic, PoroelasticParameters,
@@ -108,106 +107,6 @@ fn group_measure(mesh: &Mesh, group: &porofrac_mesh::Group) -> Result<f64, Fatal
     Ok(total)
 }
 
-/// The cell containing `x` (the lowest-numbered one on a shared facet), if any.
-fn find_cell(mesh: &Mesh, x: &[f64; 3]) -> Option<(usize, porofrac_physics::fe::LocatedPoint)> {
-    (0..mesh.cells.len()).find_map(|c| {
-        let coords: Vec<[f64; 3]> = mesh
-            .cells
-            .nodes(c)
-            .iter()
-            .map(|&n| mesh.coords[n])
-            .collect();
-        locate_point(mesh.cells.kind, &coords, x, 1e-10).map(|l| (c, l))
-    })
-}
-
-/// A probe resolved to a weighted sum of DOF values: the field's shape functions at a point
-/// (read on the rank owning the cell that holds the point), or the mean over a group's nodes
-/// (each DOF read on the rank owning it).
-struct ProbeDofs {
-    terms: Vec<(usize, f64)>,
-    /// The rank that reads every term (point probes); `None`: each DOF's owner.
-    reader: Option<usize>,
-}
-
-fn resolve_probes(case: &Case, disc: &Discretization) -> Result<Vec<ProbeDofs>, Fatal> {
-    let mesh = &disc.mesh;
-    let mut out = Vec::new();
-    for probe in &case.probes {
-        let (field, comp) = match probe.field {
-            ProbeField::Pressure => (P, 0),
-            ProbeField::Displacement(c) => (U, c),
-        };
-        let dof = |n: usize| disc.dofs.dof(field, n, comp);
-        out.push(match &probe.at {
-            ProbeAt::Point(x) => {
-                let (cell, located) = find_cell(mesh, x).ok_or_else(|| {
-                    Fatal::input(
-                        case.error_at(&probe.loc, format!("probe point {x:?} is outside the mesh")),
-                    )
-                })?;
-                let nodes = mesh.cells.nodes(cell);
-                let weights: Vec<f64> = if field == P {
-                    located.vertex_values().to_vec()
-                } else {
-                    let mut n = vec![0.0; nodes.len()];
-                    shape_values(mesh.cells.kind, &located.xi, &mut n);
-                    n
-                };
-                let terms = nodes
-                    .iter()
-                    .zip(weights)
-                    .filter_map(|(&n, w)| dof(n).map(|d| (d, w)))
-                    .collect();
-                ProbeDofs {
-                    terms,
-                    reader: Some(disc.cell_part[cell]),
-                }
-            }
-            ProbeAt::Average(group) => {
-                let g = mesh
-                    .group(group)
-                    .expect("groups were checked against the mesh");
-                let dofs: Vec<usize> = mesh.group_nodes(g).into_iter().filter_map(dof).collect();
-                let w = 1.0 / dofs.len() as f64;
-                ProbeDofs {
-                    terms: dofs.into_iter().map(|d| (d, w)).collect(),
-                    reader: None,
-                }
-            }
-        });
-    }
-    Ok(out)
-}
-
-/// Probe values (collective).
-fn probe_values(
-    world: &SimpleCommunicator,
-    disc: &Discretization,
-    probes: &[ProbeDofs],
-    state: &LocalValues,
-) -> Vec<f64> {
-    let owned = disc.dofs.owned_range(disc.rank);
-    let local: Vec<f64> = probes
-        .iter()
-        .map(|p| {
-            p.terms
-                .iter()
-                .filter(|(d, _)| match p.reader {
-                    Some(r) => r == disc.rank,
-                    None => owned.contains(d),
-                })
-                .map(|&(d, w)| w * state.value(d))
-                .sum::<f64>()
-        })
-        .collect();
-    let mut global = vec![0.0; local.len()];
-    if !local.is_empty() {
-        world.all_reduce_into(&local[..], &mut global[..], SystemOperation::sum());
-    }
-    global
-}
-
 /// Solves the case's Biot problem over `[time]` and writes the time series. Collective.
 pub fn run(
     world: &SimpleCommunicator,
@@ -281,7 +180,8 @@ pub fn run(
             function: s.function.clone(),
         });
     }
-    let probes = agree(world, resolve_probes(case, &disc))?;
+    let probes = agree(world, probes::resolve(case, &disc, U, Some(P)))?;
+    let need_residual = probes::need_residual(&probes);
 
     // Discretisation seen by the physics crate.
     let owned_cells = disc.owned_cells();
@@ -311,17 +211,13 @@ pub fn run(
     if g.iter().any(|&x| x != 0.0) {
         volume_terms.push(&weight);
     }
-    // The in-situ state of [initial]: the model starts in equilibrium with it (zero displacement).
+    // The in-situ state of [initial] (total stress and pore pressure, uniform or linear in
+    // depth): the model starts in equilibrium with it (zero displacement).
     let initial = &case.initial;
-    let [sxx, syy, szz, sxy, syz, sxz] = initial.stress;
-    let sigma0 = [[sxx, sxy, sxz], [sxy, syy, syz], [sxz, syz, szz]];
     let in_situ = InitialStress::new(mat, |_, x: &[f64; 3]| {
-        (sigma0, initial.pore_pressure_at(*x))
+        (initial.stress_at(*x), initial.pore_pressure_at(*x))
     });
-    let has_in_situ_state = initial.stress.iter().any(|&s| s != 0.0)
-        || initial.pore_pressure != 0.0
-        || initial.pore_pressure_gradient != 0.0;
-    if has_in_situ_state {
+    if initial.is_set() {
         volume_terms.push(&in_situ);
     }
 
@@ -453,7 +349,9 @@ pub fn run(
         x.set_values(&fixed, &fixed_values, InsertMode::Insert)?;
         x.assemble()?;
 
-        let residual = |xk: &Vector, f: &mut Vector| -> Result<(), String> {
+        // R(x) without the constrained rows replaced: on the momentum rows, internal minus
+        // external forces (what the reaction probes sum).
+        let unconstrained = |xk: &Vector, f: &mut Vector| -> Result<(), String> {
             let e = |e: &dyn std::fmt::Display| e.to_string();
             let state = LocalValues::new(xk, &ghosts).map_err(|x| e(&x))?;
             f.zero().map_err(|x| e(&x))?;
@@ -485,7 +383,11 @@ pub fn run(
             }
             // Assembly is collective: every rank gets here, even after a local failure.
             f.assemble().map_err(|x| e(&x))?;
-            result?;
+            result
+        };
+        let residual = |xk: &Vector, f: &mut Vector| -> Result<(), String> {
+            let e = |e: &dyn std::fmt::Display| e.to_string();
+            unconstrained(xk, f)?;
             let start = owned.start;
             let xa = xk.with_array(|a| a.to_vec()).map_err(|x| e(&x))?;
             f.with_array_mut(|fa| {
@@ -542,6 +444,14 @@ pub fn run(
             }
             newton_total += newton;
             krylov_total += report.iterations;
+            // The reactions: the unconstrained residual at the converged state (collective).
+            let reactions = if need_residual {
+                x.ghost_update()?;
+                unconstrained(&x, &mut f0).map_err(Fatal::runtime)?;
+                Some(f0.with_array(|a| a.to_vec())?)
+            } else {
+                None
+            };
             history_row(
                 world,
                 &mut history,
@@ -549,6 +459,7 @@ pub fn run(
                 &probes,
                 &x,
                 &ghosts,
+                reactions.as_deref(),
                 t,
                 dt,
                 newton,
@@ -593,6 +504,9 @@ pub fn run(
     })
 }
 
+/// Appends the history.csv row of a step: time and step (s), Newton and Krylov iterations, then
+/// the probes at the state `x` (with its ghost DOFs) and, for reactions, the owned entries of the
+/// unconstrained residual. Collective.
 #[allow(clippy::too_many_arguments)]
 fn history_row(
     world: &SimpleCommunicator,
@@ -601,6 +515,7 @@ fn history_row(
     probes: &[ProbeDofs],
     x: &Vector,
     ghosts: &[usize],
+    residual: Option<&[f64]>,
     t: f64,
     dt: f64,
     newton: usize,
@@ -608,6 +523,6 @@ fn history_row(
 ) -> Result<(), Fatal> {
     let state = LocalValues::new(x, ghosts)?;
     let mut row = vec![t, dt, newton as f64, krylov as f64];
-    row.extend(probe_values(world, disc, probes, &state));
+    row.extend(probes::values(world, disc, probes, &state, residual));
     history.row(world, &row)
 }

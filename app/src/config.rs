@@ -60,9 +60,12 @@
 //! [initial]                  # model biot, optional
 //! pore_pressure = "1 MPa"    # p0, Pa (default 0)
 //! pore_pressure_gradient = "10 kPa/m"  # Pa/m along -y (default 0): p = p0 + gradient (y_ref - y)
-//! y_ref = "0 m"              # m (default 0)
+//! y_ref = "0 m"              # m (default 0): depth d = y_ref - y, in 2D and 3D alike (y is up)
 //! stress = ["-20 MPa", "-30 MPa", "-25 MPa"]  # total, Pa, tension positive: [sxx, syy, szz] or
-//!                            # [sxx, syy, szz, sxy, syz, sxz] (default 0)
+//!                            # [sxx, syy, szz, sxy, syz, sxz] (default 0), at depth 0
+//! stress_gradient = ["-12 kPa/m", "-24 kPa/m", "-12 kPa/m"]  # Pa/m, same layout (default 0):
+//!                            # sigma0 = stress + stress_gradient (y_ref - y); the gradients need
+//!                            # [physics] gravity along -y, if gravity is given
 //! [time]                     # required for model biot, an error for elasticity
 //! t_end = "2 h"              # s, > 0
 //! dt = "1 min"               # s, > 0
@@ -71,10 +74,14 @@
 //! output_times = ["1 h", "2 h"]  # also write at these times, in (0, t_end], increasing
 //! [[probe]]                  # optional, any model: a history.csv column
 //! name = "p_centre"          # unique; letters, digits, '_', '-'
-//! field = "pressure"         # "pressure" (biot only), "displacement_x", "displacement_y" or
-//!                            # "displacement_z"
+//! field = "pressure"         # "pressure" (biot only), "displacement_x", "displacement_y",
+//!                            # "displacement_z", or "reaction_x", "reaction_y", "reaction_z"
 //! point = [0.5, 0.5]         # m: the value there; or group = "top" with kind = "average" (the
 //!                            # average over the group's facets or cells; "average" is the default)
+//! # A reaction probe takes group = "bottom" (a facet group), no point and no kind: the total
+//! # force, N (N/m per unit thickness in 2D), that the constraints on the group's nodes exert on
+//! # the body along the axis; it balances the loads (a column of width w under a downward load q
+//! # on top, fixed at its base, has reaction_y = +q w at the base).
 //! [solver]
 //! preset = "gamg"            # "gamg" (elasticity default), "direct", "fieldsplit" (biot default)
 //! [solver.petsc]             # PETSc options without the leading dash
@@ -527,10 +534,16 @@ pub struct Initial {
     pub pore_pressure_gradient: f64,
     /// y where the pore pressure is p0, m (default 0).
     pub y_ref: f64,
-    /// In-situ total stress (sxx, syy, szz, sxy, syz, sxz), Pa, tension positive (default 0).
+    /// In-situ total stress at depth 0 (y = y_ref): (sxx, syy, szz, sxy, syz, sxz), Pa, tension
+    /// positive (default 0).
     pub stress: [f64; 6],
     /// Location of `stress` when given.
     pub stress_loc: Option<Loc>,
+    /// Rate of change of the in-situ total stress with depth y_ref - y, same layout, Pa/m
+    /// (default 0; compression growing with depth is negative).
+    pub stress_gradient: [f64; 6],
+    /// Location of `stress_gradient` when given.
+    pub stress_gradient_loc: Option<Loc>,
     /// Location of the `[initial]` header when the table is given.
     pub loc: Option<Loc>,
 }
@@ -543,15 +556,42 @@ impl Default for Initial {
             y_ref: 0.0,
             stress: [0.0; 6],
             stress_loc: None,
+            stress_gradient: [0.0; 6],
+            stress_gradient_loc: None,
             loc: None,
         }
     }
 }
 
 impl Initial {
+    /// The depth of `x` (m) below y_ref: y_ref - y. The vertical is y in 2D and 3D alike (the
+    /// convention of the verification cases, DESIGN.md s.7).
+    pub fn depth(&self, x: [f64; 3]) -> f64 {
+        self.y_ref - x[1]
+    }
+
     /// The initial pore pressure at `x`, Pa: p0 + gradient (y_ref - y).
     pub fn pore_pressure_at(&self, x: [f64; 3]) -> f64 {
-        self.pore_pressure + self.pore_pressure_gradient * (self.y_ref - x[1])
+        self.pore_pressure + self.pore_pressure_gradient * self.depth(x)
+    }
+
+    /// The in-situ total stress tensor at `x`, Pa, tension positive:
+    /// stress + stress_gradient (y_ref - y).
+    pub fn stress_at(&self, x: [f64; 3]) -> [[f64; 3]; 3] {
+        let d = self.depth(x);
+        let s: [f64; 6] = std::array::from_fn(|i| self.stress[i] + self.stress_gradient[i] * d);
+        let [sxx, syy, szz, sxy, syz, sxz] = s;
+        [[sxx, sxy, sxz], [sxy, syy, syz], [sxz, syz, szz]]
+    }
+
+    /// Whether there is any in-situ state (a non-zero stress or pore pressure somewhere).
+    pub fn is_set(&self) -> bool {
+        self.stress
+            .iter()
+            .chain(&self.stress_gradient)
+            .any(|&s| s != 0.0)
+            || self.pore_pressure != 0.0
+            || self.pore_pressure_gradient != 0.0
     }
 }
 
@@ -562,6 +602,9 @@ pub enum ProbeField {
     Pressure,
     /// Displacement component 0, 1 or 2 (x, y, z), m.
     Displacement(usize),
+    /// Reaction force component 0, 1 or 2 (x, y, z) of the constraints on a facet group, N (N/m
+    /// per unit thickness in 2D): the force they exert on the body, which balances the loads.
+    Reaction(usize),
 }
 
 impl ProbeField {
@@ -572,6 +615,17 @@ impl ProbeField {
             ProbeField::Displacement(0) => "displacement_x",
             ProbeField::Displacement(1) => "displacement_y",
             ProbeField::Displacement(_) => "displacement_z",
+            ProbeField::Reaction(0) => "reaction_x",
+            ProbeField::Reaction(1) => "reaction_y",
+            ProbeField::Reaction(_) => "reaction_z",
+        }
+    }
+
+    /// The vector component a displacement or reaction probe records (`None`: pressure).
+    pub fn component(&self) -> Option<usize> {
+        match self {
+            ProbeField::Pressure => None,
+            ProbeField::Displacement(c) | ProbeField::Reaction(c) => Some(*c),
         }
     }
 }
@@ -583,6 +637,18 @@ pub enum ProbeAt {
     Point([f64; 3]),
     /// The average over the facets or cells of a physical group (`kind = "average"`).
     Average(String),
+    /// The total over the nodes of a facet group (reaction probes).
+    Total(String),
+}
+
+impl ProbeAt {
+    /// The group a group probe reads (`None`: a point probe).
+    pub fn group(&self) -> Option<&str> {
+        match self {
+            ProbeAt::Point(_) => None,
+            ProbeAt::Average(g) | ProbeAt::Total(g) => Some(g),
+        }
+    }
 }
 
 /// `[[probe]]`: a history.csv column.
@@ -748,10 +814,11 @@ impl Case {
                     SourceAt::Group(_) => Some(&s.loc),
                     SourceAt::Point(_) => None,
                 }))
-                .chain(self.probes.iter().filter_map(|p| match &p.at {
-                    ProbeAt::Average(_) => Some(&p.loc),
-                    ProbeAt::Point(_) => None,
-                }))
+                .chain(
+                    self.probes
+                        .iter()
+                        .filter_map(|p| p.at.group().map(|_| &p.loc)),
+                )
                 .min_by_key(|loc| (loc.line, loc.column));
             if let Some(loc) = first {
                 return Err(self.error_at(loc, "the mesh has no physical groups"));
@@ -852,7 +919,7 @@ impl Case {
             }
         }
         for p in &self.probes {
-            let ProbeAt::Average(group) = &p.at else {
+            let Some(group) = p.at.group() else {
                 continue;
             };
             let dims = dims_of(group);
@@ -860,6 +927,17 @@ impl Case {
                 return Err(self.error_at(
                     &p.loc,
                     format!("group \"{group}\" is not in the mesh; {}", listing()),
+                ));
+            }
+            if matches!(p.at, ProbeAt::Total(_)) && !dims.contains(&facet) {
+                return Err(self.error_at(
+                    &p.loc,
+                    format!(
+                        "group \"{group}\" is {}D, a reaction probe needs a {facet}D boundary \
+                         group (the facets whose constraints it sums); {}",
+                        dims[0],
+                        listing()
+                    ),
                 ));
             }
             if !dims.contains(&facet) && !dims.contains(&mesh_dim) {
@@ -978,22 +1056,32 @@ impl Case {
             if matches!(p.at, ProbeAt::Point(_)) {
                 components(p.components, &p.loc)?;
             }
-            if dim == 2 && p.field == ProbeField::Displacement(2) {
+            if dim == 2 && p.field.component() == Some(2) {
                 return Err(self.error_at(
                     &p.loc,
                     format!(
-                        "probe \"{}\" records displacement_z but the mesh is 2D",
-                        p.name
+                        "probe \"{}\" records {} but the mesh is 2D",
+                        p.name,
+                        p.field.as_str()
                     ),
                 ));
             }
         }
-        if let (2, Some(loc)) = (dim, &self.initial.stress_loc) {
-            if self.initial.stress[4] != 0.0 || self.initial.stress[5] != 0.0 {
-                return Err(self.error_at(
-                    loc,
-                    "syz and sxz (the 5th and 6th components) must be 0 on a 2D mesh",
-                ));
+        let i = &self.initial;
+        for (values, loc, what) in [
+            (&i.stress, &i.stress_loc, ""),
+            (&i.stress_gradient, &i.stress_gradient_loc, " gradients"),
+        ] {
+            if let (2, Some(loc)) = (dim, loc) {
+                if values[4] != 0.0 || values[5] != 0.0 {
+                    return Err(self.error_at(
+                        loc,
+                        format!(
+                            "the syz and sxz{what} (the 5th and 6th components) must be 0 on a 2D \
+                             mesh"
+                        ),
+                    ));
+                }
             }
         }
         Ok(())
@@ -1177,9 +1265,11 @@ struct RawInitial {
     pore_pressure_gradient: Option<Spanned<Quantity>>,
     /// y where p = p0, m (default 0).
     y_ref: Option<Spanned<Quantity>>,
-    /// In-situ total stress, Pa, tension positive: [sxx, syy, szz] or
+    /// In-situ total stress at y = y_ref, Pa, tension positive: [sxx, syy, szz] or
     /// [sxx, syy, szz, sxy, syz, sxz] (default 0).
     stress: Option<QuantityList>,
+    /// Its gradient with depth y_ref - y, Pa/m, the same layout (default 0).
+    stress_gradient: Option<QuantityList>,
 }
 
 /// `[time]`.
@@ -1204,13 +1294,14 @@ struct RawTime {
 struct RawProbe {
     /// Column name in history.csv: unique, letters, digits, `_`, `-`.
     name: Spanned<String>,
-    /// `"pressure"`, `"displacement_x"`, `"displacement_y"` or `"displacement_z"`.
+    /// `"pressure"`, `"displacement_x"`, `"displacement_y"`, `"displacement_z"`, or
+    /// `"reaction_x"`, `"reaction_y"`, `"reaction_z"` (the total over a facet group).
     field: Spanned<String>,
     /// The value at this point, m (this or `group`).
     point: Option<QuantityList>,
     /// A physical group (this or `point`), reduced by `kind`.
     group: Option<Spanned<String>>,
-    /// group: `"average"` (the default) over the group's facets or cells.
+    /// group: `"average"` (the default) over the group's facets or cells; not for reactions.
     kind: Option<Spanned<String>>,
 }
 
@@ -1621,11 +1712,14 @@ const BC_TYPES: [&str; 5] = [
 const PRESETS: [&str; 3] = ["gamg", "direct", "fieldsplit"];
 const EXACT_KINDS: [&str; 2] = ["lame", "self_weight"];
 const FUNCTION_TYPES: [&str; 4] = ["constant", "ramp", "step", "table"];
-const PROBE_FIELDS: [&str; 4] = [
+const PROBE_FIELDS: [&str; 7] = [
     "pressure",
     "displacement_x",
     "displacement_y",
     "displacement_z",
+    "reaction_x",
+    "reaction_y",
+    "reaction_z",
 ];
 const PROBE_KINDS: [&str; 1] = ["average"];
 /// history.csv columns a probe must not shadow (DESIGN.md s.7); `crack_length_*` too.
@@ -1836,7 +1930,7 @@ impl Doc<'_> {
         let (bcs, fluid_bcs) = self.bcs(raw.bc, model)?;
         let sources = self.sources(raw.source, model)?;
         let initial = match raw.initial {
-            Some(i) => self.initial(i, model)?,
+            Some(i) => self.initial(i, &physics)?,
             None => Initial::default(),
         };
         let time = self.time(raw.time, &physics)?;
@@ -2684,8 +2778,11 @@ impl Doc<'_> {
         Ok(out)
     }
 
-    fn initial(&self, si: Spanned<RawInitial>, model: Model) -> Result<Initial, InputError> {
+    /// `[initial]`, checked against `physics` (model biot; gravity along -y when there are
+    /// gradients, which are along the depth y_ref - y).
+    fn initial(&self, si: Spanned<RawInitial>, physics: &Physics) -> Result<Initial, InputError> {
         let header = si.span();
+        let model = physics.model;
         if model != Model::Biot {
             return Err(self.err(
                 &header,
@@ -2698,27 +2795,12 @@ impl Doc<'_> {
             Some(q) => self.quantity(q, dim, key),
             None => Ok(0.0),
         };
-        let mut stress = [0.0; 6];
-        let mut stress_loc = None;
-        if let Some(s) = &i.stress {
-            const KEY: &str = "[initial] stress";
-            let n = s.get_ref().len();
-            if n != 3 && n != 6 {
-                return Err(self.err(
-                    &s.span(),
-                    KEY,
-                    format!(
-                        "expected [sxx, syy, szz] or [sxx, syy, szz, sxy, syz, sxz] (Pa), got {n} \
-                         components"
-                    ),
-                ));
-            }
-            for (v, q) in stress.iter_mut().zip(s.get_ref()) {
-                *v = self.quantity(q, units::STRESS, KEY)?;
-            }
-            stress_loc = Some(self.loc(&s.span(), KEY));
-        }
-        Ok(Initial {
+        let (stress, stress_loc) =
+            self.stress_components(&i.stress, units::STRESS, "[initial] stress", "Pa")?;
+        const GRADIENT: &str = "[initial] stress_gradient";
+        let (stress_gradient, stress_gradient_loc) =
+            self.stress_components(&i.stress_gradient, units::FORCE_DENSITY, GRADIENT, "Pa/m")?;
+        let initial = Initial {
             pore_pressure: value(&i.pore_pressure, units::PRESSURE, "[initial] pore_pressure")?,
             pore_pressure_gradient: value(
                 &i.pore_pressure_gradient,
@@ -2728,8 +2810,74 @@ impl Doc<'_> {
             y_ref: value(&i.y_ref, units::LENGTH, "[initial] y_ref")?,
             stress,
             stress_loc,
+            stress_gradient,
+            stress_gradient_loc,
             loc: Some(self.loc(&header, "[initial]")),
-        })
+        };
+        // The gradients are along the depth y_ref - y: with gravity along another axis they would
+        // build a state out of equilibrium with the model's own weight.
+        let tilted = physics
+            .gravity
+            .as_ref()
+            .is_some_and(|g| g.iter().enumerate().any(|(d, &v)| d != 1 && v != 0.0));
+        if tilted {
+            let gradient = [
+                (
+                    i.pore_pressure_gradient.as_ref().map(|q| q.span()),
+                    initial.pore_pressure_gradient != 0.0,
+                    "[initial] pore_pressure_gradient",
+                ),
+                (
+                    i.stress_gradient.as_ref().map(|q| q.span()),
+                    initial.stress_gradient.iter().any(|&v| v != 0.0),
+                    GRADIENT,
+                ),
+            ]
+            .into_iter()
+            .find_map(|(span, nonzero, key)| span.filter(|_| nonzero).map(|s| (s, key)));
+            if let Some((span, key)) = gradient {
+                return Err(self.err(
+                    &span,
+                    key,
+                    format!(
+                        "the in-situ gradients act along the depth y_ref - y (y is up, in 3D too), \
+                         but [physics] gravity (line {}) is not along -y",
+                        physics.gravity_loc.as_ref().map_or(0, |l| l.line)
+                    ),
+                ));
+            }
+        }
+        Ok(initial)
+    }
+
+    /// A stress-like `[sxx, syy, szz]` or `[sxx, syy, szz, sxy, syz, sxz]` of quantities of
+    /// dimension `dim` (`unit` for messages), zero when absent; and its location.
+    fn stress_components(
+        &self,
+        list: &Option<QuantityList>,
+        dim: Dimension,
+        key: &str,
+        unit: &str,
+    ) -> Result<([f64; 6], Option<Loc>), InputError> {
+        let mut out = [0.0; 6];
+        let Some(s) = list else {
+            return Ok((out, None));
+        };
+        let n = s.get_ref().len();
+        if n != 3 && n != 6 {
+            return Err(self.err(
+                &s.span(),
+                key,
+                format!(
+                    "expected [sxx, syy, szz] or [sxx, syy, szz, sxy, syz, sxz] ({unit}), got {n} \
+                     components"
+                ),
+            ));
+        }
+        for (v, q) in out.iter_mut().zip(s.get_ref()) {
+            *v = self.quantity(q, dim, key)?;
+        }
+        Ok((out, Some(self.loc(&s.span(), key))))
     }
 
     fn time(
@@ -2897,7 +3045,8 @@ impl Doc<'_> {
             const FIELD: &str = "[[probe]] field";
             let field = match self.choice(&p.field, FIELD, "probe field", &PROBE_FIELDS)? {
                 0 => ProbeField::Pressure,
-                i => ProbeField::Displacement(i - 1),
+                i @ 1..=3 => ProbeField::Displacement(i - 1),
+                i => ProbeField::Reaction(i - 4),
             };
             if field == ProbeField::Pressure && model != Model::Biot {
                 return Err(self.err(
@@ -2907,8 +3056,31 @@ impl Doc<'_> {
                 ));
             }
             let (place, loc) = self.point_or_group(&p.point, &p.group, "[[probe]]", &header)?;
+            let reaction = matches!(field, ProbeField::Reaction(_));
+            if let (true, Some(point)) = (reaction, &p.point) {
+                return Err(self.err(
+                    &point.span(),
+                    "[[probe]] point",
+                    format!(
+                        "a {} probe is the total force of the constraints on a facet group: give \
+                         group = \"name\", not a point",
+                        field.as_str()
+                    ),
+                ));
+            }
             if let Some(k) = &p.kind {
                 const KIND: &str = "[[probe]] kind";
+                if reaction {
+                    return Err(self.err(
+                        &k.span(),
+                        KIND,
+                        format!(
+                            "applies to average probes only (a {} probe is the total over its \
+                             group)",
+                            field.as_str()
+                        ),
+                    ));
+                }
                 if matches!(place, Place::Point(..)) {
                     return Err(self.err(
                         &k.span(),
@@ -2921,6 +3093,7 @@ impl Doc<'_> {
             }
             let (at, components) = match place {
                 Place::Point(x, n) => (ProbeAt::Point(x), n),
+                Place::Group(g) if reaction => (ProbeAt::Total(g), 0),
                 Place::Group(g) => (ProbeAt::Average(g), 0),
             };
             out.push(Probe {

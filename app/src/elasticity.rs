@@ -7,6 +7,7 @@ use crate::config::Case;
 use crate::discretization::{Discretization, MeshEntities};
 use crate::exact::Reference;
 use crate::parallel::{agree, Fatal};
+use crate::probes;
 use crate::regions::{constraints, displacement_loads, gravity, per_cell};
 use crate::results::Results;
 use crate::solver;
@@ -100,33 +101,25 @@ pub fn run(
     u.ghost_update()?;
     let u0 = LocalValues::new(&u, &ghosts)?;
 
-    // R(u0) and J.
-    let assembled = (|| -> Result<(), Fatal> {
-        let fail = |e: porofrac_physics::assembly::AssemblyError<petsc::Error>| Fatal::runtime(e);
-        assemble_residual(
-            &set,
-            &fields,
-            &u0,
-            None,
-            &volume_terms,
-            &mut VecSink(&mut residual),
-        )
-        .map_err(fail)?;
-        for (mine, term) in displacement_loads(case, &disc, 0.0) {
+    // R(u) without constrained rows (internal minus external forces; before assembly), and J.
+    let fail = |e: porofrac_physics::assembly::AssemblyError<petsc::Error>| Fatal::runtime(e);
+    let loads = displacement_loads(case, &disc, 0.0);
+    let assemble_r = |state: &LocalValues, r: &mut Vector| -> Result<(), Fatal> {
+        assemble_residual(&set, &fields, state, None, &volume_terms, &mut VecSink(r))
+            .map_err(fail)?;
+        for (mine, term) in &loads {
             let fset = FacetSet {
                 coords: &mesh.coords,
                 topology: &facets,
-                facets: &mine,
+                facets: mine,
             };
-            assemble_boundary_residual(
-                &fset,
-                &fields,
-                &u0,
-                &[term.as_ref()],
-                &mut VecSink(&mut residual),
-            )
-            .map_err(fail)?;
+            assemble_boundary_residual(&fset, &fields, state, &[term.as_ref()], &mut VecSink(r))
+                .map_err(fail)?;
         }
+        Ok(())
+    };
+    let assembled = (|| -> Result<(), Fatal> {
+        assemble_r(&u0, &mut residual)?;
         assemble_jacobian(
             &set,
             &fields,
@@ -161,6 +154,19 @@ pub fn run(
     u.ghost_update()?;
     let state = LocalValues::new(&u, &ghosts)?;
 
+    // The probes (summary.json): values at the solution and reactions from R(u).
+    let probes = agree(world, probes::resolve(case, &disc, 0, None))?;
+    let reactions = if probes::need_residual(&probes) {
+        let mut r = Vector::new_mpi(petsc, n_local, n_global)?;
+        let assembled = assemble_r(&state, &mut r);
+        r.assemble()?;
+        agree(world, assembled)?;
+        Some(r.with_array(|a| a.to_vec())?)
+    } else {
+        None
+    };
+    let probe_values = probes::values(world, &disc, &probes, &state, reactions.as_deref());
+
     // Post-processing on the rank's own cells.
     let stress = agree(
         world,
@@ -194,6 +200,12 @@ pub fn run(
         displacement_max_abs: u.norm_inf()?,
         displacement_l2: u.norm2()?,
         von_mises_max,
+        probes: case
+            .probes
+            .iter()
+            .zip(probe_values)
+            .map(|(p, v)| (p.name.clone(), serde_json::json!(v)))
+            .collect(),
     };
     timer.lap("postprocess");
 

@@ -10,6 +10,7 @@ pub mod exact;
 pub mod history;
 pub mod output;
 pub mod parallel;
+pub mod probes;
 pub mod progress;
 pub mod regions;
 pub mod results;

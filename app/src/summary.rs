@@ -44,6 +44,10 @@ pub struct SolutionReport {
     pub displacement_l2: f64,
     /// Largest cell von Mises stress, Pa.
     pub von_mises_max: f64,
+    /// The case's `[[probe]]` values by name (m for displacements, N or N/m in 2D for
+    /// reactions); absent when the case has none.
+    #[serde(skip_serializing_if = "serde_json::Map::is_empty")]
+    pub probes: serde_json::Map<String, serde_json::Value>,
 }
 
 /// Mesh size.

@@ -1774,3 +1774,152 @@ fn biot_group_and_dimension_checks() {
         &["got 2 components"],
     );
 }
+
+/// `BIOT` with a third `[[probe]]` of these keys (one per line) at its end.
+fn biot_with_probe(keys: &str) -> String {
+    format!("{BIOT}\n[[probe]]\nname = \"base_force\"\n{keys}\n")
+}
+
+#[test]
+fn reaction_probes() {
+    let text = biot_with_probe("field = \"reaction_y\"\ngroup = \"bottom\"");
+    let case = load(&text).unwrap_or_else(|e| panic!("{e}"));
+    let p = &case.probes[2];
+    assert_eq!(p.field, ProbeField::Reaction(1));
+    assert_eq!(p.field.as_str(), "reaction_y");
+    assert_eq!(p.field.component(), Some(1));
+    assert_eq!(p.at, ProbeAt::Total("bottom".into()));
+    assert_eq!(p.at.group(), Some("bottom"));
+    assert_eq!(p.loc.line, nth_line_of(&text, "\"bottom\"", 1));
+    assert_eq!(p.loc.key, "[[probe]] group");
+    case.check_groups(&biot_groups()).unwrap();
+    case.check_dimension(2).unwrap();
+
+    // Not at a point, no kind (a reaction is the total over its group).
+    let point = biot_with_probe("field = \"reaction_y\"\npoint = [0, 0]");
+    expect_error(
+        &point,
+        line_of(&point, "point = [0, 0]"),
+        "[[probe]] point",
+        &[
+            "reaction_y probe is the total force",
+            "give group = \"name\"",
+        ],
+    );
+    let kind = biot_with_probe("field = \"reaction_y\"\ngroup = \"bottom\"\nkind = \"average\"");
+    expect_error(
+        &kind,
+        nth_line_of(&kind, "kind = \"average\"", 1),
+        "[[probe]] kind",
+        &["applies to average probes only"],
+    );
+    // A facet group that exists; reaction_z only in 3D.
+    let mut groups = biot_groups();
+    groups.iter_mut().find(|g| g.0 == "bottom").unwrap().1 = 2;
+    let e = case.check_groups(&groups).unwrap_err();
+    assert_eq!(e.line, Some(nth_line_of(&text, "\"bottom\"", 1)), "{e}");
+    assert!(
+        e.to_string()
+            .contains("[[probe]] group: group \"bottom\" is 2D, a reaction probe needs a 1D"),
+        "{e}"
+    );
+    let absent = biot_with_probe("field = \"reaction_y\"\ngroup = \"base\"");
+    let e = load(&absent)
+        .unwrap()
+        .check_groups(&biot_groups())
+        .unwrap_err();
+    assert_eq!(e.line, Some(line_of(&absent, "\"base\"")), "{e}");
+    assert!(
+        e.to_string().contains("group \"base\" is not in the mesh"),
+        "{e}"
+    );
+    let z = text.replace("\"reaction_y\"", "\"reaction_z\"");
+    let e = load(&z).unwrap().check_dimension(2).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("records reaction_z but the mesh is 2D"),
+        "{e}"
+    );
+    // Elasticity cases take reactions too (reported in summary.json).
+    let text =
+        format!("{FULL}\n[[probe]]\nname = \"rx\"\nfield = \"reaction_x\"\ngroup = \"x0\"\n");
+    assert_eq!(
+        load(&text).unwrap().probes[0].at,
+        ProbeAt::Total("x0".into())
+    );
+}
+
+#[test]
+fn in_situ_stress_gradient() {
+    let text = biot_with(
+        "stress = [\"-20 MPa\", \"-30 MPa\", \"-25 MPa\"]",
+        "stress = [\"-20 MPa\", \"-30 MPa\", \"-25 MPa\"]\n\
+         stress_gradient = [\"-10 kPa/m\", \"-25 kPa/m\", \"-15 kPa/m\", \"1 kPa/m\", 0, 0]",
+    );
+    let case = load(&text).unwrap_or_else(|e| panic!("{e}"));
+    let i = &case.initial;
+    assert_eq!(i.stress_gradient, [-1e4, -2.5e4, -1.5e4, 1e3, 0.0, 0.0]);
+    assert_eq!(
+        i.stress_gradient_loc.as_ref().unwrap().line,
+        line_of(&text, "stress_gradient")
+    );
+    assert!(i.is_set());
+    // y_ref = 10 m: at y = 10 the stress itself, 4 m below it stress + 4 m x gradient.
+    assert_eq!(
+        i.stress_at([0.0, 10.0, 0.0]),
+        [[-20e6, 0.0, 0.0], [0.0, -30e6, 0.0], [0.0, 0.0, -25e6]]
+    );
+    let s = i.stress_at([7.0, 6.0, 0.0]);
+    assert!(close(s[0][0], -20.04e6) && close(s[1][1], -30.1e6) && close(s[2][2], -25.06e6));
+    assert!(close(s[0][1], 4e3) && close(s[1][0], 4e3) && s[1][2] == 0.0);
+    assert_eq!(i.depth([0.0, 6.0, 0.0]), 4.0);
+    case.check_dimension(2).unwrap();
+    assert!(!Initial::default().is_set());
+
+    // Wrong length, wrong unit, out-of-plane shear in 2D.
+    let bad = text
+        .replace(", \"1 kPa/m\", 0, 0]", "]")
+        .replace("\"-15 kPa/m\"]", "\"-15 kPa/m\", 0]");
+    expect_error(
+        &bad,
+        line_of(&bad, "stress_gradient"),
+        "[initial] stress_gradient",
+        &["expected [sxx, syy, szz] or [sxx, syy, szz, sxy, syz, sxz] (Pa/m), got 4 components"],
+    );
+    let bad = text.replace("\"-10 kPa/m\"", "\"-10 kPa\"");
+    expect_error(
+        &bad,
+        line_of(&bad, "stress_gradient"),
+        "[initial] stress_gradient",
+        &["force density"],
+    );
+    let bad = text.replace("\"1 kPa/m\", 0, 0]", "0, 0, \"1 kPa/m\"]");
+    let e = load(&bad).unwrap().check_dimension(2).unwrap_err();
+    assert_eq!(e.line, Some(line_of(&bad, "stress_gradient")), "{e}");
+    assert!(
+        e.to_string()
+            .contains("[initial] stress_gradient: the syz and sxz gradients"),
+        "{e}"
+    );
+
+    // The gradients are along -y: gravity along another axis is an error at the gradient.
+    let tilted = text
+        .replace("[0.0, \"-9.81 m/s^2\"]", "[0.0, 0.0, \"-9.81 m/s^2\"]")
+        .replace("pore_pressure_gradient = \"10 kPa/m\"\n", "");
+    expect_error(
+        &tilted,
+        line_of(&tilted, "stress_gradient"),
+        "[initial] stress_gradient",
+        &["depth y_ref - y", "gravity (line 7) is not along -y"],
+    );
+    let tilted = biot_with("[0.0, \"-9.81 m/s^2\"]", "[\"1 m/s^2\", \"-9.81 m/s^2\"]");
+    expect_error(
+        &tilted,
+        line_of(&tilted, "pore_pressure_gradient"),
+        "[initial] pore_pressure_gradient",
+        &["is not along -y"],
+    );
+    // Without gradients any gravity goes.
+    let uniform = tilted.replace("pore_pressure_gradient = \"10 kPa/m\"\n", "");
+    load(&uniform).unwrap();
+}
