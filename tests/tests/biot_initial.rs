@@ -1,8 +1,12 @@
 //! Requirement (Biot, issue 3 item 4): a model in equilibrium with its in-situ state (`[initial]`
-//! total stress and pore pressure) starts, and stays, with zero displacement. The Terzaghi column
-//! under its 10 kPa load, given that load as its in-situ vertical stress and a uniform 50 kPa pore
-//! pressure held on its drained top, must not consolidate; without `[initial]` it settles (the
-//! control, so the check can fail).
+//! total stress and pore pressure, uniform or linear in depth) starts, and stays, with zero
+//! displacement.
+//! - Uniform: the Terzaghi column under its 10 kPa load, given that load as its in-situ vertical
+//!   stress and a uniform 50 kPa pore pressure held on its drained top, must not consolidate.
+//! - Geostatic: the same column under gravity as well, given the total stress of its weight and
+//!   load (sigma_v = -(q + rho_b g d), sigma_h = K0 sigma_v' - p at depth d) and a hydrostatic
+//!   pore pressure, must not move either.
+//! Without `[initial]` each settles (the controls, so the checks can fail).
 
 use porofrac_tests::*;
 
@@ -52,5 +56,102 @@ fn in_situ_equilibrium_starts_and_stays_at_zero_displacement() {
     assert!(
         settlement < -1e-4,
         "the loaded column without [initial] should settle, got {settlement} m"
+    );
+}
+
+/// cases/terzaghi under gravity: rho_b = (1 - n) rho_s + n rho_w = 0.7 * 2650 + 0.3 * 1000 =
+/// 2155 kg/m^3, rho_w = 1000 kg/m^3, b = 1, H = 10 m, q = 10 kPa; output at three steps.
+const G: f64 = 9.81;
+const RHO_B: f64 = 2155.0;
+const RHO_W: f64 = 1000.0;
+
+fn gravity_column() -> Vec<(&'static str, String)> {
+    vec![
+        ("t_end = \"8347 s\"", "t_end = \"83.47 s\"".into()),
+        (
+            "output_times = [\"4.1735 s\", \"83.47 s\", \"834.7 s\", \"4173.5 s\", \"8347 s\"]",
+            "output_times = [\"4.1735 s\", \"41.735 s\", \"83.47 s\"]".into(),
+        ),
+        (
+            "model = \"biot\"",
+            format!("model = \"biot\"\ngravity = [0.0, \"-{G} m/s^2\"]"),
+        ),
+    ]
+}
+
+/// The largest |u| component over the nodes and output steps of a run, and over the settlement
+/// probe of every step (history.csv).
+fn max_displacement(run: &CaseRun) -> f64 {
+    let u = read_field(run, "terzaghi", "displacement");
+    assert_eq!(u.steps.len(), 4, "t = 0 and three output steps");
+    let fields = u
+        .steps
+        .iter()
+        .flat_map(|(_, values)| values.iter())
+        .flat_map(|v| {
+            v.as_array()
+                .unwrap()
+                .iter()
+                .map(|c| c.as_f64().unwrap().abs())
+        })
+        .fold(0.0, f64::max);
+    let text = std::fs::read_to_string(run.out.join("history.csv")).unwrap();
+    let probes = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(4).unwrap().parse::<f64>().unwrap().abs())
+        .fold(0.0, f64::max);
+    fields.max(probes)
+}
+
+#[test]
+fn geostatic_column_stays_at_zero_displacement() {
+    // The total stress in equilibrium with the weight and the top load q at depth d = 10 m - y:
+    // sigma_v = -q - rho_b g d; the hydrostatic p = rho_w g d (no flow: grad p = rho_w g); the
+    // horizontal stress of a laterally constrained column is free (d sigma_xx/dx = 0 holds for
+    // any function of depth): K0 = 0.5 on the effective stress, sigma_h = K0 (sigma_v + b p) - b p,
+    // and the same out of plane.
+    let (q, k0) = (1e4, 0.5);
+    let sv = -RHO_B * G;
+    let p = RHO_W * G;
+    let sh = k0 * (sv + p) - p;
+    let mut edits = gravity_column();
+    edits.push((
+        "[solver]",
+        format!(
+            "[initial]\ny_ref = \"10 m\"\npore_pressure_gradient = \"{p} Pa/m\"\n\
+             stress = [\"{} Pa\", \"{} Pa\", \"{} Pa\"]\n\
+             stress_gradient = [\"{sh} Pa/m\", \"{sv} Pa/m\", \"{sh} Pa/m\"]\n\n[solver]",
+            -k0 * q,
+            -q,
+            -k0 * q
+        ),
+    ));
+    let edits: Vec<(&str, &str)> = edits.iter().map(|(a, b)| (*a, b.as_str())).collect();
+    let run = run_case("terzaghi", &edits, 2, &["--quiet"]);
+    let u_max = max_displacement(&run);
+    let (_, base_pressure) = last_probes(&run);
+    eprintln!(
+        "geostatic column: max |u| = {u_max:.3e} m over 3 output steps and 20 steps of the \
+         settlement probe; base pressure {base_pressure:.6e} Pa"
+    );
+    // The state is exactly in discrete equilibrium (linear stress, constant weight, both
+    // integrated exactly), so only round-off moves it: measured some 1e-17 m; the control below
+    // moves by millimetres.
+    assert!(u_max < 1e-12, "the geostatic column moved by {u_max} m");
+    // The hydrostatic pressure does not flow: 98.1 kPa at the base all along.
+    assert!(
+        (base_pressure - p * 10.0).abs() < 1e-9 * p * 10.0,
+        "base pressure {base_pressure} Pa"
+    );
+
+    let edits = gravity_column();
+    let edits: Vec<(&str, &str)> = edits.iter().map(|(a, b)| (*a, b.as_str())).collect();
+    let control = run_case("terzaghi", &edits, 2, &["--quiet"]);
+    let u_max = max_displacement(&control);
+    eprintln!("control without [initial]: max |u| = {u_max:.3e} m");
+    assert!(
+        u_max > 1e-4,
+        "the gravity-loaded column without [initial] should settle, got {u_max} m"
     );
 }

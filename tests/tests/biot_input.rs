@@ -1,6 +1,7 @@
 //! Requirement (Biot, issue 3, acceptance "bad input"): a permeability <= 0, a Biot coefficient
-//! outside (n, 1], a non-positive fluid modulus, a dt <= 0 and a source outside the mesh each get
-//! a clear error: exit code 2, exactly one `porofrac: error:` line naming the file, the line and
+//! outside (n, 1], a non-positive fluid modulus, a dt <= 0, a source outside the mesh, an
+//! in-situ stress gradient of the wrong length and a reaction probe on a group that is not a
+//! boundary (facet) group each get a clear error: exit code 2, exactly one `porofrac: error:` line naming the file, the line and
 //! the key, no panic or backtrace, and every rank exits (run under `mpirun -n 2`; a hang would hit
 //! the timeout and fail the test). Each case is a variant of cases/terzaghi/case.toml.
 
@@ -114,6 +115,60 @@ fn source_outside_the_mesh_is_rejected() {
             &format!("case.toml:{line}:"),
             "[[source]] point",
             "outside the mesh",
+        ],
+    );
+}
+
+/// The terzaghi variant with `block` inserted before its `[solver]` table, and the 1-based line
+/// of the first line of the variant that starts with `marker`.
+fn with_block(d: &std::path::Path, block: &str, marker: &str) -> (std::path::PathBuf, usize) {
+    let f = case_variant(
+        "terzaghi",
+        d,
+        &[("[solver]", &format!("{block}\n\n[solver]"))],
+    );
+    let text = std::fs::read_to_string(&f).unwrap();
+    let line = 1 + text
+        .lines()
+        .position(|l| l.starts_with(marker))
+        .unwrap_or_else(|| panic!("no {marker:?} in the variant"));
+    (f, line)
+}
+
+#[test]
+fn stress_gradient_of_the_wrong_length_is_rejected() {
+    let d = tempfile::tempdir().unwrap();
+    let (f, line) = with_block(
+        d.path(),
+        "[initial]\nstress_gradient = [\"-10 kPa/m\", \"-20 kPa/m\"]",
+        "stress_gradient",
+    );
+    assert_input_error(
+        &f,
+        &[
+            &format!("case.toml:{line}:"),
+            "[initial] stress_gradient",
+            "expected [sxx, syy, szz] or [sxx, syy, szz, sxy, syz, sxz] (Pa/m), got 2 components",
+        ],
+    );
+}
+
+#[test]
+fn reaction_probe_on_a_cell_group_is_rejected() {
+    // "soil" is the column's 2D cell group: a reaction sums the constraints on boundary facets.
+    let d = tempfile::tempdir().unwrap();
+    let (f, field_line) = with_block(
+        d.path(),
+        "[[probe]]\nname = \"soil_force\"\nfield = \"reaction_y\"\ngroup = \"soil\"",
+        "field = \"reaction_y\"",
+    );
+    let line = field_line + 1;
+    assert_input_error(
+        &f,
+        &[
+            &format!("case.toml:{line}:"),
+            "[[probe]] group",
+            "group \"soil\" is 2D, a reaction probe needs a 1D boundary group",
         ],
     );
 }
