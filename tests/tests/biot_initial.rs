@@ -139,6 +139,20 @@ fn geostatic_column_stays_at_zero_displacement() {
     // integrated exactly), so only round-off moves it: measured some 1e-17 m; the control below
     // moves by millimetres.
     assert!(u_max < 1e-12, "the geostatic column moved by {u_max} m");
+    // The base carries the weight and the load, (q + rho_b g H) x 1 m (probe base_reaction of
+    // cases/terzaghi; to the Newton tolerance, 1e-12 of it).
+    let text = std::fs::read_to_string(run.out.join("history.csv")).unwrap();
+    assert!(
+        text.starts_with("time,dt,newton_its,krylov_its,settlement,base_pressure,base_reaction")
+    );
+    let weight_and_load = q + RHO_B * G * 10.0;
+    for line in text.lines().skip(1) {
+        let reaction: f64 = line.split(',').nth(6).unwrap().parse().unwrap();
+        assert!(
+            (reaction - weight_and_load).abs() <= 1e-9 * weight_and_load,
+            "base reaction {reaction} N/m, expected {weight_and_load}"
+        );
+    }
     // The hydrostatic pressure does not flow: 98.1 kPa at the base all along.
     assert!(
         (base_pressure - p * 10.0).abs() < 1e-9 * p * 10.0,

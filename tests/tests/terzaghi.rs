@@ -90,16 +90,26 @@ fn terzaghi_matches_the_series_solution() {
         .nth(2)
         .map(|n| n.parse::<f64>().unwrap())
         == Some(1.0)));
+    // The base reaction balances the load sigma0 = 10 kPa over the 1 m wide top at every step (equilibrium holds at each
+    // step to the Newton tolerance, 1e-12 of the load; history.csv shows 11 digits).
+    let load = 1e4 * 1.0;
+    for row in probe_history(&run) {
+        assert!(
+            (row[2] - load).abs() <= 1e-9 * load,
+            "base reaction {} N/m, expected {load}",
+            row[2]
+        );
+    }
 }
 
-/// The probe columns (settlement, base pressure) of history.csv.
+/// The probe columns (settlement, base pressure, base reaction) of history.csv.
 fn probe_history(run: &CaseRun) -> Vec<Vec<f64>> {
     let text = std::fs::read_to_string(run.out.join("history.csv")).unwrap();
     let mut lines = text.lines();
     assert!(lines
         .next()
         .unwrap()
-        .starts_with("time,dt,newton_its,krylov_its,settlement,base_pressure"));
+        .starts_with("time,dt,newton_its,krylov_its,settlement,base_pressure,base_reaction"));
     lines
         .map(|l| l.split(',').skip(4).map(|v| v.parse().unwrap()).collect())
         .collect()
@@ -112,7 +122,10 @@ fn terzaghi_history_is_the_same_on_1_2_3_ranks() {
     for (n, run) in (2..=3).zip(&runs[1..]) {
         let other = probe_history(run);
         assert_eq!(other.len(), reference.len());
-        for (col, name) in ["settlement", "base_pressure"].iter().enumerate() {
+        for (col, name) in ["settlement", "base_pressure", "base_reaction"]
+            .iter()
+            .enumerate()
+        {
             let scale = reference.iter().map(|r| r[col].abs()).fold(0.0, f64::max);
             let diff = reference
                 .iter()
