@@ -6,6 +6,7 @@
 //! - Geostatic: the same column under gravity as well, given the total stress of its weight and
 //!   load (sigma_v = -(q + rho_b g d), sigma_h = K0 sigma_v' - p at depth d) and a hydrostatic
 //!   pore pressure, must not move either.
+//!
 //! Without `[initial]` each settles (the controls, so the checks can fail).
 
 use porofrac_tests::*;
