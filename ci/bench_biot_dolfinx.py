@@ -1,7 +1,9 @@
 """The ci/bench-biot problem in dolfinx 0.5 (Debian python3-dolfinx, same PETSc 3.18): a 3D Biot
 consolidation box read from the same .msh (tet10 nodes and cells as gmsh wrote them), Taylor-Hood
 P2/P1, backward Euler, the same material, boundary conditions and PETSc options as porofrac's
-preset `fieldsplit` (with the rigid-body near-null space composed on the u index set).
+preset `fieldsplit` (with the rigid-body near-null space composed on the u index set), and the
+same preconditioning matrix: the Jacobian plus the lumped fixed-stress term b^2/(K_dr dt) on the
+p diagonal.
 
 Usage: mpirun -n N /usr/bin/python3 ci/bench_biot_dolfinx.py box.msh DT STEPS TIMINGS_OUT
 Writes one line to TIMINGS_OUT (rank 0): dofs its_first its_last asm_s/step pcsetup_s/step
@@ -37,13 +39,14 @@ OPTIONS = {
     "ksp_diagonal_scale_fix": None,
     "pc_type": "fieldsplit",
     "pc_fieldsplit_type": "schur",
-    "pc_fieldsplit_schur_fact_type": "full",
-    "pc_fieldsplit_schur_precondition": "selfp",
-    "fieldsplit_u_ksp_type": "preonly",
+    "pc_fieldsplit_schur_fact_type": "upper",
+    "pc_fieldsplit_schur_precondition": "a11",
+    "fieldsplit_u_ksp_type": "cg",
+    "fieldsplit_u_ksp_rtol": 1e-1,
     "fieldsplit_u_pc_type": "gamg",
-    "fieldsplit_u_mg_levels_ksp_max_it": 3,
     "fieldsplit_p_ksp_type": "preonly",
     "fieldsplit_p_pc_type": "gamg",
+    "fieldsplit_p_pc_use_amat": "false",
 }
 
 
@@ -133,6 +136,9 @@ def main():
         + (inv_m * idt * p * q + b * idt * ufl.div(u) * q) * ufl.dx
         + kmu * ufl.inner(ufl.grad(p), ufl.grad(q)) * ufl.dx
     )
+    # Lumped fixed-stress diagonal (row sums of the weighted p mass matrix), K_dr = lam + 2 G / 3.
+    k_dr = lam + 2 * G / 3
+    d_form = dolfinx.fem.form(b * b / (k_dr * dt) * q * ufl.dx)
     L = ufl.inner(traction, v) * ds(1) + (inv_m * idt * p_n + b * idt * ufl.div(u_n)) * q * ufl.dx
     a_form, L_form = dolfinx.fem.form(a), dolfinx.fem.form(L)
 
@@ -174,6 +180,11 @@ def main():
         t0 = time.perf_counter()
         A = fpetsc.assemble_matrix(a_form, bcs=bcs)
         A.assemble()
+        P = A.duplicate(copy=True)
+        d = fpetsc.assemble_vector(d_form)
+        d.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
+        fpetsc.set_bc(d, bcs)  # constrained rows keep their unit diagonal (the values are 0)
+        P.setDiagonal(d, addv=PETSc.InsertMode.ADD)
         rhs = fpetsc.assemble_vector(L_form)
         fpetsc.apply_lifting(rhs, [a_form], bcs=[bcs])
         rhs.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
@@ -181,7 +192,7 @@ def main():
         comm.Barrier()
         t1 = time.perf_counter()
         ksp = PETSc.KSP().create(comm)
-        ksp.setOperators(A)
+        ksp.setOperators(A, P)
         ksp.setFromOptions()
         ksp.getPC().setFieldSplitIS(("u", is_u), ("p", is_p))
         ksp.setUp()
@@ -200,6 +211,8 @@ def main():
         t_solve += t3 - t2
         ksp.destroy()
         A.destroy()
+        P.destroy()
+        d.destroy()
         rhs.destroy()
     t_pc = comm.allreduce(ev_pc.getPerfInfo()["time"], op=MPI.MAX)
     t_solve = comm.allreduce(ev_ksp.getPerfInfo()["time"], op=MPI.MAX) - t_pc

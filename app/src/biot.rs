@@ -30,7 +30,7 @@ use porofrac_physics::materials::{
 };
 use porofrac_physics::terms::{
     cell_darcy_velocity, cell_poroelastic_stress, point_source_residual, BiotCoupling, BodyForce,
-    Darcy, Elasticity, FluidFlux, FluidSource, InitialStress, Storage, StrainRate,
+    Darcy, Elasticity, FixedStress, FluidFlux, FluidSource, InitialStress, Storage, StrainRate,
 };
 use std::path::Path;
 use std::time::Instant;
@@ -295,6 +295,14 @@ pub fn run(
         case.solver.preset.as_str(),
         &case.petsc_options(),
     )?;
+    // The preconditioning matrix of a Schur field split that takes its Schur preconditioner from
+    // the p-p block (the `fieldsplit` preset): the Jacobian plus the lumped fixed-stress term.
+    let fixed_stress = FixedStress::new(mat);
+    let mut preconditioner = if solver::schur_from_preconditioning_matrix()? {
+        Some(disc.matrix(petsc, 1)?)
+    } else {
+        None
+    };
     let nsteps = (time.t_end / time.dt - 1e-9).ceil() as usize;
     let (mut newton_total, mut krylov_total) = (0usize, 0usize);
     let mut progress = Progress::new(rank, quiet, nsteps);
@@ -397,19 +405,41 @@ pub fn run(
             })
             .map_err(|x| e(&x))
         };
-        let jacobian = |xk: &Vector, a: &mut Matrix| -> Result<(), String> {
-            let e = |e: &dyn std::fmt::Display| e.to_string();
-            let state = LocalValues::new(xk, &ghosts).map_err(|x| e(&x))?;
-            a.zero_entries().map_err(|x| e(&x))?;
-            let tl = Some(TimeLevel::new(&prev, level));
-            let result =
-                assemble_jacobian(&set, &fe_fields, &state, tl, &volume_terms, &mut MatSink(a))
-                    .map_err(|x| e(&x));
-            a.assemble().map_err(|x| e(&x))?;
-            result?;
-            a.zero_rows_columns(&fixed, 1.0, None, None)
-                .map_err(|x| e(&x))
+        // The fixed-stress diagonal of the preconditioning matrix (it depends on dt only).
+        let fixed_stress_diagonal = match preconditioner {
+            Some(_) => {
+                let mut d = x.duplicate()?;
+                d.zero()?;
+                let tl = Some(TimeLevel::new(&prev, level));
+                let terms = [&fixed_stress as &dyn VolumeTerm];
+                let assembled =
+                    assemble_residual(&set, &fe_fields, &prev, tl, &terms, &mut VecSink(&mut d));
+                d.assemble()?;
+                assembled.map_err(Fatal::runtime)?;
+                Some(d)
+            }
+            None => None,
         };
+        // The Jacobian, or with `diagonal` the preconditioning matrix, with the constraints
+        // imposed symmetrically.
+        let assemble_matrix =
+            |xk: &Vector, a: &mut Matrix, diagonal: Option<&Vector>| -> Result<(), String> {
+                let e = |e: &dyn std::fmt::Display| e.to_string();
+                let state = LocalValues::new(xk, &ghosts).map_err(|x| e(&x))?;
+                a.zero_entries().map_err(|x| e(&x))?;
+                let tl = Some(TimeLevel::new(&prev, level));
+                let result =
+                    assemble_jacobian(&set, &fe_fields, &state, tl, &volume_terms, &mut MatSink(a))
+                        .map_err(|x| e(&x));
+                a.assemble().map_err(|x| e(&x))?;
+                result?;
+                if let Some(d) = diagonal {
+                    a.add_to_diagonal(d).map_err(|x| e(&x))?;
+                }
+                a.zero_rows_columns(&fixed, 1.0, None, None)
+                    .map_err(|x| e(&x))
+            };
+        let jacobian = |xk: &Vector, a: &mut Matrix| assemble_matrix(xk, a, None);
         let mut f0 = x.duplicate()?;
         residual(&x, &mut f0).map_err(Fatal::runtime)?;
         residual_scale = residual_scale.max(f0.norm2()?);
@@ -417,7 +447,13 @@ pub fn run(
             let mut snes = Snes::new(petsc)?;
             snes.set_tolerances(Some(1e-12 * residual_scale), None, None, None, None)?;
             snes.set_function(None, residual)?;
-            snes.set_jacobian(&mut jac, jacobian)?;
+            match preconditioner.as_mut() {
+                None => snes.set_jacobian(&mut jac, jacobian)?,
+                Some(pre) => snes.set_jacobian_with_preconditioner(&mut jac, pre, |xk, a, p| {
+                    jacobian(xk, a)?;
+                    assemble_matrix(xk, p, fixed_stress_diagonal.as_ref())
+                })?,
+            }
             snes.set_from_options()?;
             {
                 let mut ksp = snes.ksp()?;

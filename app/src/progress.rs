@@ -2,8 +2,9 @@
 //! Krylov iterations) when stdout is a terminal, one log line per output step otherwise, nothing
 //! with `porofrac run --quiet` or on the other ranks.
 //!
-//! Note: under Open MPI's mpirun every rank's stdout is a pseudo-terminal even when mpirun's own
-//! stdout is a file or a pipe, so `mpirun ... > log` gets the bar (its redraws), not the lines.
+//! Under Open MPI's mpirun every rank's stdout is a pseudo-terminal that mpirun forwards to its
+//! own stdout, a terminal or not; there rank 0 looks at its launcher's stdout instead (see
+//! [`stdout_is_terminal`]), so `mpirun ... > log` gets the lines, not the bar's redraws.
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
@@ -29,7 +30,7 @@ impl Progress {
     pub fn new(rank: usize, quiet: bool, nsteps: usize) -> Progress {
         let mode = if quiet || rank != 0 {
             Mode::Silent
-        } else if std::io::stdout().is_terminal() {
+        } else if stdout_is_terminal() {
             let bar =
                 ProgressBar::with_draw_target(Some(nsteps as u64), ProgressDrawTarget::stdout());
             let style = ProgressStyle::with_template("step {pos}/{len} {msg} {wide_bar} {eta}")
@@ -81,5 +82,23 @@ impl Progress {
         if let Mode::Bar(bar) = &self.mode {
             bar.finish();
         }
+    }
+}
+
+/// Whether stdout reaches a terminal. A process launched by Open MPI (`OMPI_COMM_WORLD_RANK` is
+/// set) writes to a pseudo-terminal of its launcher, mpirun or orted, which forwards the output
+/// to its own stdout: then what counts is whether the launcher's stdout (`/proc/<ppid>/fd/1`)
+/// is a terminal device. Where that cannot be read, the pseudo-terminal is taken at its word.
+fn stdout_is_terminal() -> bool {
+    if !std::io::stdout().is_terminal() {
+        return false;
+    }
+    if std::env::var_os("OMPI_COMM_WORLD_RANK").is_none() {
+        return true;
+    }
+    let launcher = std::os::unix::process::parent_id();
+    match std::fs::read_link(format!("/proc/{launcher}/fd/1")) {
+        Ok(target) => target.starts_with("/dev/pts") || target.starts_with("/dev/tty"),
+        Err(_) => true,
     }
 }

@@ -14,18 +14,23 @@ pub fn preset_options(preset: &str) -> &'static [(&'static str, &'static str)] {
             ("pc_type", "lu"),
             ("pc_factor_mat_solver_type", "mumps"),
         ],
-        // Coupled u-p systems (Biot): FGMRES on a full Schur-complement factorisation with the
-        // selfp approximation S ~ A11 - A10 diag(A00)^-1 A01, smoothed-aggregation GAMG on both
-        // blocks (the u block carries the rigid-body near-null space and block size dim, composed
-        // on its index set). The system is symmetrically scaled by its diagonal first: momentum
-        // and mass rows differ by some 15 orders of magnitude in SI units, and unscaled, once the
-        // undrained step is done, the 2-norm of the momentum rows hides the mass residual and the
-        // Krylov method stalls; scaled, the tolerance must be tight (1e-14 of the scaled
-        // right-hand side) for the momentum rows to meet Newton's test in one step. Three
-        // Chebyshev-Jacobi sweeps per level on the P2 displacement block (SOR fails in 3D).
-        // Tuned on cases/terzaghi (40-43 iterations per solve from the undrained to the drained
-        // step) and the 3D box of ci/bench-biot, where they still grow with the mesh (56 at 51k
-        // DOFs, 102 at 405k): work in progress.
+        // Coupled u-p systems (Biot): FGMRES on an upper-triangular Schur-complement
+        // factorisation whose Schur preconditioner is the p-p block of a separate preconditioning
+        // matrix: A_pp plus the lumped fixed-stress term b^2/(K_dr dt) (assembled by the Biot
+        // driver, see `schur_from_preconditioning_matrix`), spectrally equivalent to the Schur
+        // complement from the undrained to the drained limit and under refinement. The u block is
+        // solved inexactly by CG preconditioned with smoothed-aggregation GAMG (rigid-body
+        // near-null space and block size dim, composed on its index set) to a relative 1e-1, so
+        // the outer iterations do not grow with the mesh as one V-cycle's do (FGMRES admits the
+        // variable inner solve); the p block by one GAMG V-cycle on that matrix, not on the Schur
+        // operator (pc_use_amat false: smoothing with S would cost an inner u solve per sweep).
+        // The system is symmetrically scaled by its diagonal first: momentum and mass rows differ
+        // by some 15 orders of magnitude in SI units, and unscaled, once the undrained step is
+        // done, the 2-norm of the momentum rows hides the mass residual and the Krylov method
+        // stalls; scaled, the tolerance must be tight (1e-14 of the scaled right-hand side) for
+        // the momentum rows to meet Newton's test in one step. Measured on the 3D box of
+        // ci/bench-biot (2 ranks): 40 / 35 iterations in the undrained step at 51k / 171k DOFs,
+        // 29 / 32 in a drained step.
         "fieldsplit" => &[
             ("ksp_type", "fgmres"),
             ("ksp_rtol", "1e-14"),
@@ -34,13 +39,14 @@ pub fn preset_options(preset: &str) -> &'static [(&'static str, &'static str)] {
             ("ksp_diagonal_scale_fix", "true"),
             ("pc_type", "fieldsplit"),
             ("pc_fieldsplit_type", "schur"),
-            ("pc_fieldsplit_schur_fact_type", "full"),
-            ("pc_fieldsplit_schur_precondition", "selfp"),
-            ("fieldsplit_u_ksp_type", "preonly"),
+            ("pc_fieldsplit_schur_fact_type", "upper"),
+            ("pc_fieldsplit_schur_precondition", "a11"),
+            ("fieldsplit_u_ksp_type", "cg"),
+            ("fieldsplit_u_ksp_rtol", "1e-1"),
             ("fieldsplit_u_pc_type", "gamg"),
-            ("fieldsplit_u_mg_levels_ksp_max_it", "3"),
             ("fieldsplit_p_ksp_type", "preonly"),
             ("fieldsplit_p_pc_type", "gamg"),
+            ("fieldsplit_p_pc_use_amat", "false"),
         ],
         // CG + smoothed-aggregation GAMG; the rigid-body near-null space is attached to the matrix.
         // The relative tolerance applies to the true (unpreconditioned) residual.
@@ -52,6 +58,20 @@ pub fn preset_options(preset: &str) -> &'static [(&'static str, &'static str)] {
             ("ksp_max_it", "1000"),
         ],
     }
+}
+
+/// Whether the options database asks for a Schur-complement field split whose Schur
+/// preconditioner is the p-p block of the preconditioning matrix
+/// (`-pc_fieldsplit_schur_precondition a11`, as the `fieldsplit` preset does): the Biot driver
+/// then assembles a preconditioning matrix apart from the Jacobian, with the fixed-stress term
+/// in that block ([`porofrac_physics::terms::FixedStress`]).
+pub fn schur_from_preconditioning_matrix() -> petsc::Result<bool> {
+    let is = |name: &str, value: &str| -> petsc::Result<bool> {
+        Ok(options::get_string(name)?.as_deref() == Some(value))
+    };
+    Ok(is("-pc_type", "fieldsplit")?
+        && is("-pc_fieldsplit_type", "schur")?
+        && is("-pc_fieldsplit_schur_precondition", "a11")?)
 }
 
 /// Newton for time-dependent problems that are linear (Biot without cracks): one full Newton step

@@ -209,6 +209,14 @@ impl Matrix {
         })
     }
 
+    /// Adds `d` to the diagonal, `A[i][i] += d[i]` (MatDiagonalSet with ADD_VALUES; collective,
+    /// after assembly; the diagonal entries must be in the nonzero pattern). `d` has the row
+    /// layout of the matrix.
+    pub fn add_to_diagonal(&mut self, d: &Vector) -> Result<()> {
+        // SAFETY: `self.raw` and `d.raw()` are valid; `d` is only read.
+        unsafe { chk!(MatDiagonalSet(self.raw, d.raw(), InsertMode::Add.raw())) }
+    }
+
     /// Attaches the rigid-body modes built from nodal coordinates as the near-null space (for
     /// GAMG / BoomerAMG on elasticity): MatNullSpaceCreateRigidBody + MatSetNearNullSpace.
     /// `coords` has block size = space dimension (1, 2 or 3) and the same row layout as the matrix

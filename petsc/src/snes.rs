@@ -44,15 +44,19 @@ use crate::{
 /// What a residual or Jacobian closure returns: `Err(message)` aborts the solve.
 type CallbackResult = std::result::Result<(), String>;
 type ResidualFn<'a> = dyn FnMut(&Vector, &mut Vector) -> CallbackResult + 'a;
-type JacobianFn<'a> = dyn FnMut(&Vector, &mut Matrix) -> CallbackResult + 'a;
+/// `(x, operator, Some(preconditioning matrix))`, or `None` when they are one matrix.
+type JacobianFn<'a> = dyn FnMut(&Vector, &mut Matrix, Option<&mut Matrix>) -> CallbackResult + 'a;
 
 /// The heap block PETSc's context pointer refers to. Reached only through a raw pointer, in
 /// short accesses that never overlap a closure call.
 struct Callbacks<'a> {
     residual: Option<Box<ResidualFn<'a>>>,
     jacobian: Option<Box<JacobianFn<'a>>>,
-    /// The matrix given to [`Snes::set_jacobian`], exclusively borrowed for `'a` (null before).
+    /// The operator given to [`Snes::set_jacobian`], exclusively borrowed for `'a` (null before).
     matrix: *mut Matrix,
+    /// The preconditioning matrix of [`Snes::set_jacobian_with_preconditioner`], exclusively
+    /// borrowed for `'a`; null when it is `matrix`.
+    preconditioner: *mut Matrix,
     /// First callback failure of the current solve, reported by [`Snes::solve`].
     failure: Option<String>,
     /// This process's rank on `PETSC_COMM_WORLD` (for messages).
@@ -98,6 +102,7 @@ impl<'a> Snes<'a> {
             residual: None,
             jacobian: None,
             matrix: std::ptr::null_mut(),
+            preconditioner: std::ptr::null_mut(),
             failure: None,
             rank,
         }));
@@ -231,24 +236,62 @@ impl<'a> Snes<'a> {
     /// trampoline does. Attach a near-null space ([`Matrix::set_near_null_space_rigid_body`])
     /// before this call: the matrix keeps it across re-assemblies. Errors and panics abort the
     /// solve as for [`Snes::set_function`]. Calling this again replaces closure and matrix.
-    pub fn set_jacobian<F>(&mut self, a: &'a mut Matrix, f: F) -> Result<()>
+    pub fn set_jacobian<F>(&mut self, a: &'a mut Matrix, mut f: F) -> Result<()>
     where
         F: FnMut(&Vector, &mut Matrix) -> CallbackResult + 'a,
     {
+        self.register_jacobian(a, None, Box::new(move |x, a, _| f(x, a)))
+    }
+
+    /// Sets the Jacobian `a` and a separate preconditioning matrix `p`: `f(x, a, p)` writes
+    /// `F'(x)` into `a` and the matrix the preconditioner is built from into `p` (e.g. the
+    /// Jacobian plus a Schur-complement approximation in a diagonal block, for
+    /// `-pc_fieldsplit_schur_precondition a11`). Krylov iterations apply `a`. Both keep their
+    /// previous values and are assembled by the trampoline if the closure leaves them
+    /// unassembled, as in [`Snes::set_jacobian`].
+    pub fn set_jacobian_with_preconditioner<F>(
+        &mut self,
+        a: &'a mut Matrix,
+        p: &'a mut Matrix,
+        mut f: F,
+    ) -> Result<()>
+    where
+        F: FnMut(&Vector, &mut Matrix, &mut Matrix) -> CallbackResult + 'a,
+    {
+        self.register_jacobian(
+            a,
+            Some(p),
+            Box::new(move |x, a, p| match p {
+                Some(p) => f(x, a, p),
+                None => Err("no preconditioning matrix was passed".to_owned()),
+            }),
+        )
+    }
+
+    fn register_jacobian(
+        &mut self,
+        a: &'a mut Matrix,
+        p: Option<&'a mut Matrix>,
+        f: Box<JacobianFn<'a>>,
+    ) -> Result<()> {
         let a_raw = a.raw();
-        // SAFETY: as in `set_function`; `a` is exclusively borrowed for `'a`, which outlives the
-        // SNES, so the pointer stays valid and unaliased for every Jacobian evaluation.
+        let p_raw = p.as_ref().map_or(a_raw, |p| p.raw());
+        let p_ptr: *mut Matrix = p.map_or(std::ptr::null_mut(), |p| p);
+        // SAFETY: as in `set_function`; `a` and `p` are exclusively borrowed for `'a` (so distinct),
+        // which outlives the SNES, so the pointers stay valid and unaliased for every Jacobian
+        // evaluation.
         unsafe {
-            (*self.cb).jacobian = Some(Box::new(f));
+            (*self.cb).jacobian = Some(f);
             (*self.cb).matrix = a;
+            (*self.cb).preconditioner = p_ptr;
         }
-        // SAFETY: valid SNES and Mat (PETSc takes references); trampoline and context as in
+        // SAFETY: valid SNES and Mats (PETSc takes references); trampoline and context as in
         // `set_function`.
         unsafe {
             chk!(SNESSetJacobian(
                 self.raw,
                 a_raw,
-                a_raw,
+                p_raw,
                 Some(jacobian_trampoline),
                 self.cb.cast()
             ))
@@ -444,7 +487,8 @@ fn run_residual(
 ///
 /// # Safety
 /// Called by PETSc with valid `snes`, `x`, `amat`, `pmat` and the context registered in
-/// [`Snes::set_jacobian`] (a live `Callbacks` whose `matrix` is the matrix given there).
+/// [`Snes::set_jacobian`] (a live `Callbacks` whose `matrix` and `preconditioner` are the
+/// matrices given there).
 unsafe extern "C" fn jacobian_trampoline(
     snes: sys::SNES,
     x: sys::Vec,
@@ -455,12 +499,25 @@ unsafe extern "C" fn jacobian_trampoline(
     let cb = ctx.cast::<Callbacks<'_>>();
     let body = AssertUnwindSafe(|| {
         // SAFETY: `cb` is live (contract); short access, the closure is moved out before it runs.
-        let (closure, matrix, rank) = unsafe { ((*cb).jacobian.take(), (*cb).matrix, (*cb).rank) };
+        let (closure, matrix, preconditioner, rank) = unsafe {
+            (
+                (*cb).jacobian.take(),
+                (*cb).matrix,
+                (*cb).preconditioner,
+                (*cb).rank,
+            )
+        };
         let mut unassembled = false;
         let local = match closure {
             None => Err("called re-entrantly".to_owned()),
             Some(mut closure) => {
-                let r = run_jacobian(&mut *closure, x, pmat, matrix, &mut unassembled);
+                let mats = JacobianMats {
+                    amat,
+                    pmat,
+                    matrix,
+                    preconditioner,
+                };
+                let r = run_jacobian(&mut *closure, x, mats, &mut unassembled);
                 // SAFETY: as above; puts the closure back for the next evaluation.
                 unsafe { (*cb).jacobian = Some(closure) };
                 r
@@ -469,10 +526,15 @@ unsafe extern "C" fn jacobian_trampoline(
         // SAFETY: `snes` is valid and `cb` live (contract).
         let (code, any_unassembled) =
             unsafe { conclude(snes, cb, rank, "Jacobian", local, unassembled) };
-        if code != 0 || (!any_unassembled && amat == pmat) {
+        // With a preconditioning matrix of the user's, the operator is the user's too (checked in
+        // `run_jacobian`) and covered by `unassembled`; otherwise an operator other than `pmat`
+        // is PETSc's (-snes_mf_operator) and is assembled here.
+        let own_operator = !preconditioner.is_null();
+        if code != 0 || (!any_unassembled && (amat == pmat || own_operator)) {
             return code;
         }
-        // Collective on every rank alike: `any_unassembled` is agreed, `amat == pmat` is too.
+        // Collective on every rank alike: `any_unassembled` is agreed, `amat == pmat` and
+        // `own_operator` are too.
         let finish = |m: sys::Mat| {
             // SAFETY: `m` is one of the valid matrices PETSc passed.
             unsafe {
@@ -484,7 +546,7 @@ unsafe extern "C" fn jacobian_trampoline(
         if any_unassembled {
             r = finish(pmat);
         }
-        if r.is_ok() && amat != pmat {
+        if r.is_ok() && amat != pmat && (any_unassembled || !own_operator) {
             r = finish(amat);
         }
         let local = r.map_err(|e| format!("assembling the matrix: {e}"));
@@ -494,34 +556,61 @@ unsafe extern "C" fn jacobian_trampoline(
     catch_unwind(body).unwrap_or(sys::PETSC_ERR_USER)
 }
 
-/// Runs the Jacobian closure on a view of `x` and the user's matrix; reports in `unassembled`
-/// whether the closure left the matrix unassembled on this rank.
+/// The matrices of one Jacobian evaluation: PETSc's `amat` and `pmat`, and the user's operator
+/// `matrix` and preconditioning matrix `preconditioner` (null when it is `matrix`).
+struct JacobianMats {
+    amat: sys::Mat,
+    pmat: sys::Mat,
+    matrix: *mut Matrix,
+    preconditioner: *mut Matrix,
+}
+
+/// Runs the Jacobian closure on a view of `x` and the user's matrices; reports in `unassembled`
+/// whether the closure left one of them unassembled on this rank.
 fn run_jacobian(
     closure: &mut JacobianFn<'_>,
     x: sys::Vec,
-    pmat: sys::Mat,
-    matrix: *mut Matrix,
+    m: JacobianMats,
     unassembled: &mut bool,
 ) -> CallbackResult {
-    // SAFETY: `matrix` is null or the matrix given to `set_jacobian`, valid for `'a`.
-    if matrix.is_null() || unsafe { (*matrix).raw() } != pmat {
+    let separate = !m.preconditioner.is_null();
+    let ours = if separate { m.preconditioner } else { m.matrix };
+    // SAFETY: `matrix` and `preconditioner` are null or the matrices given to `set_jacobian*`,
+    // valid for `'a`.
+    if ours.is_null() || unsafe { (*ours).raw() } != m.pmat {
         return Err(
             "SNES passed a preconditioning matrix other than the one given to set_jacobian"
                 .to_owned(),
         );
     }
+    // SAFETY: as above (`matrix` is not null when `preconditioner` is set).
+    if separate && unsafe { (*m.matrix).raw() } != m.amat {
+        return Err("SNES passed an operator other than the one given to \
+                    set_jacobian_with_preconditioner (-snes_mf_operator needs set_jacobian)"
+            .to_owned());
+    }
     let mut xv = view(x)?;
     xv.ghost_update()
         .map_err(|e| format!("updating the ghosts of x: {e}"))?;
-    // SAFETY: the matrix is exclusively borrowed by the `Snes` for `'a` and no other reference to
-    // it exists during this call (the closure was moved out, so a nested call cannot reach it).
-    let a = unsafe { &mut *matrix };
-    call_guarded(|| closure(&xv, a))?;
-    let mut assembled = sys::PETSC_FALSE;
-    // SAFETY: `pmat` is valid; `assembled` is written.
-    unsafe { check(sys::MatAssembled(pmat, &mut assembled), "MatAssembled") }
-        .map_err(|e| e.to_string())?;
-    *unassembled = assembled != sys::PETSC_TRUE;
+    // SAFETY: the matrices are exclusively borrowed by the `Snes` for `'a` (two distinct borrows)
+    // and no other reference to them exists during this call (the closure was moved out, so a
+    // nested call cannot reach them).
+    let a = unsafe { &mut *m.matrix };
+    // SAFETY: as above.
+    let p = separate.then(|| unsafe { &mut *m.preconditioner });
+    call_guarded(|| closure(&xv, a, p))?;
+    let mut is_assembled = |mat: sys::Mat| -> CallbackResult {
+        let mut assembled = sys::PETSC_FALSE;
+        // SAFETY: `mat` is valid; `assembled` is written.
+        unsafe { check(sys::MatAssembled(mat, &mut assembled), "MatAssembled") }
+            .map_err(|e| e.to_string())?;
+        *unassembled |= assembled != sys::PETSC_TRUE;
+        Ok(())
+    };
+    is_assembled(m.pmat)?;
+    if separate {
+        is_assembled(m.amat)?;
+    }
     Ok(())
 }
 

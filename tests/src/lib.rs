@@ -149,6 +149,38 @@ pub fn summary(out: &Path) -> serde_json::Value {
     serde_json::from_str(&text).expect("summary.json is not JSON")
 }
 
+/// `<out>/history.csv`: its column names, and one row of numbers per line (time, dt, Newton and
+/// Krylov iterations, then the probes).
+pub struct History {
+    pub columns: Vec<String>,
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl History {
+    /// Reads `<out>/history.csv`.
+    pub fn read(out: &Path) -> History {
+        let text = std::fs::read_to_string(out.join("history.csv")).expect("history.csv missing");
+        let mut lines = text.lines();
+        let columns = lines.next().expect("history.csv is empty").split(',');
+        History {
+            columns: columns.map(str::to_string).collect(),
+            rows: lines
+                .map(|l| l.split(',').map(|x| x.parse().expect("a number")).collect())
+                .collect(),
+        }
+    }
+
+    /// The values of column `name`, one per row.
+    pub fn column(&self, name: &str) -> Vec<f64> {
+        let col = self
+            .columns
+            .iter()
+            .position(|c| c == name)
+            .unwrap_or_else(|| panic!("no column {name} in {:?}", self.columns));
+        self.rows.iter().map(|r| r[col]).collect()
+    }
+}
+
 /// Debian's python3, which sees python3-h5py, python3-meshio and python3-paraview.
 pub const PYTHON: &str = "/usr/bin/python3";
 

@@ -322,20 +322,34 @@ fn quiet_run_prints_nothing_on_stdout() {
 
 #[test]
 fn run_without_terminal_logs_one_line_per_output_step() {
-    // Without mpirun (an MPI singleton) stdout is the test's pipe: not a terminal. (Under Open
-    // MPI's mpirun, rank 0's stdout is a pseudo-terminal whatever mpirun's own stdout is.)
+    // Without mpirun (an MPI singleton) stdout is the test's pipe: not a terminal.
+    assert_logs_one_line_per_output_step(1);
+}
+
+#[test]
+fn run_under_mpirun_into_a_pipe_logs_one_line_per_output_step() {
+    // Under Open MPI's mpirun rank 0's stdout is a pseudo-terminal whatever mpirun's own stdout
+    // is; mpirun's is the test's pipe here, so the log lines are expected, not the bar.
+    assert_logs_one_line_per_output_step(2);
+}
+
+/// Runs the short Terzaghi case on `ranks` ranks (1: without mpirun) with stdout to a pipe and
+/// checks its stdout: one line per output step with time, dt and iterations, and no bar.
+fn assert_logs_one_line_per_output_step(ranks: usize) {
     let dir = tempfile::tempdir().unwrap();
     let file = case_variant("terzaghi", dir.path(), SHORT);
     let out = dir.path().join("out");
-    let run = porofrac_run(
-        &[
-            "run",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        600,
-    )
+    let args = [
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let run = if ranks == 1 {
+        porofrac_run(&args, 600)
+    } else {
+        mpirun(ranks, &args, 600)
+    }
     .ok();
     let steps: Vec<&str> = run
         .stdout

@@ -15,19 +15,13 @@ fn reference() -> Cryer {
 
 /// (time, centre pressure) per step from history.csv.
 fn centre_history(run: &CaseRun) -> Vec<(f64, f64)> {
-    let text = std::fs::read_to_string(run.out.join("history.csv")).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert!(header.starts_with(&["time", "dt", "newton_its", "krylov_its"]));
-    let col = header
-        .iter()
-        .position(|&h| h == "p_centre")
-        .expect("p_centre column");
-    lines
-        .map(|l| {
-            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
-            (v[0], v[col])
-        })
+    let h = History::read(&run.out);
+    assert!(h
+        .columns
+        .starts_with(&["time", "dt", "newton_its", "krylov_its"].map(String::from)));
+    h.column("time")
+        .into_iter()
+        .zip(h.column("p_centre"))
         .collect()
 }
 

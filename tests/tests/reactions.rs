@@ -48,31 +48,6 @@ fn short_terzaghi(gravity: bool) -> Vec<(&'static str, &'static str)> {
     edits
 }
 
-/// history.csv: its column names and rows.
-fn history(run: &CaseRun) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(run.out.join("history.csv")).unwrap();
-    let mut lines = text.lines();
-    let names = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
-    (names, rows)
-}
-
-/// The column `name` of a history.
-fn column(h: &(Vec<String>, Vec<Vec<f64>>), name: &str) -> Vec<f64> {
-    let i =
-        h.0.iter()
-            .position(|n| n == name)
-            .unwrap_or_else(|| panic!("no column {name} in {:?}", h.0));
-    h.1.iter().map(|r| r[i]).collect()
-}
-
 #[test]
 fn base_reaction_balances_load_and_weight_on_1_2_3_ranks() {
     // cases/terzaghi: q = 10 kPa on a top 1 m wide, H = 10 m; rho_b = (1 - n) rho_s + n rho_w
@@ -82,16 +57,11 @@ fn base_reaction_balances_load_and_weight_on_1_2_3_ranks() {
         let expected = q * w + if gravity { rho_b * g * h * w } else { 0.0 };
         let runs: Vec<_> = (1..=3)
             .map(|n| {
-                history(&run_case(
-                    "terzaghi",
-                    &short_terzaghi(gravity),
-                    n,
-                    &["--quiet"],
-                ))
+                History::read(&run_case("terzaghi", &short_terzaghi(gravity), n, &["--quiet"]).out)
             })
             .collect();
         for (ranks, hist) in (1..=3).zip(&runs) {
-            let base = column(hist, "base_fy");
+            let base = hist.column("base_fy");
             assert_eq!(base.len(), 20, "one row per step");
             let worst = base
                 .iter()
@@ -110,14 +80,14 @@ fn base_reaction_balances_load_and_weight_on_1_2_3_ranks() {
             // The walls hold the column with opposite forces (there is no lateral load), pushing
             // inwards with at least the drained lateral stress nu/(1 - nu) q = q/3 over H (the
             // early, undrained column is nearer q).
-            let (left, right) = (column(hist, "left_fx"), column(hist, "right_fx"));
+            let (left, right) = (hist.column("left_fx"), hist.column("right_fx"));
             for (l, r) in left.iter().zip(&right) {
                 assert!(*l > q * h / 3.0 && *r < 0.0, "left {l}, right {r} N/m");
                 assert!((l + r).abs() <= 1e-9 * l, "left {l} + right {r} N/m");
             }
             // The loaded, unconstrained top carries no reaction: its residual is the Newton
             // residual, below 1e-12 of the load.
-            let top = column(hist, "top_fy");
+            let top = hist.column("top_fy");
             assert!(
                 top.iter().all(|t| t.abs() <= 1e-9 * expected),
                 "top reaction {top:?}"
@@ -125,12 +95,12 @@ fn base_reaction_balances_load_and_weight_on_1_2_3_ranks() {
         }
         // The same on every partition (MUMPS on 1, 2, 3 ranks: round-off apart).
         for name in ["base_fy", "left_fx", "right_fx"] {
-            let reference = column(&runs[0], name);
+            let reference = runs[0].column(name);
             let scale = reference.iter().map(|v| v.abs()).fold(0.0, f64::max);
             for (ranks, hist) in (2..=3).zip(&runs[1..]) {
                 let diff = reference
                     .iter()
-                    .zip(column(hist, name))
+                    .zip(hist.column(name))
                     .map(|(a, b)| (a - b).abs())
                     .fold(0.0, f64::max);
                 assert!(

@@ -19,6 +19,7 @@ pub mod biot_coupling;
 pub mod body_force;
 pub mod darcy;
 pub mod elasticity;
+pub mod fixed_stress;
 pub mod fluid_flux;
 pub mod fluid_source;
 pub mod initial_stress;

@@ -20,6 +20,10 @@
 //!   (b (div u - div u_n)/dt), [`Darcy`] (theta-weighted flux), [`FluidSource`] (-Q);
 //!   boundary [`FluidFlux`] (outward qbar); point sources by [`point_source_residual`].
 //!
+//! - preconditioning matrix only (test p): [`FixedStress`] (b^2/(K_dr dt), assembled as a
+//!   vector: the lumped diagonal the driver adds to the p-p block), for the Schur-complement
+//!   preconditioner of the `fieldsplit` preset.
+//!
 //! [`Storage`] and [`StrainRate`] need a [`crate::assembly::TimeLevel`] (state at t_n,
 //! dt, theta) in `assemble_residual` / `assemble_jacobian`. The system is linear: one
 //! Newton step from any guess solves it. The Jacobian is not symmetric as written
@@ -29,6 +33,7 @@ mod biot_coupling;
 mod body_force;
 mod darcy;
 mod elasticity;
+mod fixed_stress;
 mod fluid_flux;
 mod fluid_source;
 mod initial_stress;
@@ -41,6 +46,7 @@ pub use biot_coupling::BiotCoupling;
 pub use body_force::BodyForce;
 pub use darcy::Darcy;
 pub use elasticity::{cell_stress, Elasticity};
+pub use fixed_stress::FixedStress;
 pub use fluid_flux::FluidFlux;
 pub use fluid_source::{point_source_residual, FluidSource};
 pub use initial_stress::InitialStress;
@@ -132,6 +138,7 @@ macro_rules! poro_builders {
 poro_builders!(
     BiotCoupling,
     Darcy,
+    FixedStress,
     FluidFlux,
     FluidSource,
     Storage,
