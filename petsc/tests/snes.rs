@@ -392,6 +392,54 @@ fn check_linear_one_step(ctx: &Ctx) -> Check {
     Ok(())
 }
 
+fn check_separate_preconditioning_matrix(ctx: &Ctx) -> Check {
+    // Operator L (the Laplacian), preconditioning matrix P = diag(L): with an exact LU of the
+    // preconditioning matrix, GMRES takes one iteration if PETSc factors L, and many (a diagonal
+    // preconditioner on a Laplacian) if it factors P as it must; the answer is L's either way.
+    let g = Grid::new(ctx, N_LINEAR);
+    let (l, b) = linear_data(ctx, g)?;
+    let (mut a, mut pm) = (g.matrix(ctx)?, g.matrix(ctx)?);
+    p(options::insert_string(
+        "-pre_snes_linesearch_type basic -pre_ksp_type gmres -pre_ksp_rtol 1e-12 \
+         -pre_pc_type lu -pre_pc_factor_mat_solver_type mumps",
+    ))?;
+    let mut snes = p(Snes::new(&ctx.petsc))?;
+    p(snes.set_options_prefix("pre_"))?;
+    p(snes.set_function(None, |x: &Vector, f: &mut Vector| {
+        p(l.mult(x, f))?;
+        p(f.axpy(-1.0, &b))
+    }))?;
+    p(snes.set_jacobian_with_preconditioner(
+        &mut a,
+        &mut pm,
+        |_x: &Vector, a: &mut Matrix, pm: &mut Matrix| {
+            for i in g.lo..g.hi {
+                p(g.insert_row(a, i, 2.0))?;
+                p(pm.set_values(&[i], &[i], &[2.0 / g.h], InsertMode::Insert))?;
+            }
+            p(a.assemble())?;
+            p(pm.assemble())
+        },
+    ))?;
+    p(snes.set_from_options())?;
+    let mut x = p(Vector::new_mpi(&ctx.petsc, g.local(), g.n))?;
+    p(snes.solve(&mut x))?;
+    ensure!(
+        p(snes.converged_reason())? > 0,
+        "{}",
+        p(snes.reason_name())?
+    );
+    let its = p(snes.linear_iterations())?;
+    ensure!(its > 5, "{its} GMRES iterations: the LU was not of diag(L)");
+    // As in `check_linear_one_step`: cond(L) * 1e-12 relative.
+    let err = max_error(&x, parabola(g))?;
+    ensure!(
+        err <= 1e-9 / 8.0,
+        "max error {err:e} after {its} iterations"
+    );
+    Ok(())
+}
+
 // ---------------------------------------------------------------------------------------------
 // (c) failing closures
 
@@ -596,6 +644,10 @@ fn main() {
     let checks: &[(&str, CheckFn)] = &[
         ("nonlinear_newton_quadratic", check_nonlinear_newton),
         ("linear_one_newton_step", check_linear_one_step),
+        (
+            "separate_preconditioning_matrix",
+            check_separate_preconditioning_matrix,
+        ),
         ("residual_error_aborts", check_residual_error),
         ("residual_panic_aborts", check_residual_panic),
         ("jacobian_error_aborts", check_jacobian_error),
