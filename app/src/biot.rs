@@ -214,9 +214,9 @@ pub fn run(
     // The in-situ state of [initial] (total stress and pore pressure, uniform or linear in
     // depth): the model starts in equilibrium with it (zero displacement).
     let initial = &case.initial;
-    let in_situ = InitialStress::new(mat, |_, x: &[f64; 3]| {
-        (initial.stress_at(*x), initial.pore_pressure_at(*x))
-    });
+    let in_situ_state =
+        |_: usize, x: &[f64; 3]| (initial.stress_at(*x), initial.pore_pressure_at(*x));
+    let in_situ = InitialStress::new(mat, in_situ_state);
     if initial.is_set() {
         volume_terms.push(&in_situ);
     }
@@ -260,7 +260,16 @@ pub fn run(
     let write_fields = |results: &mut Results, t: f64, state: &LocalValues| -> Result<(), Fatal> {
         let stress = agree(
             world,
-            cell_poroelastic_stress(&set, &fe_fields, U, P, state, mat).map_err(Fatal::runtime),
+            cell_poroelastic_stress(
+                &set,
+                &fe_fields,
+                U,
+                P,
+                state,
+                mat,
+                initial.is_set().then_some(in_situ_state),
+            )
+            .map_err(Fatal::runtime),
         )?;
         let q = agree(
             world,

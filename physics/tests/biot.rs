@@ -286,10 +286,22 @@ fn fluid_flux_and_point_source_loads() {
 #[test]
 fn stress_and_velocity_post_processing() {
     // u = E x (uniform strain), p = p_a + g . x (linear): effective stress C : E,
-    // total C : E - b p I with the cell mean of p, velocity -(k/mu)(grad p - rho_w g).
-    for mesh in [
-        square(2, CellKind::Tri6, true),
-        cube(1, CellKind::Tet10, true),
+    // total C : E - b p I with the cell mean of p, velocity -(k/mu)(grad p - rho_w g); with an
+    // in-situ state (sigma_0 linear in y, p_0), sigma_0 + b p_0 I is added to both stresses
+    // (sigma_0 at the centroid: the cell mean of a linear field).
+    let sigma0 = |y: f64| {
+        [
+            [-3e6, 1e5, 0.0],
+            [1e5, -7e6 + 2e4 * y, 0.0],
+            [0.0, 0.0, -4e6],
+        ]
+    };
+    let p0 = 5e5;
+    let in_situ = |_: usize, x: &[f64; 3]| (sigma0(x[1]), p0);
+    for (mesh, with_in_situ) in [
+        (square(2, CellKind::Tri6, true), false),
+        (square(2, CellKind::Tri6, true), true),
+        (cube(1, CellKind::Tet10, true), true),
     ] {
         let lay = Layout::new(&mesh);
         let dim = lay.dim;
@@ -315,7 +327,8 @@ fn stress_and_velocity_post_processing() {
                 x[lay.p_dof(node)] = 1e6 + (0..dim).map(|j| grad_p[j] * xy[j]).sum::<f64>();
             }
         }
-        let s = cell_poroelastic_stress(&set, &fields, 0, 1, &x, material).unwrap();
+        let state = with_in_situ.then_some(in_situ);
+        let s = cell_poroelastic_stress(&set, &fields, 0, 1, &x, material, state).unwrap();
         let q = cell_darcy_velocity(&set, &fields, 1, &x, material, GRAVITY).unwrap();
         for (k, &c) in ids.iter().enumerate() {
             let m = material(c);
@@ -340,7 +353,10 @@ fn stress_and_velocity_post_processing() {
                     } else {
                         0.0
                     };
-                    let eff = 2.0 * mu * e + if i == j { l * tr } else { 0.0 };
+                    let mut eff = 2.0 * mu * e + if i == j { l * tr } else { 0.0 };
+                    if with_in_situ {
+                        eff += sigma0(centroid[1])[i][j] + if i == j { m.biot() * p0 } else { 0.0 };
+                    }
                     let tot = eff - if i == j { m.biot() * p_mean } else { 0.0 };
                     assert!((s[k].effective[i][j] - eff).abs() < 1e-9 * 1e6, "{i}{j}");
                     assert!((s[k].total[i][j] - tot).abs() < 1e-9 * 1e6, "{i}{j}");

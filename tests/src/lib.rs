@@ -296,16 +296,16 @@ pub fn assert_input_error(case_file: &Path, expect: &[&str]) {
     }
 }
 
-/// A point field of a run's time series, read back from `<out>/<case>.h5` with h5py
+/// A point or cell field of a run's time series, read back from `<out>/<case>.h5` with h5py
 /// (tests/python/dump_field.py).
 pub struct FieldSeries {
-    /// Node coordinates, m.
+    /// Node coordinates (a point field) or cell centroids (a cell field), m.
     pub coords: Vec<[f64; 3]>,
     /// (time in s, one value per node: a number, or a list for vectors) per output step.
     pub steps: Vec<(f64, Vec<serde_json::Value>)>,
 }
 
-/// Reads point field `field` of the run of case `case`.
+/// Reads point or cell field `field` of the run of case `case`.
 pub fn read_field(run: &CaseRun, case: &str, field: &str) -> FieldSeries {
     let h5 = run.out.join(format!("{case}.h5"));
     let r = command(

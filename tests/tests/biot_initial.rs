@@ -5,7 +5,8 @@
 //!   stress and a uniform 50 kPa pore pressure held on its drained top, must not consolidate.
 //! - Geostatic: the same column under gravity as well, given the total stress of its weight and
 //!   load (sigma_v = -(q + rho_b g d), sigma_h = K0 sigma_v' - p at depth d) and a hydrostatic
-//!   pore pressure, must not move either.
+//!   pore pressure, must not move either; its output stress and effective stress are the in-situ
+//!   state at every output time.
 //!
 //! Without `[initial]` each settles (the controls, so the checks can fail).
 
@@ -159,6 +160,33 @@ fn geostatic_column_stays_at_zero_displacement() {
         (base_pressure - p * 10.0).abs() < 1e-9 * p * 10.0,
         "base pressure {base_pressure} Pa"
     );
+    // The output stresses are the in-situ state (the displacement is zero): total stress
+    // sigma_yy = -q + sv d, sigma_xx = sigma_zz = -K0 q + sh d at each cell centroid (the cell mean
+    // of a linear field), effective stress sigma + b p I; at every output time, to 1e-9 of the
+    // base stress (the state is exact but for round-off).
+    let scale = weight_and_load;
+    for (field, b) in [("stress", 0.0), ("effective_stress", 1.0)] {
+        let series = read_field(&run, "terzaghi", field);
+        for (t, cells) in &series.steps {
+            for (xc, v) in series.coords.iter().zip(cells) {
+                let d = 10.0 - xc[1];
+                let expected = [
+                    (0, -k0 * q + sh * d + b * p * d),
+                    (4, -q + sv * d + b * p * d),
+                    (8, -k0 * q + sh * d + b * p * d),
+                    (1, 0.0),
+                ];
+                for (k, e) in expected {
+                    let got = v[k].as_f64().unwrap();
+                    assert!(
+                        (got - e).abs() <= 1e-9 * scale,
+                        "{field}[{k}] = {got} Pa at t = {t} s, y = {} m; expected {e} Pa",
+                        xc[1]
+                    );
+                }
+            }
+        }
+    }
 
     let edits = gravity_column();
     let edits: Vec<(&str, &str)> = edits.iter().map(|(a, b)| (*a, b.as_str())).collect();
