@@ -1,15 +1,16 @@
 //! Fixed-stress preconditioning term of the fluid mass balance: the pressure mass matrix
-//! weighted by b^2 / (K_dr dt), added to the p-p block of the preconditioning matrix only,
-//! never to the Jacobian. With it the p-p block approximates the Schur complement
-//! S = A_pp - A_pu A_uu^-1 A_up of the u-p system, because the skeleton's volumetric response
-//! to a pressure change is about b dp / K_dr (the fixed-stress split; Kim, Tchelepi and Juanes
-//! 2011; Mikelic and Wheeler 2013). Block preconditioners built on it have Krylov iteration
-//! counts independent of the mesh size and of dt (Adler et al. 2017, SIAM J. Sci. Comput.
-//! 39(3) S1-S22; White, Castelletto and Tchelepi 2016), unlike `selfp`, whose
-//! A_pu diag(A_uu)^-1 A_up degrades as h^2 under refinement.
+//! weighted by b^2 / (K_dr dt) (lumped, see [`crate::terms::FixedStress`]), added to the p-p
+//! block of the preconditioning matrix only, never to the Jacobian. With it the p-p block
+//! approximates the Schur complement S = A_pp - A_pu A_uu^-1 A_up of the u-p system, because
+//! the skeleton's volumetric response to a pressure change is about b dp / K_dr (the
+//! fixed-stress split; Kim, Tchelepi and Juanes 2011; Mikelic and Wheeler 2013). Block
+//! preconditioners built on it have Krylov iteration counts independent of the mesh size and
+//! of dt (Adler et al. 2017, SIAM J. Sci. Comput. 39(3) S1-S22; White, Castelletto and
+//! Tchelepi 2016), unlike `selfp`, whose A_pu diag(A_uu)^-1 A_up degrades as h^2 under
+//! refinement.
 //!
-//! g0_pp = b^2 / (K_dr dt) (1/(Pa s)), with K_dr = lambda + 2 G / dim the drained bulk
-//! modulus of the dimension (Pa).
+//! The weight b^2 / (K_dr dt) (1/(Pa s)), the g0_pp of the consistent term, with
+//! K_dr = lambda + 2 G / dim the drained bulk modulus of the dimension (Pa).
 
 /// K_dr = lambda + 2 G / dim (Pa), for Lame's `lambda` and shear modulus `g` (Pa).
 pub fn drained_modulus(dim: usize, lambda: f64, g: f64) -> f64 {
