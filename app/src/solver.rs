@@ -29,8 +29,8 @@ pub fn preset_options(preset: &str) -> &'static [(&'static str, &'static str)] {
         // done, the 2-norm of the momentum rows hides the mass residual and the Krylov method
         // stalls; scaled, the tolerance must be tight (1e-14 of the scaled right-hand side) for
         // the momentum rows to meet Newton's test in one step. Measured on the 3D box of
-        // ci/bench-biot (2 ranks): 40 / 35 iterations in the undrained step at 51k / 171k DOFs,
-        // 29 / 32 in a drained step.
+        // ci/bench-biot (2 ranks): 40 / 34 / 34 iterations in the undrained step at 51k / 405k /
+        // 1.46M DOFs, 30 / 37 / 42 in a drained step.
         "fieldsplit" => &[
             ("ksp_type", "fgmres"),
             ("ksp_rtol", "1e-14"),
