@@ -64,8 +64,6 @@ pub struct DofMap {
     /// the end of rank r's range.
     field_starts: Vec<usize>,
     is_vertex: Vec<bool>,
-    /// Number of DOFs (all fields) at each node.
-    node_ndofs: Vec<usize>,
 }
 
 impl DofMap {
@@ -136,9 +134,11 @@ impl DofMap {
         drop(per_rank);
 
         let is_vertex = mesh.is_vertex();
+        // a copy of a vertex made by a crack split has no DOFs of its own for vertex fields:
+        // it shares its parent's (set below)
         let supported = |f: &Field, n: usize| match f.support {
             Support::AllNodes => true,
-            Support::Vertices => is_vertex[n],
+            Support::Vertices => is_vertex[n] && mesh.parent(n) == n,
         };
         let nf = fields.len();
         let mut first_dof = vec![vec![NONE; nnodes]; nf];
@@ -157,15 +157,13 @@ impl DofMap {
             }
             field_starts.push(next);
         }
-        let node_ndofs = (0..nnodes)
-            .map(|n| {
-                fields
-                    .iter()
-                    .filter(|f| supported(f, n))
-                    .map(|f| f.ncomp)
-                    .sum()
-            })
-            .collect();
+        for (fi, f) in fields.iter().enumerate() {
+            if f.support == Support::Vertices {
+                for n in (0..nnodes).filter(|&n| is_vertex[n] && mesh.parent(n) != n) {
+                    first_dof[fi][n] = first_dof[fi][mesh.parent(n)];
+                }
+            }
+        }
         DofMap {
             fields,
             nranks,
@@ -175,7 +173,6 @@ impl DofMap {
             first_dof,
             field_starts,
             is_vertex,
-            node_ndofs,
         }
     }
 
@@ -244,11 +241,6 @@ impl DofMap {
         (d != NONE).then_some(d + comp)
     }
 
-    /// Number of DOFs (all fields) at `node`.
-    pub fn node_ndofs(&self, node: usize) -> usize {
-        self.node_ndofs[node]
-    }
-
     /// The DOFs of `field` on `cell`: for each supported node of the cell in cell-node
     /// order (all nodes, or the vertices `0..n_vertices`), its components in order.
     /// `out` is cleared first.
@@ -267,15 +259,21 @@ impl DofMap {
         }
     }
 
-    /// Sorted global DOFs (all fields) that `rank`'s cells touch but `rank` does not
-    /// own (the ghost entries of its vectors).
+    /// Sorted global DOFs (all fields) that `rank`'s cells and crack faces touch but `rank`
+    /// does not own (the ghost entries of its vectors). A crack face is assembled by the rank
+    /// of its '+' cell ([`crate::CrackFace`]).
     pub fn ghost_dofs(&self, mesh: &Mesh, cell_part: &[usize], rank: usize) -> Vec<usize> {
+        let owned = self.owned_range(rank);
         let mut nodes: Vec<usize> = Vec::new();
         for (c, cn) in mesh.cells.iter().enumerate() {
-            if cell_part[c] != rank {
-                continue;
+            if cell_part[c] == rank {
+                nodes.extend_from_slice(cn);
             }
-            nodes.extend(cn.iter().copied().filter(|&n| self.node_owner[n] != rank));
+        }
+        for (f, face) in mesh.crack_faces().iter().enumerate() {
+            if cell_part[face.cells[0]] == rank {
+                nodes.extend(mesh.lip_nodes(f, 0).chain(mesh.lip_nodes(f, 1)));
+            }
         }
         nodes.sort_unstable();
         nodes.dedup();
@@ -283,7 +281,9 @@ impl DofMap {
         for &n in &nodes {
             self.push_node_dofs(n, &mut dofs);
         }
+        dofs.retain(|d| !owned.contains(d));
         dofs.sort_unstable();
+        dofs.dedup();
         dofs
     }
 
@@ -299,34 +299,87 @@ impl DofMap {
     /// Exact MATMPIAIJ preallocation of `rank`'s rows: `(d_nnz, o_nnz)`, one entry per
     /// owned row in DOF order, counting columns inside / outside
     /// [`DofMap::owned_range`]. Every DOF of every field on a cell couples with every
-    /// DOF on that cell; a row receives the contributions of all cells containing its
-    /// node, whatever rank assembles them.
+    /// DOF on that cell, and every DOF on either lip of a crack face with every DOF on both
+    /// lips; a row receives the contributions of all cells and faces containing its node (for
+    /// a vertex field, its node or any copy of it), whatever rank assembles them.
     pub fn preallocation(&self, mesh: &Mesh, rank: usize) -> (Vec<usize>, Vec<usize>) {
         let range = self.owned_range(rank);
         let mut d_nnz = vec![0usize; range.len()];
         let mut o_nnz = vec![0usize; range.len()];
-        let (off, adj) = mesh.node_cells();
-        let mut stamp = vec![NONE; mesh.coords.len()];
-        for &n in self.owned_nodes(rank) {
+        let nnodes = mesh.coords.len();
+        // elements: the cells, then the crack faces (both lips), as node lists
+        let ncells = mesh.cells.len();
+        let face_nodes: Vec<Vec<usize>> = (0..mesh.crack_faces().len())
+            .map(|f| mesh.lip_nodes(f, 0).chain(mesh.lip_nodes(f, 1)).collect())
+            .collect();
+        let element = |e: usize| -> &[usize] {
+            if e < ncells {
+                mesh.cells.nodes(e)
+            } else {
+                &face_nodes[e - ncells]
+            }
+        };
+        let nel = ncells + face_nodes.len();
+        let (off, adj) = csr(
+            nnodes,
+            (0..nel).flat_map(|e| element(e).iter().map(move |&n| (n, e))),
+        );
+        // the copies of each node (itself included), for the rows of vertex fields
+        let (coff, copies) = csr(nnodes, (0..nnodes).map(|n| (mesh.parent(n), n)));
+        let (n_all, n_vert): (usize, usize) = self.fields.iter().fold((0, 0), |(a, v), f| match f
+            .support
+        {
+            Support::AllNodes => (a + f.ncomp, v),
+            Support::Vertices => (a, v + f.ncomp),
+        });
+        let mut stamp_node = vec![NONE; nnodes];
+        let mut stamp_parent = vec![NONE; nnodes];
+        let mut count = |row_nodes: &[usize], key: usize| -> (usize, usize) {
             let (mut d, mut o) = (0usize, 0usize);
-            for &c in &adj[off[n]..off[n + 1]] {
-                for &m in mesh.cells.nodes(c) {
-                    if stamp[m] == n {
-                        continue;
-                    }
-                    stamp[m] = n;
-                    if self.node_owner[m] == rank {
-                        d += self.node_ndofs[m];
-                    } else {
-                        o += self.node_ndofs[m];
+            for &r in row_nodes {
+                for &e in &adj[off[r]..off[r + 1]] {
+                    for &m in element(e) {
+                        if stamp_node[m] != key {
+                            stamp_node[m] = key;
+                            if self.node_owner[m] == rank {
+                                d += n_all;
+                            } else {
+                                o += n_all;
+                            }
+                        }
+                        let p = mesh.parent(m);
+                        if self.is_vertex[m] && stamp_parent[p] != key {
+                            stamp_parent[p] = key;
+                            if self.node_owner[p] == rank {
+                                d += n_vert;
+                            } else {
+                                o += n_vert;
+                            }
+                        }
                     }
                 }
             }
+            (d, o)
+        };
+        for (k, &n) in self.owned_nodes(rank).iter().enumerate() {
+            // stamps are keyed per row kind: 2k for the node's own rows, 2k + 1 for the rows of
+            // vertex fields gathered over its copies
+            let node_rows = count(&[n], 2 * k);
+            let vertex_rows = if self.is_vertex[n] && mesh.parent(n) == n {
+                count(&copies[coff[n]..coff[n + 1]], 2 * k + 1)
+            } else {
+                (0, 0)
+            };
             for (fi, f) in self.fields.iter().enumerate() {
                 let first = self.first_dof[fi][n];
-                if first == NONE {
+                let copy = f.support == Support::Vertices && mesh.parent(n) != n;
+                if first == NONE || copy {
                     continue;
                 }
+                let (d, o) = match f.support {
+                    Support::AllNodes => node_rows,
+                    Support::Vertices => vertex_rows,
+                };
                 for row in first..first + f.ncomp {
                     d_nnz[row - range.start] = d;
                     o_nnz[row - range.start] = o;
@@ -353,6 +406,25 @@ impl DofMap {
     pub fn is_vertex(&self, node: usize) -> bool {
         self.is_vertex[node]
     }
+}
+
+/// CSR of `(key, value)` pairs over keys `0..n`: values of key k are
+/// `values[offsets[k]..offsets[k + 1]]`, in the order given.
+fn csr(n: usize, pairs: impl Iterator<Item = (usize, usize)> + Clone) -> (Vec<usize>, Vec<usize>) {
+    let mut off = vec![0usize; n + 1];
+    for (k, _) in pairs.clone() {
+        off[k + 1] += 1;
+    }
+    for i in 0..n {
+        off[i + 1] += off[i];
+    }
+    let mut pos = off.clone();
+    let mut values = vec![0usize; off[n]];
+    for (k, v) in pairs {
+        values[pos[k]] = v;
+        pos[k] += 1;
+    }
+    (off, values)
 }
 
 #[cfg(test)]
@@ -389,5 +461,83 @@ mod tests {
         assert_eq!(out.len(), 3);
         dm.cell_dofs(0, &m, 0, &mut out);
         assert_eq!(out, (0..12).collect::<Vec<_>>());
+    }
+
+    /// Every DOF (all fields) of element `nodes`, through the map.
+    fn element_dofs(dm: &DofMap, nodes: &[usize]) -> Vec<usize> {
+        let mut d = Vec::new();
+        for &n in nodes {
+            dm.push_node_dofs(n, &mut d);
+        }
+        d
+    }
+
+    #[test]
+    fn a_crack_copies_displacement_dofs_only_and_preallocation_is_exact() {
+        use std::collections::BTreeSet;
+        // 6 x 6 square, crack along y = 0.5 from x = 0 (the boundary) to x = 0.5
+        let mut m = square_tri6(6, 6);
+        let v = |i: usize, j: usize| (2 * j) * 13 + 2 * i;
+        let before = DofMap::new(&m, &vec![0; m.cells.len()], 1, fields());
+        let edges: Vec<Vec<usize>> = (0..3).map(|i| vec![v(i, 3), v(i + 1, 3)]).collect();
+        let r = m.split_facets(&edges).unwrap();
+        // copies: vertices (0,3) (on the boundary), (1,3), (2,3) and 3 mid-edge nodes
+        assert_eq!(r.copies.len(), 6, "{:?}", r.copies);
+        for nranks in [1, 3] {
+            let part: Vec<usize> = (0..m.cells.len())
+                .map(|c| c * nranks / m.cells.len())
+                .collect();
+            let dm = DofMap::new(&m, &part, nranks, fields());
+            assert_eq!(dm.n_global(), before.n_global() + 2 * r.copies.len());
+            for &(new, from) in &r.copies {
+                assert_eq!(dm.dof(1, new, 0), dm.dof(1, from, 0), "pressure is shared");
+                assert_ne!(dm.dof(0, new, 0), dm.dof(0, from, 0));
+            }
+            // brute-force sparsity of cells and crack faces against the preallocation
+            let mut elements: Vec<Vec<usize>> = m.cells.iter().map(|c| c.to_vec()).collect();
+            for f in 0..m.crack_faces().len() {
+                elements.push(m.lip_nodes(f, 0).chain(m.lip_nodes(f, 1)).collect());
+            }
+            let mut cols: Vec<BTreeSet<usize>> = vec![BTreeSet::new(); dm.n_global()];
+            for e in &elements {
+                let d = element_dofs(&dm, e);
+                for &a in &d {
+                    cols[a].extend(d.iter().copied());
+                }
+            }
+            for rank in 0..nranks {
+                let range = dm.owned_range(rank);
+                let (d_nnz, o_nnz) = dm.preallocation(&m, rank);
+                for row in range.clone() {
+                    let d = cols[row].iter().filter(|c| range.contains(c)).count();
+                    let o = cols[row].len() - d;
+                    assert_eq!(
+                        (d_nnz[row - range.start], o_nnz[row - range.start]),
+                        (d, o),
+                        "row {row}"
+                    );
+                }
+                // ghosts: every dof of the rank's cells and faces that it does not own
+                let mut want = BTreeSet::new();
+                for (c, e) in elements.iter().enumerate() {
+                    let owner = if c < m.cells.len() {
+                        part[c]
+                    } else {
+                        part[m.crack_faces()[c - m.cells.len()].cells[0]]
+                    };
+                    if owner == rank {
+                        want.extend(
+                            element_dofs(&dm, e)
+                                .into_iter()
+                                .filter(|d| !range.contains(d)),
+                        );
+                    }
+                }
+                assert_eq!(
+                    dm.ghost_dofs(&m, &part, rank),
+                    want.into_iter().collect::<Vec<_>>()
+                );
+            }
+        }
     }
 }

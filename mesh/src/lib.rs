@@ -11,11 +11,13 @@
 //!   gmsh msh 4.1 files ([`Mesh::read_msh`]).
 //! - [`gmsh`]: running the gmsh CLI on `.geo` files.
 //! - [`partition`]: METIS element partition.
+//! - [`crack`]: splitting facets into interface elements (copies of the displacement nodes).
 //! - [`dofmap`]: per-rank contiguous multi-field DOF numbering and exact preallocation.
 
 #![forbid(unsafe_code)]
 
 mod cell;
+pub mod crack;
 pub mod dofmap;
 mod error;
 pub mod gmsh;
@@ -24,6 +26,7 @@ mod msh;
 pub mod partition;
 
 pub use cell::CellKind;
+pub use crack::{CrackFace, SplitReport};
 pub use dofmap::{DofMap, Field, Support};
 pub use error::{MeshError, Result};
 pub use mesh::{Cells, Group, GroupStats, GroupTarget, Mesh, MeshStats};

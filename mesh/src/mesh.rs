@@ -94,6 +94,8 @@ pub struct Mesh {
     pub facet_cell: Vec<usize>,
     /// Physical groups, sorted by (dim, tag).
     pub groups: Vec<Group>,
+    /// Split facets and copied nodes (see [`crate::crack`]); empty until the first split.
+    pub(crate) crack: crate::crack::Crack,
 }
 
 /// Per-group line of [`MeshStats`].
@@ -295,6 +297,7 @@ impl Mesh {
             facets,
             facet_cell,
             groups,
+            crack: Default::default(),
         })
     }
 
