@@ -413,9 +413,8 @@ mod tests {
         let plus: Vec<usize> = m.lip_nodes(1, 0).collect();
         let minus: Vec<usize> = m.lip_nodes(1, 1).collect();
         assert_ne!(plus[1], minus[1]);
-        assert_eq!(
-            plus[0] == minus[0],
-            false,
+        assert_ne!(
+            plus[0], minus[0],
             "the middle vertex is split since the first call"
         );
         // boundary facets at x = 1 keep pointing at nodes of their own cells
