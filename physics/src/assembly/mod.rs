@@ -24,12 +24,18 @@
 mod boundary;
 mod driver;
 mod eval;
+mod interface;
 mod post;
 mod time;
 mod volume;
 
 pub use boundary::{
     assemble_boundary_jacobian, assemble_boundary_residual, BoundaryTerm, FacetPoint,
+};
+pub use interface::{
+    assemble_interface_jacobian, assemble_interface_residual, visit_interface_points,
+    InterfaceFields, InterfaceJacobian, InterfacePoint, InterfaceQuadrature, InterfaceResidual,
+    InterfaceSet, InterfaceState, InterfaceTerm,
 };
 pub use post::{cell_averages, error_quadrature_degree, l2_error, radial_xy, L2Sums, PostError};
 pub use time::{TimeLevel, TimeStep, TimeStepError};

@@ -12,11 +12,17 @@
 //! volume) has [`storage`], [`strain_rate`], [`darcy`], [`fluid_source`] and, on
 //! boundaries, [`fluid_flux`].
 //!
+//! Crack (zero-thickness interface elements): [`cohesive`] (cohesive law, contact and
+//! friction in the interface's local frame) and [`crack_flow`] (cubic-law channel flow,
+//! storage and Carter leak-off per unit crack area).
+//!
 //! Index conventions (c, e: test and trial components; d, f: test and trial derivative
 //! directions): `f1[c][d]`, `g1[c][e][f]`, `g2[c][e][d]`, `g3[c][e][d][f]`.
 
 pub mod biot_coupling;
 pub mod body_force;
+pub mod cohesive;
+pub mod crack_flow;
 pub mod darcy;
 pub mod elasticity;
 pub mod fixed_stress;

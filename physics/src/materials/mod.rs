@@ -1,8 +1,10 @@
 //! Constitutive parameters, validated at construction.
 
+mod cohesive;
 mod elastic;
 mod poroelastic;
 
+pub use cohesive::{CohesiveLaw, CohesiveParameters, DEFAULT_INITIAL_OPENING_RATIO};
 pub use elastic::Elastic;
 pub use poroelastic::{Biot, Permeability, Poroelastic, PoroelasticParameters};
 
@@ -67,4 +69,46 @@ pub enum MaterialError {
         /// The value.
         value: f64,
     },
+    /// Cohesive tensile strength not positive (or not finite).
+    #[error("tensile strength sigma_t must be positive and finite, got sigma_t = {0} Pa")]
+    TensileStrength(f64),
+    /// Cohesive fracture energy not positive (or not finite).
+    #[error("fracture energy G_f must be positive and finite, got G_f = {0} J/m^2")]
+    FractureEnergy(f64),
+    /// Mixed-mode weight negative (or not finite).
+    #[error("mixed-mode weight beta must be non-negative and finite, got beta = {0}")]
+    MixedModeWeight(f64),
+    /// Critical opening 2 G_f / sigma_t not representable (overflow or underflow).
+    #[error(
+        "critical opening d_c = 2 G_f / sigma_t = {d_c} m must be positive and finite \
+         (G_f = {g_f} J/m^2, sigma_t = {sigma_t} Pa)"
+    )]
+    CriticalOpening {
+        /// 2 G_f / sigma_t (m).
+        d_c: f64,
+        /// Fracture energy (J/m^2).
+        g_f: f64,
+        /// Tensile strength (Pa).
+        sigma_t: f64,
+    },
+    /// Initial-stiffness opening d0 outside (0, d_c).
+    #[error("initial opening d0 must lie in (0, d_c) = (0, {d_c}) m, got d0 = {d0} m")]
+    InitialOpening {
+        /// d0 given (m).
+        d0: f64,
+        /// Critical opening d_c = 2 G_f / sigma_t (m).
+        d_c: f64,
+    },
+    /// Contact penalty stiffness not positive (or not finite).
+    #[error("contact penalty stiffness k_n must be positive and finite, got k_n = {0} Pa/m")]
+    NormalPenalty(f64),
+    /// Shear stick penalty not positive (or not finite).
+    #[error("shear stick penalty k_s must be positive and finite, got k_s = {0} Pa/m")]
+    ShearPenalty(f64),
+    /// Friction coefficient negative (or not finite).
+    #[error("friction coefficient mu_f must be non-negative and finite, got mu_f = {0}")]
+    FrictionCoefficient(f64),
+    /// Cohesion of closed lips negative (or not finite).
+    #[error("cohesion c_f must be non-negative and finite, got c_f = {0} Pa")]
+    Cohesion(f64),
 }

@@ -1,0 +1,703 @@
+//! Interface (crack) elements: zero-thickness elements between the two lips of a split facet
+//! (DESIGN.md s.3-4), and their element loop.
+//!
+//! An interface element has the displacement nodes of both lips ('+' and '-', the same number
+//! of nodes in the same order, coincident) and, when a pressure field is given, the P1 pressure
+//! on the lip vertices (one shared set: the crack does not duplicate pressure DOFs). At each
+//! quadrature point it evaluates the jump [[u]] = u+ - u- in the local frame (opening
+//! w = [[u]] . n, slip s = [[u]] . t, n the unit normal pointing into the '+' side, t the unit
+//! tangent from lip vertex 0 to vertex 1, n = t rotated counter-clockwise in 2D), the pressure
+//! and its derivative along t, and hands them to the [`InterfaceTerm`]s, which return:
+//! - a traction (t_n, t_s) (Pa) acting as an internal force: `int N_a t` is added to the '+'
+//!   lip's momentum rows and subtracted from the '-' lip's (a cohesive traction resisting the
+//!   opening is positive in tension; a fluid pressure p adds t_n = -p: it pushes the lips
+//!   apart);
+//! - the crack-channel mass balance `int N_p f0 + int dN_p/ds f1` on the pressure rows
+//!   (f0 in m/s, f1 in m^2/s: fluxes per unit crack area and along the crack),
+//!
+//! with their derivatives for the Jacobian (see [`InterfaceJacobian`]).
+//!
+//! 2D (line2 / line3 lips) only for now; 3D lips (tri6 pairs) need a second tangent.
+
+use super::{
+    check_fields, AssemblyError, Basis, DofValues, Field, MatrixSink, TimeLevel, TimeStep,
+    VectorSink,
+};
+use crate::fe::{shape_gradients, shape_values, CellKind, FeError, QuadratureRule};
+
+/// Where the interface points sit on each element.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum InterfaceQuadrature {
+    /// Gauss-Legendre exact for this degree.
+    Gauss(usize),
+    /// Newton-Cotes on the lip nodes (trapezoid on line2, Simpson on line3): a lumped
+    /// integration that decouples the nodes and avoids traction oscillations at stiff
+    /// cohesive and contact branches. The default.
+    NewtonCotes,
+}
+
+/// The interface elements to assemble: coordinates, lip node lists and the elements of this
+/// rank.
+#[derive(Copy, Clone, Debug)]
+pub struct InterfaceSet<'a> {
+    /// Node coordinates (m).
+    pub coords: &'a [[f64; 3]],
+    /// Kind of each lip (line2 or line3).
+    pub kind: CellKind,
+    /// '+' lip nodes of every element, `kind.n_nodes()` per element, facet order.
+    pub plus: &'a [usize],
+    /// '-' lip nodes, same layout and order.
+    pub minus: &'a [usize],
+    /// Elements to loop over (indices into the lip lists).
+    pub faces: &'a [usize],
+    /// Quadrature.
+    pub quadrature: InterfaceQuadrature,
+}
+
+impl InterfaceSet<'_> {
+    /// The quadrature rule on the lip's reference line `[0, 1]`.
+    pub fn rule(&self) -> QuadratureRule {
+        match self.quadrature {
+            InterfaceQuadrature::Gauss(d) => QuadratureRule::line(d),
+            InterfaceQuadrature::NewtonCotes => {
+                let (points, weights) = match self.kind.order() {
+                    1 => (vec![0.0, 1.0], vec![0.5, 0.5]),
+                    _ => (vec![0.0, 1.0, 0.5], vec![1.0 / 6.0, 1.0 / 6.0, 4.0 / 6.0]),
+                };
+                QuadratureRule {
+                    dim: 1,
+                    degree: 2 * self.kind.order() - 1,
+                    points: points.into_iter().map(|x| [x, 0.0, 0.0]).collect(),
+                    weights,
+                }
+            }
+        }
+    }
+
+    /// Number of elements in the lip lists.
+    pub fn len(&self) -> usize {
+        self.plus.len() / self.kind.n_nodes()
+    }
+
+    /// True if there is no element.
+    pub fn is_empty(&self) -> bool {
+        self.plus.is_empty()
+    }
+
+    fn lip(&self, face: usize, side: usize) -> &[usize] {
+        let n = self.kind.n_nodes();
+        let l = if side == 0 { self.plus } else { self.minus };
+        &l[face * n..(face + 1) * n]
+    }
+}
+
+/// The state of the interface at one point and one time level.
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct InterfaceState {
+    /// Opening w = [[u]] . n (m).
+    pub opening: f64,
+    /// Slip s = [[u]] . t (m).
+    pub slip: f64,
+    /// Fluid pressure (Pa); 0 without a pressure field.
+    pub pressure: f64,
+    /// dp/ds along t (Pa/m).
+    pub dp_ds: f64,
+}
+
+/// Everything an interface term sees at one quadrature point.
+#[derive(Copy, Clone, Debug)]
+pub struct InterfacePoint {
+    /// Element (index into the lip lists).
+    pub face: usize,
+    /// Quadrature point within the element (indexes per-point history).
+    pub q: usize,
+    /// Number of quadrature points per element.
+    pub n_points: usize,
+    /// Coordinates (m).
+    pub x: [f64; 3],
+    /// Quadrature weight times length (m).
+    pub jxw: f64,
+    /// Unit normal, into the '+' side.
+    pub normal: [f64; 3],
+    /// Unit tangent, lip vertex 0 to vertex 1.
+    pub tangent: [f64; 3],
+    /// The state at t_{n+1}.
+    pub now: InterfaceState,
+    /// The state at t_n and the step, in a transient assembly.
+    pub previous: Option<(InterfaceState, TimeStep)>,
+}
+
+/// Residual contributions of the terms at a point (added to by each term).
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct InterfaceResidual {
+    /// Traction (t_n, t_s) on the '+' lip as an internal force (Pa), see the module docs.
+    pub traction: [f64; 2],
+    /// Channel mass balance f0 (m/s), tested with the pressure basis.
+    pub f0: f64,
+    /// Channel flux f1 along t (m^2/s), tested with the pressure derivative along t.
+    pub f1: f64,
+}
+
+/// Derivatives of [`InterfaceResidual`] at a point with respect to the local jump
+/// (w, s), the pressure p and dp/ds (added to by each term).
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct InterfaceJacobian {
+    /// d traction[i] / d jump[j] (Pa/m).
+    pub traction_jump: [[f64; 2]; 2],
+    /// d traction / dp (-).
+    pub traction_p: [f64; 2],
+    /// d f0 / d jump (1/s).
+    pub f0_jump: [f64; 2],
+    /// d f0 / dp (m/(Pa s)).
+    pub f0_p: f64,
+    /// d f1 / d jump (m/s).
+    pub f1_jump: [f64; 2],
+    /// d f1 / d(dp/ds) (m^3/(Pa s)).
+    pub f1_grad: f64,
+}
+
+/// One physical term on the interface (cohesive law, fluid pressure on the lips, channel
+/// storage and flow, leak-off).
+pub trait InterfaceTerm {
+    /// Add the residual contributions at `p`.
+    fn residual(&self, p: &InterfacePoint, r: &mut InterfaceResidual);
+    /// Add their derivatives at `p`.
+    fn jacobian(&self, p: &InterfacePoint, j: &mut InterfaceJacobian);
+}
+
+/// The fields of an interface assembly: the displacement and, if the model has one, the
+/// pressure (a [`Basis::Vertices`] scalar).
+#[derive(Copy, Clone)]
+pub struct InterfaceFields<'a> {
+    /// Displacement (vector, [`Basis::Geometry`]).
+    pub u: Field<'a>,
+    /// Pressure, if any.
+    pub p: Option<Field<'a>>,
+}
+
+/// Per-element evaluation: geometry, shape functions and the DOFs of both lips.
+struct InterfaceEval<'a> {
+    set: InterfaceSet<'a>,
+    fields: InterfaceFields<'a>,
+    rule: QuadratureRule,
+    /// u shape values at the points, nn per point.
+    n: Vec<f64>,
+    /// their reference derivatives.
+    dn: Vec<f64>,
+    /// P1 values and reference derivatives at the points, nv per point.
+    np: Vec<f64>,
+    dnp: Vec<f64>,
+    /// element DOFs: u+ (nn * dim), u- (nn * dim), p (nv).
+    dofs: Vec<usize>,
+    values: Vec<f64>,
+    previous: Vec<f64>,
+}
+
+impl<'a> InterfaceEval<'a> {
+    fn new(set: InterfaceSet<'a>, fields: InterfaceFields<'a>) -> Result<Self, FeError> {
+        if set.kind.dim() != 1 {
+            return Err(FeError::UnsupportedKind {
+                kind: set.kind,
+                role: "an interface lip (line2 or line3; 3D interfaces are not supported yet)",
+            });
+        }
+        let rule = set.rule();
+        let (nn, nv) = (set.kind.n_nodes(), set.kind.n_vertices());
+        let vk = set.kind.linear();
+        let mut n = vec![0.0; rule.len() * nn];
+        let mut dn = vec![0.0; rule.len() * nn];
+        let mut np = vec![0.0; rule.len() * nv];
+        let mut dnp = vec![0.0; rule.len() * nv];
+        let mut g = vec![[0.0; 3]; nn];
+        for (q, xi) in rule.points.iter().enumerate() {
+            shape_values(set.kind, xi, &mut n[q * nn..(q + 1) * nn]);
+            shape_gradients(set.kind, xi, &mut g);
+            for a in 0..nn {
+                dn[q * nn + a] = g[a][0];
+            }
+            shape_values(vk, xi, &mut np[q * nv..(q + 1) * nv]);
+            shape_gradients(vk, xi, &mut g[..nv]);
+            for a in 0..nv {
+                dnp[q * nv + a] = g[a][0];
+            }
+        }
+        Ok(InterfaceEval {
+            set,
+            fields,
+            rule,
+            n,
+            dn,
+            np,
+            dnp,
+            dofs: Vec::new(),
+            values: Vec::new(),
+            previous: Vec::new(),
+        })
+    }
+
+    fn dim(&self) -> usize {
+        self.fields.u.ncomp
+    }
+
+    fn n_u(&self) -> usize {
+        self.set.kind.n_nodes() * self.dim()
+    }
+
+    /// Gathers the DOFs and values of element `face`.
+    fn load<V: DofValues + ?Sized>(&mut self, face: usize, state: &V, tl: Option<&TimeLevel<'_>>) {
+        let (nn, nv, dim) = (
+            self.set.kind.n_nodes(),
+            self.set.kind.n_vertices(),
+            self.dim(),
+        );
+        let nu = nn * dim;
+        let np = if self.fields.p.is_some() { nv } else { 0 };
+        self.dofs.clear();
+        self.dofs.resize(2 * nu + np, 0);
+        for side in 0..2 {
+            let lip = self.set.lip(face, side);
+            self.fields.u.dofs.cell_dofs(
+                face,
+                lip,
+                dim,
+                &mut self.dofs[side * nu..(side + 1) * nu],
+            );
+        }
+        if let Some(p) = self.fields.p {
+            let lip = self.set.lip(face, 0);
+            p.dofs
+                .cell_dofs(face, &lip[..nv], 1, &mut self.dofs[2 * nu..]);
+        }
+        self.values.resize(self.dofs.len(), 0.0);
+        state.gather(&self.dofs, &mut self.values);
+        if let Some(tl) = tl {
+            self.previous.resize(self.dofs.len(), 0.0);
+            tl.previous.gather(&self.dofs, &mut self.previous);
+        }
+    }
+
+    /// The point `q` of element `face` (loaded) with the states evaluated.
+    fn point(
+        &self,
+        face: usize,
+        q: usize,
+        tl: Option<&TimeLevel<'_>>,
+    ) -> Result<InterfacePoint, FeError> {
+        let (nn, nv, dim) = (
+            self.set.kind.n_nodes(),
+            self.set.kind.n_vertices(),
+            self.dim(),
+        );
+        let lip = self.set.lip(face, 0);
+        let (n, dn) = (
+            &self.n[q * nn..(q + 1) * nn],
+            &self.dn[q * nn..(q + 1) * nn],
+        );
+        let mut x = [0.0; 3];
+        let mut dx = [0.0; 3];
+        for a in 0..nn {
+            let xa = self.set.coords[lip[a]];
+            for d in 0..3 {
+                x[d] += n[a] * xa[d];
+                dx[d] += dn[a] * xa[d];
+            }
+        }
+        let len = (dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]).sqrt();
+        if len <= 0.0 || !len.is_finite() {
+            return Err(FeError::DegenerateFacet {
+                facet: face,
+                kind: self.set.kind,
+                point: q,
+            });
+        }
+        let tangent = [dx[0] / len, dx[1] / len, dx[2] / len];
+        let normal = [-tangent[1], tangent[0], 0.0];
+        let state = |v: &[f64]| {
+            let nu = nn * dim;
+            let mut jump = [0.0; 3];
+            for a in 0..nn {
+                for c in 0..dim {
+                    jump[c] += n[a] * (v[a * dim + c] - v[nu + a * dim + c]);
+                }
+            }
+            let (mut p, mut dp) = (0.0, 0.0);
+            if self.fields.p.is_some() {
+                for b in 0..nv {
+                    p += self.np[q * nv + b] * v[2 * nu + b];
+                    dp += self.dnp[q * nv + b] * v[2 * nu + b] / len;
+                }
+            }
+            InterfaceState {
+                opening: dot(&jump, &normal),
+                slip: dot(&jump, &tangent),
+                pressure: p,
+                dp_ds: dp,
+            }
+        };
+        Ok(InterfacePoint {
+            face,
+            q,
+            n_points: self.rule.len(),
+            x,
+            jxw: self.rule.weights[q] * len,
+            normal,
+            tangent,
+            now: state(&self.values),
+            previous: tl.map(|tl| (state(&self.previous), tl.step)),
+        })
+    }
+}
+
+fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn check<E>(fields: &InterfaceFields<'_>) -> Result<(), AssemblyError<E>> {
+    let mut all = vec![fields.u];
+    all.extend(fields.p);
+    check_fields(&all)?;
+    if fields.u.basis != Basis::Geometry || fields.u.ncomp != 2 {
+        return Err(AssemblyError::Setup(
+            "interface elements need a 2-component displacement on the geometry basis".into(),
+        ));
+    }
+    if fields
+        .p
+        .is_some_and(|p| p.basis != Basis::Vertices || p.ncomp != 1)
+    {
+        return Err(AssemblyError::Setup(
+            "the interface pressure must be a scalar on the vertices".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// Calls `visit` at every quadrature point of the elements of `set` at `state` (and the state
+/// at t_n of `time`): what post-processing, history updates and crack volumes need.
+pub fn visit_interface_points<V: DofValues + ?Sized>(
+    set: &InterfaceSet<'_>,
+    fields: InterfaceFields<'_>,
+    state: &V,
+    time: Option<TimeLevel<'_>>,
+    mut visit: impl FnMut(&InterfacePoint),
+) -> Result<(), FeError> {
+    let mut ev = InterfaceEval::new(*set, fields)?;
+    for &f in set.faces {
+        ev.load(f, state, time.as_ref());
+        for q in 0..ev.rule.len() {
+            visit(&ev.point(f, q, time.as_ref())?);
+        }
+    }
+    Ok(())
+}
+
+/// Adds the residual of `terms` over the elements of `set` into `sink`.
+pub fn assemble_interface_residual<V, S>(
+    set: &InterfaceSet<'_>,
+    fields: InterfaceFields<'_>,
+    state: &V,
+    time: Option<TimeLevel<'_>>,
+    terms: &[&dyn InterfaceTerm],
+    sink: &mut S,
+) -> Result<(), AssemblyError<S::Error>>
+where
+    V: DofValues + ?Sized,
+    S: VectorSink + ?Sized,
+{
+    check(&fields)?;
+    let mut ev = InterfaceEval::new(*set, fields)?;
+    let (nn, nv, dim) = (set.kind.n_nodes(), set.kind.n_vertices(), 2);
+    let nu = ev.n_u();
+    let mut re = Vec::new();
+    for &f in set.faces {
+        ev.load(f, state, time.as_ref());
+        re.clear();
+        re.resize(ev.dofs.len(), 0.0);
+        for q in 0..ev.rule.len() {
+            let p = ev.point(f, q, time.as_ref())?;
+            let mut r = InterfaceResidual::default();
+            for t in terms {
+                t.residual(&p, &mut r);
+            }
+            let tg = global(&p, r.traction);
+            let n = &ev.n[q * nn..(q + 1) * nn];
+            for a in 0..nn {
+                for c in 0..dim {
+                    let v = p.jxw * n[a] * tg[c];
+                    re[a * dim + c] += v;
+                    re[nu + a * dim + c] -= v;
+                }
+            }
+            if fields.p.is_some() {
+                let len = p.jxw / ev.rule.weights[q];
+                for b in 0..nv {
+                    re[2 * nu + b] +=
+                        p.jxw * (ev.np[q * nv + b] * r.f0 + ev.dnp[q * nv + b] / len * r.f1);
+                }
+            }
+        }
+        sink.add(&ev.dofs, &re).map_err(AssemblyError::Sink)?;
+    }
+    Ok(())
+}
+
+/// Adds the Jacobian of `terms` over the elements of `set` into `sink` (one dense block per
+/// element over the DOFs of both lips and the pressure).
+pub fn assemble_interface_jacobian<V, S>(
+    set: &InterfaceSet<'_>,
+    fields: InterfaceFields<'_>,
+    state: &V,
+    time: Option<TimeLevel<'_>>,
+    terms: &[&dyn InterfaceTerm],
+    sink: &mut S,
+) -> Result<(), AssemblyError<S::Error>>
+where
+    V: DofValues + ?Sized,
+    S: MatrixSink + ?Sized,
+{
+    check(&fields)?;
+    let mut ev = InterfaceEval::new(*set, fields)?;
+    let (nn, nv, dim) = (set.kind.n_nodes(), set.kind.n_vertices(), 2);
+    let nu = ev.n_u();
+    let mut ke = Vec::new();
+    for &f in set.faces {
+        ev.load(f, state, time.as_ref());
+        let nd = ev.dofs.len();
+        ke.clear();
+        ke.resize(nd * nd, 0.0);
+        for q in 0..ev.rule.len() {
+            let p = ev.point(f, q, time.as_ref())?;
+            let mut j = InterfaceJacobian::default();
+            for t in terms {
+                t.jacobian(&p, &mut j);
+            }
+            let frame = [p.normal, p.tangent];
+            // global forms: K[c][e] = sum_ij frame_i[c] K_loc[i][j] frame_j[e]
+            let mut k = [[0.0; 2]; 2];
+            for c in 0..dim {
+                for e in 0..dim {
+                    for i in 0..2 {
+                        for jj in 0..2 {
+                            k[c][e] += frame[i][c] * j.traction_jump[i][jj] * frame[jj][e];
+                        }
+                    }
+                }
+            }
+            let tp = global(&p, j.traction_p);
+            let f0j = global(&p, j.f0_jump);
+            let f1j = global(&p, j.f1_jump);
+            let n = &ev.n[q * nn..(q + 1) * nn];
+            let w = p.jxw;
+            let len = p.jxw / ev.rule.weights[q];
+            let sign = [1.0, -1.0];
+            for (sa, &ssa) in sign.iter().enumerate() {
+                for a in 0..nn {
+                    for c in 0..dim {
+                        let row = sa * nu + a * dim + c;
+                        for (sb, &ssb) in sign.iter().enumerate() {
+                            for b in 0..nn {
+                                for e in 0..dim {
+                                    let col = sb * nu + b * dim + e;
+                                    ke[row * nd + col] += ssa * ssb * w * n[a] * n[b] * k[c][e];
+                                }
+                            }
+                        }
+                        if fields.p.is_some() {
+                            for b in 0..nv {
+                                let col = 2 * nu + b;
+                                ke[row * nd + col] += ssa * w * n[a] * tp[c] * ev.np[q * nv + b];
+                            }
+                        }
+                    }
+                }
+            }
+            if fields.p.is_some() {
+                for a in 0..nv {
+                    let row = 2 * nu + a;
+                    let (na, da) = (ev.np[q * nv + a], ev.dnp[q * nv + a] / len);
+                    for (sb, &ssb) in sign.iter().enumerate() {
+                        for b in 0..nn {
+                            for e in 0..dim {
+                                let col = sb * nu + b * dim + e;
+                                ke[row * nd + col] += ssb * w * (na * f0j[e] + da * f1j[e]) * n[b];
+                            }
+                        }
+                    }
+                    for b in 0..nv {
+                        let col = 2 * nu + b;
+                        let (nb, db) = (ev.np[q * nv + b], ev.dnp[q * nv + b] / len);
+                        ke[row * nd + col] += w * (na * j.f0_p * nb + da * j.f1_grad * db);
+                    }
+                }
+            }
+        }
+        sink.add(&ev.dofs, &ev.dofs, &ke)
+            .map_err(AssemblyError::Sink)?;
+    }
+    Ok(())
+}
+
+/// A local (normal, tangential) pair as a global vector.
+fn global(p: &InterfacePoint, local: [f64; 2]) -> [f64; 3] {
+    let mut g = [0.0; 3];
+    for d in 0..3 {
+        g[d] = local[0] * p.normal[d] + local[1] * p.tangent[d];
+    }
+    g
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::assembly::{DenseMatrix, Interleaved};
+
+    /// A nonlinear test term exercising every derivative: t_n = a w^3 + b s - c p,
+    /// t_s = d s w, f0 = e w p + g p^2, f1 = h w^2 dp/ds.
+    struct Poly;
+    impl InterfaceTerm for Poly {
+        fn residual(&self, p: &InterfacePoint, r: &mut InterfaceResidual) {
+            let s = p.now;
+            r.traction[0] += 2e12 * s.opening.powi(3) + 3e8 * s.slip - 0.7 * s.pressure;
+            r.traction[1] += 5e9 * s.slip * s.opening * 1e2;
+            r.f0 += 1e-9 * s.opening * s.pressure + 1e-14 * s.pressure * s.pressure;
+            r.f1 += 1e-3 * s.opening * s.opening * s.dp_ds;
+        }
+        fn jacobian(&self, p: &InterfacePoint, j: &mut InterfaceJacobian) {
+            let s = p.now;
+            j.traction_jump[0][0] += 6e12 * s.opening.powi(2);
+            j.traction_jump[0][1] += 3e8;
+            j.traction_p[0] += -0.7;
+            j.traction_jump[1][0] += 5e11 * s.slip;
+            j.traction_jump[1][1] += 5e11 * s.opening;
+            j.f0_jump[0] += 1e-9 * s.pressure;
+            j.f0_p += 1e-9 * s.opening + 2e-14 * s.pressure;
+            j.f1_jump[0] += 2e-3 * s.opening * s.dp_ds;
+            j.f1_grad += 1e-3 * s.opening * s.opening;
+        }
+    }
+
+    /// Two coincident line3 lips along a tilted segment; nodes 0..3 '+', 3..6 '-', DOFs
+    /// interleaved 2 per node, and the pressure of the '+' vertices at DOFs 12, 13.
+    fn setup() -> (Vec<[f64; 3]>, Vec<usize>, Vec<usize>) {
+        let a = [0.1, 0.2, 0.0];
+        let b = [0.7, 0.5, 0.0];
+        let m = [0.4, 0.35, 0.0];
+        (vec![a, b, m, a, b, m], vec![0, 1, 2], vec![3, 4, 5])
+    }
+
+    struct PDofs;
+    impl crate::assembly::CellDofs for PDofs {
+        fn cell_dofs(&self, _e: usize, nodes: &[usize], _nc: usize, dofs: &mut [usize]) {
+            for (d, &n) in dofs.iter_mut().zip(nodes) {
+                *d = 12 + n;
+            }
+        }
+    }
+
+    #[test]
+    fn jacobian_is_the_derivative_of_the_residual() {
+        let (coords, plus, minus) = setup();
+        let state: Vec<f64> = vec![
+            1e-4, -2e-4, 3e-4, 1e-4, -1e-4, 2e-4, // '+'
+            -2e-4, 1e-4, 1e-4, -3e-4, 2e-4, -1e-4, // '-'
+            2e6, 3e6,
+        ];
+        for quadrature in [
+            InterfaceQuadrature::NewtonCotes,
+            InterfaceQuadrature::Gauss(4),
+        ] {
+            let set = InterfaceSet {
+                coords: &coords,
+                kind: CellKind::Line3,
+                plus: &plus,
+                minus: &minus,
+                faces: &[0],
+                quadrature,
+            };
+            let fields = InterfaceFields {
+                u: Field::vector(2, &Interleaved),
+                p: Some(Field::vertex_scalar(&PDofs)),
+            };
+            let r = |x: &Vec<f64>| {
+                let mut r = vec![0.0; 14];
+                assemble_interface_residual(&set, fields, x, None, &[&Poly], &mut r).unwrap();
+                r
+            };
+            let mut k = DenseMatrix::zeros(14, 14);
+            assemble_interface_jacobian(&set, fields, &state, None, &[&Poly], &mut k).unwrap();
+            for col in 0..14 {
+                // central differences on a polynomial of degree <= 3: truncation h^2 |R'''|
+                // is far below the rounding, ~ eps |R| / h; steps of 1e-3 of each DOF's scale
+                let h = if col < 12 { 1e-8 } else { 1e2 };
+                let (mut xp, mut xm) = (state.clone(), state.clone());
+                xp[col] += h;
+                xm[col] -= h;
+                let (rp, rm) = (r(&xp), r(&xm));
+                for row in 0..14 {
+                    let fd = (rp[row] - rm[row]) / (2.0 * h);
+                    let an = k.get(row, col);
+                    let scale = (0..14).map(|c| k.get(row, c).abs()).fold(0.0, f64::max);
+                    assert!(
+                        (fd - an).abs() <= 1e-6 * scale + 1e-300,
+                        "{quadrature:?} row {row} col {col}: fd {fd:e} analytic {an:e}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// A uniform pressure on the lips (t_n = -p) gives nodal forces p L (1/6, 1/6, 2/3) on each
+    /// lip, along -n on '+' and +n on '-' in the residual (the load pushes the lips apart).
+    #[test]
+    fn lip_pressure_gives_consistent_nodal_forces() {
+        struct Pressure;
+        impl InterfaceTerm for Pressure {
+            fn residual(&self, _p: &InterfacePoint, r: &mut InterfaceResidual) {
+                r.traction[0] -= 1e6;
+            }
+            fn jacobian(&self, _p: &InterfacePoint, _j: &mut InterfaceJacobian) {}
+        }
+        let (coords, plus, minus) = setup();
+        let l = ((0.6f64).powi(2) + (0.3f64).powi(2)).sqrt();
+        let n = [-0.3 / l, 0.6 / l];
+        for quadrature in [
+            InterfaceQuadrature::NewtonCotes,
+            InterfaceQuadrature::Gauss(2),
+        ] {
+            let set = InterfaceSet {
+                coords: &coords,
+                kind: CellKind::Line3,
+                plus: &plus,
+                minus: &minus,
+                faces: &[0],
+                quadrature,
+            };
+            let fields = InterfaceFields {
+                u: Field::vector(2, &Interleaved),
+                p: None,
+            };
+            let mut r = vec![0.0; 12];
+            assemble_interface_residual(&set, fields, &Zero12, None, &[&Pressure], &mut r).unwrap();
+            for (a, share) in [1.0 / 6.0, 1.0 / 6.0, 2.0 / 3.0].iter().enumerate() {
+                for c in 0..2 {
+                    let want = -1e6 * l * share * n[c];
+                    assert!(
+                        (r[a * 2 + c] - want).abs() < 1e-6,
+                        "{quadrature:?} + node {a}"
+                    );
+                    assert!(
+                        (r[6 + a * 2 + c] + want).abs() < 1e-6,
+                        "{quadrature:?} - node {a}"
+                    );
+                }
+            }
+        }
+    }
+
+    struct Zero12;
+    impl DofValues for Zero12 {
+        fn value(&self, _d: usize) -> f64 {
+            0.0
+        }
+    }
+}

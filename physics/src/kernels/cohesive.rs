@@ -1,0 +1,743 @@
+//! Cohesive law of a zero-thickness interface element at one quadrature point, in the
+//! interface's local frame (DESIGN.md section 3): extrinsic Camacho-Ortiz mixed-mode
+//! linear softening with a stiff initial branch, penalty contact and Coulomb friction
+//! with return mapping. The parameters are [`CohesiveLaw`].
+//!
+//! # Conventions (the assembly relies on them)
+//!
+//! - Local jump `delta = [w, s]` (m): w = `[[u]] . n` the opening (positive when the
+//!   lips separate), s = `[[u]] . t` the slip, with the jump `[[u]] = u+ - u-` and n
+//!   pointing from the '-' lip to the '+' lip.
+//! - Traction `t = [t_n, t_s]` (Pa) is the cohesive traction RESISTING the jump: an
+//!   opening w > 0 gives t_n >= 0 (tension), a slip s > 0 gives t_s >= 0. The assembly
+//!   adds +t on the '+' lip and -t on the '-' lip to the internal force (residual
+//!   R = internal - external); the fluid pressure is a separate term.
+//! - `tangent[i][j] = d t_i / d delta_j` (Pa/m) enters the Jacobian with a plus sign. It
+//!   is symmetric positive (semi)definite on the initial, unloading and contact-stick
+//!   branches, symmetric indefinite on the softening branch, zero once separated, and
+//!   not symmetric on the friction-slip branch (non-associated Coulomb friction).
+//! - History ([`CohesiveHistory`]) is read, never written: [`response`] returns the
+//!   updated history, which the caller stores only when the step is accepted.
+//!
+//! # Branches
+//!
+//! With sigma_t, G_f, beta, d_c = 2 G_f / sigma_t, d0, k_n, k_s, mu_f, c_f of
+//! [`CohesiveLaw`], the envelope T(d) = sigma_t (1 - d/d_c) (0 for d >= d_c) and
+//! d_max from the history:
+//!
+//! - Open lips (w >= 0), effective opening d = sqrt(beta^2 s^2 + w^2):
+//!   - [`CohesiveBranch::Separated`]: d_max >= d_c, or d >= d_c: t = 0, tangent 0.
+//!   - [`CohesiveBranch::Loading`]: d_max <= d < d_c: t = (T(d)/d) [w, beta^2 s], with
+//!     the exact tangent (T/d) diag(1, beta^2) - (sigma_t/d) g g^T, g = [w, beta^2 s]/d.
+//!   - [`CohesiveBranch::Unloading`] (d < d_max, damaged) and [`CohesiveBranch::Initial`]
+//!     (d < d_max = d0, intact: the stiff first-loading branch that regularises the
+//!     extrinsic law): the secant to the origin with the damage frozen,
+//!     t = k [w, beta^2 s], tangent k diag(1, beta^2), k = T(d_max)/d_max. There is no
+//!     division by d, so delta = 0 is regular (t = 0, secant tangent).
+//!
+//!   The updated history has d_max = max(d_max, d). The plastic slip is RESET to the
+//!   current slip s while the lips are open: separated lips carry no stick-spring
+//!   memory, so when they touch again they stick where they touch (keeping the old value
+//!   would load the stick spring with all the slip made while open and put the closing
+//!   lips straight onto the friction limit).
+//! - Closed lips (w < 0; contact replaces the cohesive normal secant):
+//!   t_n = k_n w (< 0, compression), and Coulomb friction on the trial
+//!   t_s* = k_s (s - s_p) with the limit F = mu_f |t_n| + c_f (1 - D), D the damage of
+//!   the history (the cohesion of a natural fracture degrades as the bond softens; D is
+//!   frozen while closed):
+//!   - [`CohesiveBranch::Stick`]: |t_s*| <= F: t_s = t_s*, tangent diag(k_n, k_s).
+//!   - [`CohesiveBranch::Slip`]: |t_s*| > F: t_s = F sign(t_s*), updated plastic slip
+//!     s_p = s - t_s / k_s, tangent [[k_n, 0], [-mu_f k_n sign(t_s*), 0]]
+//!     (d|t_n|/dw = -k_n for w < 0).
+//!
+//!   d_max is unchanged while closed (no damage in compression or frictional sliding).
+//!
+//! t_n is continuous through w = 0 (both sides give 0); its stiffness jumps from
+//! T(d_max)/d_max to k_n (continuous for an intact interface when
+//! k_n = [`CohesiveLaw::initial_stiffness`]), and t_s jumps from the cohesive shear
+//! traction to the friction one.
+//!
+//! Damage (-): D = (d_max - d0)/(d_c - d0) clamped to [0, 1], of the updated history
+//! ([`CohesiveLaw::damage`]).
+//!
+//! # 3D
+//!
+//! 2D only (one shear component). In 3D the jump is [w, s1, s2] and the effective
+//! opening d = sqrt(beta^2 |s|^2 + w^2); the shear traction t_s = beta^2 (T/d) s, and the
+//! loading tangent keeps its form with g = [w, beta^2 s]/d. The plastic slip becomes a
+//! 2-vector and the friction return is radial: t_s = F m with m = t_s*/|t_s*|, tangent
+//! d t_s/ds = (F / |t_s*|) k_s (I - m m^T) and d t_s/dw = -mu_f k_n m. The branches are
+//! separate functions so that the generalisation to `[f64; N]` (N = 2, 3) changes only
+//! the shear arithmetic.
+
+use crate::materials::CohesiveLaw;
+
+/// History of one interface quadrature point (stored by the caller, updated only on an
+/// accepted step).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct CohesiveHistory {
+    /// Largest effective opening reached d_max (m); d0 for an intact point
+    /// ([`CohesiveLaw::fresh_history`]). Fully separated when d_max >= d_c
+    /// ([`CohesiveLaw::is_separated`]). Values below d0 (or NaN) are read as d0.
+    pub d_max: f64,
+    /// Plastic slip s_p (m): the slip at which the contact stick spring is unstressed.
+    pub slip_plastic: f64,
+}
+
+/// Which branch of the law [`response`] used.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum CohesiveBranch {
+    /// Open, intact, below d0: stiff secant of the first loading.
+    Initial,
+    /// Open, on the softening envelope (d >= d_max): damage grows.
+    Loading,
+    /// Open, below d_max after some softening: secant to the origin.
+    Unloading,
+    /// Open, fully separated (d_max >= d_c or d >= d_c): no traction.
+    Separated,
+    /// Closed, penalty contact, sticking.
+    Stick,
+    /// Closed, penalty contact, sliding at the friction limit.
+    Slip,
+}
+
+/// What [`response`] returns.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct CohesiveResponse {
+    /// Traction resisting the jump [t_n, t_s] (Pa).
+    pub traction: [f64; 2],
+    /// Consistent tangent `tangent[i][j] = d traction[i] / d delta[j]` (Pa/m).
+    pub tangent: [[f64; 2]; 2],
+    /// Updated history, to be stored if (and only if) the step is accepted.
+    pub history: CohesiveHistory,
+    /// Damage D (-) of the updated history, 0 intact .. 1 fully separated.
+    pub damage: f64,
+    /// The branch used.
+    pub branch: CohesiveBranch,
+}
+
+/// The cohesive traction, its tangent and the updated history for the jump
+/// `delta = [w, s]` (m) and the committed history `history`. Pure: see the module
+/// documentation for the branches and conventions.
+pub fn response(law: &CohesiveLaw, delta: [f64; 2], history: &CohesiveHistory) -> CohesiveResponse {
+    let [w, s] = delta;
+    // A history below d0 (or NaN) is read as intact.
+    let d_max = history.d_max.max(law.initial_opening());
+    if w < 0.0 {
+        contact(law, w, s, d_max, history.slip_plastic)
+    } else {
+        open(law, w, s, d_max)
+    }
+}
+
+/// Open lips (w >= 0).
+fn open(law: &CohesiveLaw, w: f64, s: f64, d_max: f64) -> CohesiveResponse {
+    let beta = law.mixed_mode_weight();
+    let beta2 = beta * beta;
+    let (sigma_t, d_c) = (law.tensile_strength(), law.critical_opening());
+    // hypot: no overflow for large finite jumps.
+    let d = (beta * s).hypot(w);
+    let history = CohesiveHistory {
+        d_max: d_max.max(d),
+        slip_plastic: s,
+    };
+    let damage = law.damage(&history);
+    let done = |traction, tangent, branch| CohesiveResponse {
+        traction,
+        tangent,
+        history,
+        damage,
+        branch,
+    };
+    if d_max >= d_c || d >= d_c {
+        done([0.0; 2], [[0.0; 2]; 2], CohesiveBranch::Separated)
+    } else if d >= d_max {
+        // d >= d_max >= d0 > 0.
+        let f = sigma_t * (1.0 / d - 1.0 / d_c);
+        let g = [w / d, beta2 * s / d];
+        let c = sigma_t / d;
+        // Computed once: the tangent is exactly symmetric.
+        let off = -c * g[0] * g[1];
+        let tangent = [
+            [f - c * g[0] * g[0], off],
+            [off, f * beta2 - c * g[1] * g[1]],
+        ];
+        done([f * w, f * beta2 * s], tangent, CohesiveBranch::Loading)
+    } else {
+        let k = law.envelope(d_max) / d_max;
+        let branch = if d_max > law.initial_opening() {
+            CohesiveBranch::Unloading
+        } else {
+            CohesiveBranch::Initial
+        };
+        done([k * w, k * beta2 * s], [[k, 0.0], [0.0, k * beta2]], branch)
+    }
+}
+
+/// Closed lips (w < 0): penalty contact and Coulomb friction.
+fn contact(law: &CohesiveLaw, w: f64, s: f64, d_max: f64, slip_plastic: f64) -> CohesiveResponse {
+    let (k_n, k_s, mu_f) = (law.normal_penalty(), law.shear_penalty(), law.friction());
+    let mut history = CohesiveHistory {
+        d_max,
+        slip_plastic,
+    };
+    let damage = law.damage(&history);
+    let t_n = k_n * w;
+    // |t_n| = -t_n for w < 0.
+    let limit = -mu_f * t_n + law.cohesion() * (1.0 - damage);
+    let trial = k_s * (s - slip_plastic);
+    if trial.abs() <= limit {
+        CohesiveResponse {
+            traction: [t_n, trial],
+            tangent: [[k_n, 0.0], [0.0, k_s]],
+            history,
+            damage,
+            branch: CohesiveBranch::Stick,
+        }
+    } else {
+        let sign = trial.signum();
+        let t_s = sign * limit;
+        history.slip_plastic = s - t_s / k_s;
+        CohesiveResponse {
+            traction: [t_n, t_s],
+            tangent: [[k_n, 0.0], [-mu_f * k_n * sign, 0.0]],
+            history,
+            damage,
+            branch: CohesiveBranch::Slip,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::materials::CohesiveParameters;
+
+    // sigma_t = 1 MPa, G_f = 100 J/m^2: d_c = 2e-4 m, d0 = 2e-7 m, T(d0)/d0 ~ 5e12 Pa/m.
+    fn params() -> CohesiveParameters {
+        CohesiveParameters {
+            tensile_strength: 1e6,
+            fracture_energy: 100.0,
+            mixed_mode_weight: 0.8,
+            initial_opening: None,
+            normal_penalty: 5e12,
+            shear_penalty: 2e12,
+            friction: 0.6,
+            cohesion: 1e5,
+        }
+    }
+
+    fn law() -> CohesiveLaw {
+        CohesiveLaw::new(params()).unwrap()
+    }
+
+    fn hist(d_max: f64, slip_plastic: f64) -> CohesiveHistory {
+        CohesiveHistory {
+            d_max,
+            slip_plastic,
+        }
+    }
+
+    /// Central differences of the traction in delta with the history fixed.
+    fn fd_tangent(
+        law: &CohesiveLaw,
+        delta: [f64; 2],
+        h0: &CohesiveHistory,
+        h: f64,
+    ) -> [[f64; 2]; 2] {
+        let mut k = [[0.0; 2]; 2];
+        for j in 0..2 {
+            let (mut a, mut b) = (delta, delta);
+            a[j] += h;
+            b[j] -= h;
+            let (ta, tb) = (response(law, a, h0).traction, response(law, b, h0).traction);
+            for i in 0..2 {
+                k[i][j] = (ta[i] - tb[i]) / (2.0 * h);
+            }
+        }
+        k
+    }
+
+    /// Check the tangent against central differences: the branch must be `branch` at
+    /// delta and at the perturbed points, and |fd - K| <= tol * scale entrywise.
+    fn check_tangent(
+        law: &CohesiveLaw,
+        delta: [f64; 2],
+        h0: &CohesiveHistory,
+        h: f64,
+        branch: CohesiveBranch,
+        tol: f64,
+        scale: f64,
+    ) {
+        let r = response(law, delta, h0);
+        assert_eq!(r.branch, branch, "at {delta:?}");
+        for j in 0..2 {
+            for sgn in [-1.0, 1.0] {
+                let mut p = delta;
+                p[j] += sgn * h;
+                assert_eq!(response(law, p, h0).branch, branch, "perturbed {p:?}");
+            }
+        }
+        let fd = fd_tangent(law, delta, h0, h);
+        for i in 0..2 {
+            for j in 0..2 {
+                assert!(
+                    (fd[i][j] - r.tangent[i][j]).abs() <= tol * scale,
+                    "{branch:?} at {delta:?}: tangent[{i}][{j}] = {:e}, fd {:e}",
+                    r.tangent[i][j],
+                    fd[i][j]
+                );
+            }
+        }
+    }
+
+    fn max_abs(k: &[[f64; 2]; 2]) -> f64 {
+        k.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()))
+    }
+
+    #[test]
+    fn tangent_softening_branch_mixed_mode() {
+        // The loading branch is smooth (C-infinity in delta). With h = 1e-6 d, the
+        // truncation error of the central difference is ~ (h/d)^2 = 1e-12 relative to
+        // the tangent scale sigma_t/d; rounding is ~ eps |t| / h = 2e-16 * 1e6 / 1e-10
+        // ~ 2 Pa/m against entries ~ sigma_t/d = 1e10 Pa/m (2e-10 relative). A tolerance
+        // of 1e-7 of the largest entry leaves a margin of ~ 500.
+        let law = law();
+        let beta = law.mixed_mode_weight();
+        for d in [5e-7, 1e-5, 1e-4, 1.9e-4] {
+            for phi in [0.0f64, 0.3, 0.8, 1.2, -0.5, -1.3] {
+                let delta = [d * phi.cos(), d * phi.sin() / beta];
+                let h0 = law.fresh_history();
+                let k = response(&law, delta, &h0).tangent;
+                check_tangent(
+                    &law,
+                    delta,
+                    &h0,
+                    1e-6 * d,
+                    CohesiveBranch::Loading,
+                    1e-7,
+                    max_abs(&k),
+                );
+                // Also from a damaged history below d.
+                let h1 = hist(0.5 * d, 0.0);
+                check_tangent(
+                    &law,
+                    delta,
+                    &h1,
+                    1e-6 * d,
+                    CohesiveBranch::Loading,
+                    1e-7,
+                    max_abs(&k),
+                );
+                // Softening: symmetric and not positive definite (the determinant or a
+                // diagonal entry is negative).
+                assert_eq!(k[0][1], k[1][0]);
+                let det = k[0][0] * k[1][1] - k[0][1] * k[1][0];
+                assert!(det < 0.0 || k[0][0] < 0.0 || k[1][1] < 0.0, "{k:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn tangent_secant_branches() {
+        // Secant branches are linear in delta: central differences are exact up to
+        // rounding ~ eps |t| / h; with h = 1e-6 |delta| this is ~ 2e-10 of the secant
+        // stiffness k = |t| / |delta|: tolerance 1e-8 of k.
+        let law = law();
+        let beta = law.mixed_mode_weight();
+        // Initial stiff branch: d < d0 with a fresh history.
+        let d0 = law.initial_opening();
+        for phi in [0.0f64, 0.4, -1.0] {
+            let d = 0.5 * d0;
+            let delta = [d * phi.cos(), d * phi.sin() / beta];
+            let h0 = law.fresh_history();
+            let k = law.initial_stiffness();
+            check_tangent(&law, delta, &h0, 1e-6 * d, CohesiveBranch::Initial, 1e-8, k);
+            let r = response(&law, delta, &h0);
+            assert_eq!(r.tangent, [[k, 0.0], [0.0, beta * beta * k]]);
+            assert_eq!(r.history.d_max, d0);
+            assert_eq!(r.damage, 0.0);
+        }
+        // Unloading: d < d_max, d_max in (d0, d_c).
+        let h1 = hist(1e-4, 0.0);
+        let k = law.envelope(1e-4) / 1e-4;
+        for phi in [0.0f64, 0.7, -0.2] {
+            let d = 4e-5;
+            let delta = [d * phi.cos(), d * phi.sin() / beta];
+            check_tangent(
+                &law,
+                delta,
+                &h1,
+                1e-6 * d,
+                CohesiveBranch::Unloading,
+                1e-8,
+                k,
+            );
+            let r = response(&law, delta, &h1);
+            assert_eq!(r.history, hist(1e-4, delta[1]));
+            assert!(r.tangent[0][0] > 0.0 && r.tangent[1][1] > 0.0 && r.tangent[0][1] == 0.0);
+        }
+    }
+
+    #[test]
+    fn tangent_separated_branch() {
+        // t = 0 identically: the differences are exactly 0 (tolerance 0).
+        let law = law();
+        for (delta, h0) in [
+            ([3e-4, 1e-5], law.fresh_history()), // loading past d_c
+            ([1e-6, -2e-6], hist(2.5e-4, 0.0)),  // broken, small reopening
+            ([0.0, 1e-3], hist(2e-4, 0.0)),      // exactly d_c reached before
+        ] {
+            let r = response(&law, delta, &h0);
+            assert_eq!(r.traction, [0.0; 2]);
+            assert_eq!(r.damage, 1.0);
+            assert!(law.is_separated(&r.history));
+            if delta[0] > 0.0 {
+                check_tangent(&law, delta, &h0, 1e-9, CohesiveBranch::Separated, 0.0, 1.0);
+            }
+        }
+    }
+
+    #[test]
+    fn tangent_contact_stick_and_slip() {
+        // Both contact branches are affine in delta (the damage is frozen): central
+        // differences exact up to rounding ~ eps |t| / h = 2e-16 * 1e6 / 1e-10 = 2 Pa/m
+        // against k_n = 5e12 Pa/m: tolerance 1e-9 of k_n.
+        let law = law();
+        let k_n = law.normal_penalty();
+        let h0 = law.fresh_history();
+        // w = -1e-7: |t_n| = 5e5 Pa, F = 0.6 * 5e5 + 1e5 = 4e5 Pa; stick below
+        // |s - s_p| = F / k_s = 2e-7 m.
+        for s in [0.0, 1e-7, -1.5e-7] {
+            check_tangent(
+                &law,
+                [-1e-7, s],
+                &h0,
+                1e-10,
+                CohesiveBranch::Stick,
+                1e-9,
+                k_n,
+            );
+            let r = response(&law, [-1e-7, s], &h0);
+            assert!((r.traction[0] + 5e5).abs() < 1e-9);
+            assert!((r.traction[1] - 2e12 * s).abs() < 1e-9);
+            assert_eq!(r.tangent, [[k_n, 0.0], [0.0, law.shear_penalty()]]);
+            assert_eq!(r.history, h0);
+        }
+        for s in [5e-7, -5e-7, 1e-3] {
+            check_tangent(
+                &law,
+                [-1e-7, s],
+                &h0,
+                1e-10,
+                CohesiveBranch::Slip,
+                1e-9,
+                k_n,
+            );
+            let r = response(&law, [-1e-7, s], &h0);
+            // d t_s / dw = -mu_f k_n sign(t_s*): more compression (w down), more friction.
+            assert_eq!(r.tangent[1][0], -0.6 * k_n * s.signum());
+            assert_eq!(r.tangent[1][1], 0.0);
+        }
+        // With a plastic slip and damage in the history.
+        let h1 = hist(1e-4, 3e-7);
+        check_tangent(
+            &law,
+            [-2e-7, 4e-7],
+            &h1,
+            1e-10,
+            CohesiveBranch::Stick,
+            1e-9,
+            k_n,
+        );
+        check_tangent(
+            &law,
+            [-2e-7, 1e-6],
+            &h1,
+            1e-10,
+            CohesiveBranch::Slip,
+            1e-9,
+            k_n,
+        );
+        check_tangent(
+            &law,
+            [-2e-7, -1e-6],
+            &h1,
+            1e-10,
+            CohesiveBranch::Slip,
+            1e-9,
+            k_n,
+        );
+    }
+
+    /// Work of the proportional path delta = lambda dir up to the effective opening
+    /// `d_end`, accepting every step (trapezoid rule on a grid through d0 and d_c: exact
+    /// for the piecewise-linear traction).
+    fn proportional_work(law: &CohesiveLaw, dir: [f64; 2], d_end: f64) -> f64 {
+        let beta = law.mixed_mode_weight();
+        let d_dir = (beta * dir[1]).hypot(dir[0]);
+        let (l0, lc) = (
+            law.initial_opening() / d_dir,
+            law.critical_opening() / d_dir,
+        );
+        let mut grid: Vec<f64> = (0..=10).map(|i| l0 * i as f64 / 10.0).collect();
+        grid.extend((1..=2000).map(|i| l0 + (lc - l0) * i as f64 / 2000.0));
+        let l_end = d_end / d_dir;
+        if l_end > lc {
+            grid.extend((1..=100).map(|i| lc + (l_end - lc) * i as f64 / 100.0));
+        }
+        let mut h = law.fresh_history();
+        let (mut work, mut t_prev, mut l_prev) = (0.0, [0.0; 2], 0.0);
+        for &l in &grid {
+            let r = response(law, [l * dir[0], l * dir[1]], &h);
+            if l > lc {
+                assert_eq!(r.traction, [0.0; 2]);
+                assert_eq!(r.branch, CohesiveBranch::Separated);
+            }
+            h = r.history;
+            let dl = l - l_prev;
+            let t_mean = [
+                0.5 * (t_prev[0] + r.traction[0]),
+                0.5 * (t_prev[1] + r.traction[1]),
+            ];
+            work += (t_mean[0] * dir[0] + t_mean[1] * dir[1]) * dl;
+            (t_prev, l_prev) = (r.traction, l);
+        }
+        work
+    }
+
+    #[test]
+    fn separation_work_is_the_fracture_energy_less_the_regularisation_triangle() {
+        // Monotonic opening from 0 to d_c: secant triangle 0..d0 up to T(d0) plus the
+        // envelope d0..d_c: W = d_c T(d0)/2 = G_f - sigma_t d0 / 2 (the secant cuts the
+        // triangle sigma_t d0 / 2 off the envelope extended to d = 0).
+        let law = law();
+        let expected = law.fracture_energy() - 0.5 * law.tensile_strength() * law.initial_opening();
+        assert!((law.separation_work() - expected).abs() < 1e-12 * expected);
+        let w = proportional_work(&law, [1.0, 0.0], law.critical_opening());
+        assert!((w - expected).abs() < 1e-6 * expected, "{w} vs {expected}");
+        // Past d_c nothing more is dissipated.
+        let w = proportional_work(&law, [1.0, 0.0], 1.5 * law.critical_opening());
+        assert!((w - expected).abs() < 1e-6 * expected, "{w} vs {expected}");
+        // Any proportional mixed-mode path: t . d delta = T(d) dd, the same work.
+        for dir in [[1.0, 1.0], [0.3, -1.0], [1e-3, 1.0]] {
+            let w = proportional_work(&law, dir, law.critical_opening());
+            assert!(
+                (w - expected).abs() < 1e-6 * expected,
+                "{dir:?}: {w} vs {expected}"
+            );
+        }
+        // Pure shear at w = 0 exactly (the open branch): also G_f - sigma_t d0 / 2.
+        let w = proportional_work(&law, [0.0, 1.0], law.critical_opening());
+        assert!((w - expected).abs() < 1e-6 * expected, "{w} vs {expected}");
+    }
+
+    #[test]
+    fn unloading_goes_to_the_origin_and_reloading_rejoins_the_envelope() {
+        let law = law();
+        let beta2 = law.mixed_mode_weight().powi(2);
+        let dir = [0.8, 0.5];
+        let d_dir = (0.8f64 * 0.8 + beta2 * 0.25).sqrt();
+        // Load to d = 1e-4.
+        let l_max = 1e-4 / d_dir;
+        let at = |l: f64| [l * dir[0], l * dir[1]];
+        let r = response(&law, at(l_max), &law.fresh_history());
+        assert_eq!(r.branch, CohesiveBranch::Loading);
+        let h = r.history;
+        assert!((h.d_max - 1e-4).abs() < 1e-18);
+        let t_max = r.traction;
+        // Envelope: |(t_n, t_s / beta)| = T(d).
+        let t_eff = t_max[0].hypot(t_max[1] / law.mixed_mode_weight());
+        assert!((t_eff - law.envelope(1e-4)).abs() < 1e-9 * t_eff);
+        // Unload: t proportional to delta with d_max frozen, down to 0 at the origin.
+        for frac in [0.9, 0.5, 0.1, 1e-6, 0.0] {
+            let r = response(&law, at(frac * l_max), &h);
+            assert_eq!(r.branch, CohesiveBranch::Unloading);
+            assert_eq!(r.history.d_max, h.d_max);
+            for i in 0..2 {
+                assert!((r.traction[i] - frac * t_max[i]).abs() <= 1e-9 * t_max[0].abs());
+            }
+            assert!(r
+                .traction
+                .iter()
+                .chain(r.tangent.iter().flatten())
+                .all(|v| v.is_finite()));
+        }
+        assert_eq!(response(&law, [0.0, 0.0], &h).traction, [0.0, 0.0]);
+        assert_eq!(
+            response(&law, [0.0, 0.0], &law.fresh_history()).traction,
+            [0.0, 0.0]
+        );
+        // Accept an unloaded state, then reload: the secant, reaching the envelope at
+        // d_max (both branches agree there), then the envelope with d_max growing.
+        let h_unloaded = response(&law, at(0.2 * l_max), &h).history;
+        assert_eq!(h_unloaded.d_max, h.d_max);
+        let below = response(&law, at(l_max * (1.0 - 1e-9)), &h_unloaded);
+        assert_eq!(below.branch, CohesiveBranch::Unloading);
+        let on = response(&law, at(l_max), &h_unloaded);
+        assert_eq!(on.branch, CohesiveBranch::Loading);
+        for i in 0..2 {
+            assert!((below.traction[i] - t_max[i]).abs() < 1e-8 * t_max[0]);
+            assert!((on.traction[i] - t_max[i]).abs() < 1e-9 * t_max[0]);
+        }
+        let beyond = response(&law, at(1.2 * l_max), &on.history);
+        assert_eq!(beyond.branch, CohesiveBranch::Loading);
+        let t_eff = beyond.traction[0].hypot(beyond.traction[1] / law.mixed_mode_weight());
+        assert!((t_eff - law.envelope(1.2e-4)).abs() < 1e-9 * t_eff);
+        assert!((beyond.history.d_max - 1.2e-4).abs() < 1e-18);
+        assert!(beyond.damage > on.damage && on.damage > 0.0);
+    }
+
+    #[test]
+    fn history_is_returned_not_mutated() {
+        let law = law();
+        let h = law.fresh_history();
+        let copy = h;
+        let r1 = response(&law, [1e-5, 2e-6], &h);
+        let r2 = response(&law, [1e-5, 2e-6], &h);
+        assert_eq!(h, copy);
+        assert_eq!(r1, r2, "pure: same input, same output");
+        assert!(r1.history.d_max > h.d_max);
+        // A state that has not been accepted leaves no trace: the same trial from the
+        // committed history gives the same answer after another trial.
+        let _ = response(&law, [1.5e-4, 0.0], &h);
+        assert_eq!(response(&law, [1e-5, 2e-6], &h), r1);
+        // A history below d0 (or NaN) reads as intact.
+        for d in [0.0, -1.0, f64::NAN] {
+            let r = response(&law, [1e-8, 0.0], &hist(d, 0.0));
+            assert_eq!(r.branch, CohesiveBranch::Initial);
+            assert_eq!(r.history.d_max, law.initial_opening());
+        }
+    }
+
+    #[test]
+    fn beta_zero_is_pure_normal() {
+        let mut p = params();
+        p.mixed_mode_weight = 0.0;
+        let law0 = CohesiveLaw::new(p).unwrap();
+        let h = law0.fresh_history();
+        for (w, s) in [(1e-5, 3e-5), (1e-7, -1e-4), (1.5e-4, 1.0)] {
+            let a = response(&law0, [w, s], &h);
+            let b = response(&law0, [w, 0.0], &h);
+            assert_eq!(a.traction[1], 0.0);
+            assert_eq!(a.traction[0], b.traction[0]);
+            assert_eq!(a.tangent[0][0], b.tangent[0][0]);
+            assert_eq!(
+                [a.tangent[0][1], a.tangent[1][0], a.tangent[1][1]],
+                [0.0; 3]
+            );
+            assert_eq!(a.history.d_max, b.history.d_max);
+        }
+        // The mode-I law: t_n = T(w) on loading.
+        let r = response(&law0, [1e-4, 5e-5], &h);
+        assert!((r.traction[0] - law0.envelope(1e-4)).abs() < 1e-9);
+        // Contact still has friction.
+        let r = response(&law0, [-1e-7, 1e-3], &h);
+        assert_eq!(r.branch, CohesiveBranch::Slip);
+    }
+
+    #[test]
+    fn friction_stick_slip_and_plastic_slip_accumulation() {
+        let mut p = params();
+        p.cohesion = 0.0;
+        let law = CohesiveLaw::new(p).unwrap();
+        let (k_n, k_s) = (law.normal_penalty(), law.shear_penalty());
+        let w = -2e-7;
+        let t_n = k_n * w; // -1e6 Pa
+        let limit = 0.6 * t_n.abs(); // 6e5 Pa: stick up to |s - s_p| = 3e-7 m
+        let h0 = law.fresh_history();
+        // Stick below the limit.
+        let r = response(&law, [w, 2.9e-7], &h0);
+        assert_eq!(r.branch, CohesiveBranch::Stick);
+        assert!((r.traction[1] - k_s * 2.9e-7).abs() < 1e-6);
+        assert!(r.traction[1] < limit);
+        assert_eq!(r.traction[0], t_n);
+        // Slip beyond: t_s = mu_f |t_n|.
+        let r1 = response(&law, [w, 5e-7], &h0);
+        assert_eq!(r1.branch, CohesiveBranch::Slip);
+        assert!((r1.traction[1] - limit).abs() < 1e-6);
+        let sp1 = 5e-7 - limit / k_s; // 2e-7
+        assert!((r1.history.slip_plastic - sp1).abs() < 1e-20);
+        // Second call from the accepted history: more slip accumulates.
+        let r2 = response(&law, [w, 9e-7], &r1.history);
+        assert_eq!(r2.branch, CohesiveBranch::Slip);
+        assert!((r2.traction[1] - limit).abs() < 1e-6);
+        let sp2 = 9e-7 - limit / k_s; // 6e-7
+        assert!((r2.history.slip_plastic - sp2).abs() < 1e-20);
+        // Reversal: elastic unloading (stick) first ...
+        let r3 = response(&law, [w, 8e-7], &r2.history);
+        assert_eq!(r3.branch, CohesiveBranch::Stick);
+        assert!((r3.traction[1] - k_s * (8e-7 - sp2)).abs() < 1e-6);
+        assert_eq!(r3.history.slip_plastic, r2.history.slip_plastic);
+        // ... then reverse slip at -mu_f |t_n|, the plastic slip decreasing.
+        let r4 = response(&law, [w, 0.0], &r3.history);
+        assert_eq!(r4.branch, CohesiveBranch::Slip);
+        assert!((r4.traction[1] + limit).abs() < 1e-6);
+        assert!((r4.history.slip_plastic - limit / k_s).abs() < 1e-20);
+        // Frictionless contact slips at zero traction.
+        let mut p = params();
+        p.friction = 0.0;
+        p.cohesion = 0.0;
+        let law0 = CohesiveLaw::new(p).unwrap();
+        let r = response(&law0, [w, 1e-6], &h0);
+        assert_eq!(r.branch, CohesiveBranch::Slip);
+        assert_eq!(r.traction[1], 0.0);
+        assert_eq!(r.tangent, [[k_n, 0.0], [0.0, 0.0]]);
+        // Cohesion adds to the limit and degrades with the damage.
+        let lc = CohesiveLaw::new(params()).unwrap();
+        let (c, limit_fric) = (lc.cohesion(), 0.6 * t_n.abs());
+        let r = response(&lc, [w, 1e-3], &lc.fresh_history());
+        assert!((r.traction[1] - (limit_fric + c)).abs() < 1e-6);
+        let damaged = hist(0.5 * (lc.initial_opening() + lc.critical_opening()), 0.0);
+        let r = response(&lc, [w, 1e-3], &damaged);
+        assert!((r.damage - 0.5).abs() < 1e-12);
+        assert!((r.traction[1] - (limit_fric + 0.5 * c)).abs() < 1e-6);
+        let r = response(&lc, [w, 1e-3], &hist(1.0, 0.0));
+        assert!((r.traction[1] - limit_fric).abs() < 1e-6);
+    }
+
+    #[test]
+    fn opening_resets_the_plastic_slip_and_normal_traction_is_continuous_at_closure() {
+        let law = law();
+        let h = hist(law.initial_opening(), 1e-6);
+        let r = response(&law, [1e-8, 1e-7], &h);
+        assert_eq!(r.branch, CohesiveBranch::Initial);
+        assert_eq!(r.history.slip_plastic, 1e-7);
+        // Closing at the same slip: stick, unstressed.
+        let c = response(&law, [-1e-9, 1e-7], &r.history);
+        assert_eq!(c.branch, CohesiveBranch::Stick);
+        assert_eq!(c.traction[1], 0.0);
+        // t_n -> 0 from both sides of w = 0.
+        let eps = 1e-15;
+        let (a, b) = (
+            response(&law, [eps, 0.0], &h),
+            response(&law, [-eps, 0.0], &h),
+        );
+        assert!(a.traction[0] > 0.0 && b.traction[0] < 0.0);
+        assert!(a.traction[0] < 1e-2 && b.traction[0].abs() < 1e-2);
+        assert_eq!(response(&law, [0.0, 0.0], &h).traction[0], 0.0);
+    }
+
+    #[test]
+    fn no_panic_on_extreme_finite_input() {
+        let law = law();
+        for delta in [
+            [f64::MAX, f64::MAX],
+            [-f64::MAX, f64::MAX],
+            [1e-300, -1e-300],
+            [0.0, f64::MIN],
+        ] {
+            for h in [
+                law.fresh_history(),
+                hist(f64::MAX, -f64::MAX),
+                hist(0.0, 0.0),
+            ] {
+                let r = response(&law, delta, &h);
+                assert!((0.0..=1.0).contains(&r.damage));
+                if delta[0] >= 0.0 {
+                    assert!(r.traction.iter().all(|v| v.is_finite()), "{delta:?} {h:?}");
+                }
+            }
+        }
+    }
+}
