@@ -545,6 +545,7 @@ pub fn run(
         solver: last,
         solution: None,
         errors: None,
+        crack: None,
         timings: vec![("time_loop".to_string(), start.elapsed().as_secs_f64())],
     })
 }

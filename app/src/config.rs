@@ -108,6 +108,9 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
 
+mod fracture;
+pub use fracture::Fracture;
+
 // ------------------------------------------------------------------------------------------------
 // Errors and locations
 
@@ -217,6 +220,8 @@ pub struct Case {
     pub output: Output,
     /// `[exact]`, the reference solution, if the case declares one.
     pub exact: Option<Exact>,
+    /// `[fracture]`: cracks and the cohesive law, if the case has any.
+    pub fracture: Option<Fracture>,
 }
 
 /// How the mesh file is read.
@@ -728,6 +733,17 @@ pub struct Output {
 pub enum Exact {
     Lame(LameExact),
     SelfWeight(SelfWeightExact),
+    Sneddon(SneddonExact),
+}
+
+/// `kind = "sneddon"`: a crack -a <= x <= a on y = 0 in an infinite plane (plane strain), opened
+/// by the uniform `[fracture] lip_pressure`; uses the elastic constants of the case's material.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SneddonExact {
+    /// a, m (> 0).
+    pub half_length: f64,
+    /// Location of `kind`.
+    pub loc: Loc,
 }
 
 /// `kind = "self_weight"`: a laterally confined column (u_x = 0 on its sides, u_z = 0 in 3D) on
@@ -915,6 +931,30 @@ impl Case {
                 return Err(self.error_at(
                     &s.loc,
                     format!("group \"{group}\" is not in the mesh; {}", listing()),
+                ));
+            }
+        }
+        for (group, loc) in self
+            .fracture
+            .iter()
+            .flat_map(|f| f.cracks.iter().chain(&f.paths))
+        {
+            let dims = dims_of(group);
+            if dims.is_empty() {
+                return Err(self.error_at(
+                    loc,
+                    format!("group \"{group}\" is not in the mesh; {}", listing()),
+                ));
+            }
+            if !dims.contains(&facet) {
+                return Err(self.error_at(
+                    loc,
+                    format!(
+                        "group \"{group}\" is {}D, a crack or crack path needs a {facet}D group \
+                         of interior facets; {}",
+                        dims[0],
+                        listing()
+                    ),
                 ));
             }
         }
@@ -1132,6 +1172,8 @@ struct RawCase {
     output: Option<RawOutput>,
     /// `[exact]`, optional.
     exact: Option<Spanned<RawExact>>,
+    /// `[fracture]`, optional.
+    fracture: Option<Spanned<fracture::RawFracture>>,
 }
 
 /// `[case]`.
@@ -1343,6 +1385,8 @@ struct RawExact {
     outer_pressure: Option<Spanned<Quantity>>,
     /// self_weight: column height H, m, > 0.
     height: Option<Spanned<Quantity>>,
+    /// sneddon: crack half-length a, m, > 0.
+    half_length: Option<Spanned<Quantity>>,
 }
 
 /// An array of quantities (a point, a stress, a `[time, value]` pair).
@@ -1710,7 +1754,7 @@ const BC_TYPES: [&str; 5] = [
     "fluid_flux",
 ];
 const PRESETS: [&str; 3] = ["gamg", "direct", "fieldsplit"];
-const EXACT_KINDS: [&str; 2] = ["lame", "self_weight"];
+const EXACT_KINDS: [&str; 3] = ["lame", "self_weight", "sneddon"];
 const FUNCTION_TYPES: [&str; 4] = ["constant", "ramp", "step", "table"];
 const PROBE_FIELDS: [&str; 7] = [
     "pressure",
@@ -1943,6 +1987,22 @@ impl Doc<'_> {
             },
         };
         let exact = raw.exact.map(|e| self.exact(e)).transpose()?;
+        let fracture = match raw.fracture {
+            Some(f) => {
+                let span = f.span();
+                let f = self.fracture(f)?;
+                if model == Model::Biot {
+                    return Err(self.err(
+                        &span,
+                        "[fracture]",
+                        "cracks in model = \"biot\" are not implemented yet: [fracture] works \
+                         with model = \"elasticity\" (pre-existing cracks under a lip_pressure)",
+                    ));
+                }
+                Some(f)
+            }
+            None => None,
+        };
         Ok(Case {
             path: self.path.to_path_buf(),
             dir,
@@ -1960,6 +2020,7 @@ impl Doc<'_> {
             solver,
             output,
             exact,
+            fracture,
         })
     }
 
@@ -3186,6 +3247,13 @@ impl Doc<'_> {
                     )
                 })
             };
+        if EXACT_KINDS[kind] == "sneddon" {
+            let a = required(&e.half_length, "half_length")?;
+            return Ok(Exact::Sneddon(SneddonExact {
+                half_length: self.positive(&a, units::LENGTH, "[exact] half_length")?,
+                loc: self.loc(&e.kind.span(), "[exact] kind"),
+            }));
+        }
         if EXACT_KINDS[kind] == "self_weight" {
             let h = required(&e.height, "height")?;
             return Ok(Exact::SelfWeight(SelfWeightExact {

@@ -3,7 +3,8 @@
 //! A linear problem solved the Newton way, as later nonlinear physics will be: with u0 carrying
 //! the Dirichlet values, solve J du = -R(u0) with du = 0 on constrained DOFs, then u = u0 + du.
 
-use crate::config::Case;
+use crate::config::{Case, Exact};
+use crate::crack::{self, Lips};
 use crate::discretization::{Discretization, MeshEntities};
 use crate::exact::Reference;
 use crate::parallel::{agree, Fatal};
@@ -12,19 +13,21 @@ use crate::regions::{constraints, displacement_loads, gravity, per_cell};
 use crate::results::Results;
 use crate::solver;
 use crate::state::{LocalValues, MatSink, VecSink};
-use crate::summary::{ErrorReport, MeshReport, Report, SolutionReport};
+use crate::summary::{CrackReport, ErrorReport, MeshReport, Report, SolutionReport};
 use mpi::collective::SystemOperation;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
 use petsc::{InsertMode, Petsc, Vector};
 use porofrac_mesh::{Field as MeshField, Mesh, Support};
 use porofrac_physics::assembly::{
-    assemble_boundary_residual, assemble_jacobian, assemble_residual, l2_error, radial_xy, ByNode,
-    CellSet, FacetSet, Field, L2Sums, VolumeTerm,
+    assemble_boundary_residual, assemble_interface_jacobian, assemble_interface_residual,
+    assemble_jacobian, assemble_residual, l2_error, radial_xy, visit_interface_points, ByNode,
+    CellSet, FacetSet, Field, InterfaceFields, InterfaceQuadrature, InterfaceTerm, L2Sums,
+    VolumeTerm,
 };
 use porofrac_physics::kernels::elasticity::von_mises;
 use porofrac_physics::materials::Elastic;
-use porofrac_physics::terms::{cell_stress, BodyForce, Elasticity};
+use porofrac_physics::terms::{cell_stress, BodyForce, CohesiveTraction, Elasticity, LipPressure};
 use std::path::Path;
 use std::time::Instant;
 
@@ -43,11 +46,13 @@ pub fn run(
     world: &SimpleCommunicator,
     petsc: &Petsc,
     case: &Case,
-    mesh: Mesh,
+    mut mesh: Mesh,
     out_dir: &Path,
 ) -> Result<Report, Fatal> {
     let mut timer = Timer(Vec::new(), Instant::now());
     let dim = mesh.dim;
+    agree(world, crack::insert_cracks(case, &mut mesh))?;
+    let h_min = mesh.stats().min_edge;
     let disc = Discretization::new(
         world,
         mesh,
@@ -86,6 +91,41 @@ pub fn run(
         volume_terms.push(&weight);
     }
 
+    // Pre-existing cracks: separated lips (no cohesive traction, contact when they close) under
+    // the prescribed lip pressure.
+    let lips = Lips::new(&disc);
+    let law = match &case.fracture {
+        Some(f) => Some(crack::cohesive_law(
+            case,
+            f,
+            case.materials[0].youngs_modulus,
+            h_min,
+        )?),
+        None => None,
+    };
+    let lip_set = lips.set(mesh);
+    let history = match &law {
+        Some(law) => vec![crack::separated(law); mesh.crack_faces().len() * lip_set.rule().len()],
+        None => Vec::new(),
+    };
+    let cohesive = law.as_ref().map(|law| CohesiveTraction::new(law, &history));
+    let lip_pressure = case
+        .fracture
+        .as_ref()
+        .and_then(|f| f.lip_pressure)
+        .map(|p| LipPressure::prescribed(move |_: &[f64; 3]| p));
+    let mut interface_terms: Vec<&dyn InterfaceTerm> = Vec::new();
+    if let Some(c) = &cohesive {
+        interface_terms.push(c);
+    }
+    if let Some(p) = &lip_pressure {
+        interface_terms.push(p);
+    }
+    let lip_fields = InterfaceFields {
+        u: fields[0],
+        p: None,
+    };
+
     // PETSc objects: matrix with exact preallocation, ghosted solution, residual.
     let owned = dofs.owned_range(rank);
     let (n_local, n_global) = (owned.len(), dofs.n_global());
@@ -107,6 +147,15 @@ pub fn run(
     let assemble_r = |state: &LocalValues, r: &mut Vector| -> Result<(), Fatal> {
         assemble_residual(&set, &fields, state, None, &volume_terms, &mut VecSink(r))
             .map_err(fail)?;
+        assemble_interface_residual(
+            &lip_set,
+            lip_fields,
+            state,
+            None,
+            &interface_terms,
+            &mut VecSink(r),
+        )
+        .map_err(fail)?;
         for (mine, term) in &loads {
             let fset = FacetSet {
                 coords: &mesh.coords,
@@ -126,6 +175,15 @@ pub fn run(
             &u0,
             None,
             &volume_terms,
+            &mut MatSink(&mut jac),
+        )
+        .map_err(fail)?;
+        assemble_interface_jacobian(
+            &lip_set,
+            lip_fields,
+            &u0,
+            None,
+            &interface_terms,
             &mut MatSink(&mut jac),
         )
         .map_err(fail)?;
@@ -192,6 +250,10 @@ pub fn run(
         }
         None => None,
     };
+    let crack = match &case.fracture {
+        Some(_) => Some(crack_report(world, case, &lips, mesh, lip_fields, &state)?),
+        None => None,
+    };
     let vm: Vec<f64> = stress.iter().map(von_mises).collect();
     let vm_local = vm.iter().copied().fold(0.0, f64::max);
     let mut von_mises_max = 0.0;
@@ -252,6 +314,57 @@ pub fn run(
         solver: report,
         solution: Some(solution),
         errors,
+        crack,
         timings: timer.0,
+    })
+}
+
+/// Length, largest opening and volume of the cracks, and the opening error against Sneddon's
+/// profile when the case declares it (integrated with 6-point Gauss on every element: the
+/// profile's square root at the tips is what limits the accuracy, not the rule). Collective.
+fn crack_report(
+    world: &SimpleCommunicator,
+    case: &Case,
+    lips: &Lips,
+    mesh: &Mesh,
+    fields: InterfaceFields<'_>,
+    state: &LocalValues,
+) -> Result<CrackReport, Fatal> {
+    let sneddon = match (&case.exact, case.materials.first(), &case.fracture) {
+        (Some(Exact::Sneddon(s)), Some(m), Some(f)) => Some(crate::exact::sneddon::Sneddon {
+            half_length: s.half_length,
+            net_pressure: f.lip_pressure.unwrap_or(0.0),
+            young: m.youngs_modulus,
+            poisson: m.poisson_ratio,
+            plane_strain: true,
+        }),
+        _ => None,
+    };
+    let mut set = lips.set(mesh);
+    set.quadrature = InterfaceQuadrature::Gauss(11);
+    // [length, volume, squared error, squared exact maximum times length]
+    let mut sums = [0.0f64; 4];
+    let mut max = 0.0f64;
+    let visited = visit_interface_points(&set, fields, state, None, |p| {
+        let w = p.now.opening;
+        sums[0] += p.jxw;
+        sums[1] += p.jxw * w;
+        max = max.max(w);
+        if let Some(s) = &sneddon {
+            sums[2] += p.jxw * (w - s.opening(p.x[0])).powi(2);
+            sums[3] += p.jxw * s.max_opening().powi(2);
+        }
+    });
+    agree(world, visited.map_err(Fatal::runtime))?;
+    let mut total = [0.0f64; 4];
+    world.all_reduce_into(&sums[..], &mut total[..], SystemOperation::sum());
+    let mut opening_max = 0.0;
+    world.all_reduce_into(&max, &mut opening_max, SystemOperation::max());
+    Ok(CrackReport {
+        faces: mesh.crack_faces().len(),
+        length: total[0],
+        opening_max,
+        volume: total[1],
+        opening_l2_rel: sneddon.map(|_| (total[2] / total[3]).sqrt()),
     })
 }

@@ -1,7 +1,9 @@
 //! Closed-form reference solutions the cases declare under `[exact]` (see ../shared/VERIFICATION.md).
 
 pub mod cryer;
+pub mod kgd;
 pub mod mandel;
+pub mod sneddon;
 
 use crate::config::{Case, Exact};
 use std::f64::consts::PI;
@@ -39,6 +41,7 @@ impl Reference {
                 young: m.youngs_modulus,
                 poisson: m.poisson_ratio,
             }),
+            Exact::Sneddon(_) => return None,
         })
     }
 

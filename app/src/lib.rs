@@ -4,6 +4,7 @@
 pub mod biot;
 pub mod commands;
 pub mod config;
+pub mod crack;
 pub mod discretization;
 pub mod elasticity;
 pub mod exact;

@@ -35,6 +35,23 @@ pub struct ErrorReport {
     pub radial_displacement_l2_rel: Option<f64>,
 }
 
+/// The cracks at the end of a run.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct CrackReport {
+    /// Interface elements.
+    pub faces: usize,
+    /// Total length of the crack lips (one side), m.
+    pub length: f64,
+    /// Largest opening, m.
+    pub opening_max: f64,
+    /// Crack volume, the integral of the opening over the crack, m^2 (per unit thickness in 2D).
+    pub volume: f64,
+    /// L2 norm of the opening error over the crack relative to the exact maximum opening times
+    /// the crack length's square root, against `[exact] kind = "sneddon"`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub opening_l2_rel: Option<f64>,
+}
+
 /// Size of the solution, for checks of what was written against what was computed.
 #[derive(Clone, Debug, Serialize)]
 pub struct SolutionReport {
@@ -78,6 +95,8 @@ pub struct Report {
     pub solution: Option<SolutionReport>,
     /// Errors against the exact solution, when the case declares one.
     pub errors: Option<ErrorReport>,
+    /// The cracks, when the case has any.
+    pub crack: Option<CrackReport>,
     /// Wall time per phase on this rank, s.
     pub timings: Vec<(String, f64)>,
 }
@@ -94,6 +113,8 @@ struct Summary<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     solution: &'a Option<SolutionReport>,
     errors: &'a Option<ErrorReport>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    crack: &'a Option<CrackReport>,
     /// Wall time per phase, the maximum over ranks, s.
     wall_time_s: serde_json::Map<String, serde_json::Value>,
 }
@@ -125,6 +146,7 @@ pub fn write(
             solver: &report.solver,
             solution: &report.solution,
             errors: &report.errors,
+            crack: &report.crack,
             wall_time_s,
         };
         let path = out_dir.join("summary.json");

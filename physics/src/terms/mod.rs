@@ -24,6 +24,12 @@
 //!   vector: the lumped diagonal the driver adds to the p-p block), for the Schur-complement
 //!   preconditioner of the `fieldsplit` preset.
 //!
+//! # Cracks (interface elements)
+//!
+//! [`CohesiveTraction`] (the cohesive law with its per-point history, contact and friction) and
+//! [`LipPressure`] (a fluid pressure pushing the lips apart), for
+//! [`crate::assembly::assemble_interface_residual`] / `assemble_interface_jacobian`.
+//!
 //! [`Storage`] and [`StrainRate`] need a [`crate::assembly::TimeLevel`] (state at t_n,
 //! dt, theta) in `assemble_residual` / `assemble_jacobian`. The system is linear: one
 //! Newton step from any guess solves it. The Jacobian is not symmetric as written
@@ -31,6 +37,7 @@
 
 mod biot_coupling;
 mod body_force;
+mod crack;
 mod darcy;
 mod elasticity;
 mod fixed_stress;
@@ -44,6 +51,7 @@ mod traction;
 
 pub use biot_coupling::BiotCoupling;
 pub use body_force::BodyForce;
+pub use crack::{CohesiveTraction, LipPressure};
 pub use darcy::Darcy;
 pub use elasticity::{cell_stress, Elasticity};
 pub use fixed_stress::FixedStress;

@@ -1,0 +1,111 @@
+//! `[fracture]`: the cracks a case starts with, where cracks may grow, the cohesive law, contact
+//! and a prescribed fluid pressure on the lips (DESIGN.md s.3 and s.7).
+
+use super::{units, Doc, InputError, Loc, Quantity, Spanned};
+use serde::Deserialize;
+
+/// `[fracture]`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawFracture {
+    /// Facet groups split at the start: pre-existing cracks and notches.
+    cracks: Option<Spanned<Vec<Spanned<String>>>>,
+    /// Facet groups a crack may grow along (default: every interior facet).
+    paths: Option<Spanned<Vec<Spanned<String>>>>,
+    /// sigma_t, Pa, > 0.
+    tensile_strength: Spanned<Quantity>,
+    /// G_f, J/m^2, > 0.
+    fracture_energy: Spanned<Quantity>,
+    /// beta, >= 0 (default 1).
+    mixed_mode_weight: Option<Spanned<Quantity>>,
+    /// Normal penalty of closed lips, Pa/m, > 0 (default: 100 E / h, see [`Fracture`]).
+    contact_stiffness: Option<Spanned<Quantity>>,
+    /// Coulomb friction coefficient of closed lips, >= 0 (default 0.6).
+    friction: Option<Spanned<Quantity>>,
+    /// A uniform fluid pressure prescribed on the lips of every crack, Pa (model elasticity).
+    lip_pressure: Option<Spanned<Quantity>>,
+}
+
+/// `[fracture]`, resolved (SI units).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fracture {
+    /// Facet groups split at the start, with the location of each name.
+    pub cracks: Vec<(String, Loc)>,
+    /// Facet groups cracks may grow along; empty: every interior facet.
+    pub paths: Vec<(String, Loc)>,
+    /// Tensile strength sigma_t, Pa.
+    pub tensile_strength: f64,
+    /// Fracture energy G_f, J/m^2.
+    pub fracture_energy: f64,
+    /// Mixed-mode weight beta (-).
+    pub mixed_mode_weight: f64,
+    /// Normal contact penalty, Pa/m; `None`: 100 E / h with the material's Young's modulus E and
+    /// the shortest cell edge h, stiff against the cells around the crack yet well conditioned.
+    pub contact_stiffness: Option<f64>,
+    /// Coulomb friction coefficient (-).
+    pub friction: f64,
+    /// A uniform fluid pressure on the lips, Pa.
+    pub lip_pressure: Option<f64>,
+    /// Location of the `[fracture]` header.
+    pub loc: Loc,
+}
+
+impl Doc<'_> {
+    pub(super) fn fracture(&self, raw: Spanned<RawFracture>) -> Result<Fracture, InputError> {
+        let loc = self.loc(&raw.span(), "[fracture]");
+        let f = raw.into_inner();
+        let groups = |list: &Option<Spanned<Vec<Spanned<String>>>>, key: &str| {
+            let mut out = Vec::new();
+            for g in list.iter().flat_map(|l| l.get_ref()) {
+                let name = g.get_ref().trim();
+                if name.is_empty() {
+                    return Err(self.err(&g.span(), key, "expected a facet group name"));
+                }
+                out.push((name.to_string(), self.loc(&g.span(), key)));
+            }
+            Ok(out)
+        };
+        let at_least = |q: &Option<Spanned<Quantity>>, key: &str, default: f64| match q {
+            None => Ok(default),
+            Some(q) => {
+                let v = self.quantity(q, units::DIMENSIONLESS, key)?;
+                if v >= 0.0 {
+                    Ok(v)
+                } else {
+                    Err(self.err(
+                        &q.span(),
+                        key,
+                        format!("expected a number >= 0, got {}", self.lit(&q.span())),
+                    ))
+                }
+            }
+        };
+        Ok(Fracture {
+            cracks: groups(&f.cracks, "[fracture] cracks")?,
+            paths: groups(&f.paths, "[fracture] paths")?,
+            tensile_strength: self.positive(
+                &f.tensile_strength,
+                units::STRESS,
+                "[fracture] tensile_strength",
+            )?,
+            fracture_energy: self.positive(
+                &f.fracture_energy,
+                units::FRACTURE_ENERGY,
+                "[fracture] fracture_energy",
+            )?,
+            mixed_mode_weight: at_least(&f.mixed_mode_weight, "[fracture] mixed_mode_weight", 1.0)?,
+            contact_stiffness: f
+                .contact_stiffness
+                .as_ref()
+                .map(|q| self.positive(q, units::FORCE_DENSITY, "[fracture] contact_stiffness"))
+                .transpose()?,
+            friction: at_least(&f.friction, "[fracture] friction", 0.6)?,
+            lip_pressure: f
+                .lip_pressure
+                .as_ref()
+                .map(|q| self.quantity(q, units::PRESSURE, "[fracture] lip_pressure"))
+                .transpose()?,
+            loc,
+        })
+    }
+}

@@ -1,0 +1,70 @@
+//! Requirement (issue 4, bad input): a crack group that does not exist, is not a facet group or
+//! is not interior, and a tensile strength <= 0, each give one clear message naming the file, line
+//! and key, exit code 2 and every rank exits.
+
+use porofrac_tests::*;
+
+fn sneddon(dir: &std::path::Path, edits: &[(&str, &str)]) -> std::path::PathBuf {
+    case_variant("sneddon", dir, edits)
+}
+
+#[test]
+fn crack_group_not_in_the_mesh() {
+    let d = tempfile::tempdir().unwrap();
+    let f = sneddon(d.path(), &[("cracks = [\"crack\"]", "cracks = [\"crak\"]")]);
+    assert_input_error(
+        &f,
+        &[
+            "case.toml:",
+            "[fracture] cracks",
+            "\"crak\" is not in the mesh",
+            "\"crack\" (1D)",
+        ],
+    );
+}
+
+#[test]
+fn crack_group_of_cells() {
+    let d = tempfile::tempdir().unwrap();
+    let f = sneddon(
+        d.path(),
+        &[("cracks = [\"crack\"]", "cracks = [\"plane\"]")],
+    );
+    assert_input_error(
+        &f,
+        &[
+            "case.toml:",
+            "\"plane\" is 2D",
+            "1D group of interior facets",
+        ],
+    );
+}
+
+#[test]
+fn crack_on_the_boundary() {
+    let d = tempfile::tempdir().unwrap();
+    let f = sneddon(
+        d.path(),
+        &[("cracks = [\"crack\"]", "cracks = [\"outer\"]")],
+    );
+    assert_input_error(
+        &f,
+        &["case.toml:", "\"outer\" cannot be split", "on the boundary"],
+    );
+}
+
+#[test]
+fn tensile_strength_not_positive() {
+    let d = tempfile::tempdir().unwrap();
+    let f = sneddon(
+        d.path(),
+        &[(
+            "tensile_strength = \"1 MPa\"",
+            "tensile_strength = \"-1 MPa\"",
+        )],
+    );
+    assert_input_error(
+        &f,
+        &["case.toml:", "[fracture] tensile_strength", "positive"],
+    );
+}
