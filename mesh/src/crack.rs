@@ -55,6 +55,15 @@ pub struct Crack {
     split: BTreeSet<Vec<usize>>,
 }
 
+/// A crack tip (parent node numbers): the crack runs from `behind` to `vertex` and ends there.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub struct CrackTip {
+    /// The tip vertex.
+    pub vertex: usize,
+    /// The other vertex of the tip's split edge.
+    pub behind: usize,
+}
+
 /// What a call to [`Mesh::split_facets`] did.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct SplitReport {
@@ -170,6 +179,82 @@ impl Mesh {
             faces: first_face..self.crack.faces.len(),
             copies,
         })
+    }
+
+    /// The crack tips: vertices of split facets that no split has duplicated (the crack ends
+    /// there inside the mesh), each with the other vertex of its split edge (the crack runs from
+    /// `behind` to `vertex`), in increasing vertex order. Parent numbers. 2D.
+    pub fn crack_tips(&self) -> Vec<CrackTip> {
+        let mut count: BTreeMap<usize, (usize, usize)> = BTreeMap::new();
+        for key in &self.crack.split {
+            for (i, &v) in key.iter().enumerate() {
+                let e = count.entry(v).or_insert((0, 0));
+                e.0 += 1;
+                e.1 = key[1 - i];
+            }
+        }
+        let copied: BTreeSet<usize> = self
+            .crack
+            .parent
+            .iter()
+            .enumerate()
+            .filter(|&(n, &p)| n != p)
+            .map(|(_, &p)| p)
+            .collect();
+        count
+            .into_iter()
+            .filter(|&(v, (k, _))| k == 1 && !copied.contains(&v))
+            .map(|(vertex, (_, behind))| CrackTip { vertex, behind })
+            .collect()
+    }
+
+    /// The facet a crack grows into from `tip` (2D: an edge `[tip, q]`, parent numbers): among
+    /// the interior, unsplit edges at the tip that point ahead (at less than 90 degrees from the
+    /// crack's direction `behind -> tip`) and that `eligible` accepts, the one most nearly normal
+    /// to `principal`, the direction of the maximum principal stress (the crack opens against
+    /// it); ties go to the lower vertex number. `None` if there is no such edge.
+    pub fn growth_facet(
+        &self,
+        tip: &CrackTip,
+        principal: [f64; 3],
+        eligible: impl Fn(&[usize]) -> bool,
+    ) -> Option<[usize; 2]> {
+        let x = |n: usize| self.coords[n];
+        let (t, b) = (x(tip.vertex), x(tip.behind));
+        let ahead = [t[0] - b[0], t[1] - b[1], t[2] - b[2]];
+        let (off, adj) = self.parent_cells();
+        let nv = self.cells.kind.n_vertices();
+        let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        let pn = norm(principal);
+        let mut best: Option<(f64, usize)> = None;
+        let mut seen = BTreeSet::new();
+        for &c in &adj[off[tip.vertex]..off[tip.vertex + 1]] {
+            for &m in &self.cells.nodes(c)[..nv] {
+                let q = self.parent(m);
+                if q == tip.vertex || !seen.insert(q) {
+                    continue;
+                }
+                let edge = [tip.vertex.min(q), tip.vertex.max(q)];
+                if self.crack.split.contains(&edge.to_vec())
+                    || self.cells_of_facet(&edge).len() != 2
+                    || !eligible(&edge)
+                {
+                    continue;
+                }
+                let xq = x(q);
+                let d = [xq[0] - t[0], xq[1] - t[1], xq[2] - t[2]];
+                if d[0] * ahead[0] + d[1] * ahead[1] + d[2] * ahead[2] <= 0.0 {
+                    continue;
+                }
+                // |cos| between the edge and the principal direction: 0 for an edge normal to it
+                let cos = (d[0] * principal[0] + d[1] * principal[1] + d[2] * principal[2]).abs()
+                    / (norm(d) * pn);
+                if best.is_none_or(|(bc, bq)| cos < bc - 1e-12 || (cos <= bc + 1e-12 && q < bq)) {
+                    best = Some((cos, q));
+                }
+            }
+        }
+        best.map(|(_, q)| [tip.vertex, q])
     }
 
     /// Sorted parents of a facet's vertices.
@@ -450,5 +535,41 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("split already"), "{e}");
+    }
+
+    #[test]
+    fn tips_and_the_edge_a_tip_grows_into() {
+        let mut m = square_tri6(4, 4);
+        horizontal_crack(&mut m, 4, 2, 1, 3);
+        let tips = m.crack_tips();
+        assert_eq!(
+            tips,
+            vec![
+                super::CrackTip {
+                    vertex: v(4, 1, 2),
+                    behind: v(4, 2, 2)
+                },
+                super::CrackTip {
+                    vertex: v(4, 3, 2),
+                    behind: v(4, 2, 2)
+                },
+            ]
+        );
+        // opening against a vertical principal stress: the right tip goes on along y = 0.5
+        let right = tips[1];
+        assert_eq!(
+            m.growth_facet(&right, [0.0, 1.0, 0.0], |_| true),
+            Some([v(4, 3, 2), v(4, 4, 2)])
+        );
+        // against a principal stress along x the crack turns: the tip at (3, 2) has edges up and
+        // down (vertical) and a diagonal; the vertical ones point sideways (not ahead), so the
+        // diagonal of the structured mesh is taken
+        let turned = m.growth_facet(&right, [1.0, 0.0, 0.0], |_| true).unwrap();
+        assert_ne!(turned[1], v(4, 4, 2));
+        // a path restriction that refuses everything leaves no edge
+        assert_eq!(m.growth_facet(&right, [0.0, 1.0, 0.0], |_| false), None);
+        // after growing to the boundary x = 1 that tip is gone (the vertex there is a mouth)
+        horizontal_crack(&mut m, 4, 2, 3, 4);
+        assert_eq!(m.crack_tips(), vec![tips[0]]);
     }
 }

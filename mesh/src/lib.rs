@@ -26,7 +26,7 @@ mod msh;
 pub mod partition;
 
 pub use cell::CellKind;
-pub use crack::{CrackFace, SplitReport};
+pub use crack::{CrackFace, CrackTip, SplitReport};
 pub use dofmap::{DofMap, Field, Support};
 pub use error::{MeshError, Result};
 pub use mesh::{Cells, Group, GroupStats, GroupTarget, Mesh, MeshStats};
