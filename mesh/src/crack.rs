@@ -235,7 +235,7 @@ impl Mesh {
                     continue;
                 }
                 let edge = [tip.vertex.min(q), tip.vertex.max(q)];
-                if self.crack.split.contains(&edge.to_vec())
+                if self.crack.split.contains(edge.as_slice())
                     || self.cells_of_facet(&edge).len() != 2
                     || !eligible(&edge)
                 {
