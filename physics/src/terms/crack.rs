@@ -1,8 +1,11 @@
 //! Crack terms on the interface elements ([`crate::assembly::InterfaceTerm`]): the cohesive law
-//! of [`crate::kernels::cohesive`] with its history, and the fluid pressure on the lips.
+//! of [`crate::kernels::cohesive`] with its history, the fluid pressure on the lips (prescribed,
+//! or the pore-pressure field), and the crack-channel storage and cubic-law flow of
+//! [`crate::kernels::crack_flow`] on the shared pressure field.
 
 use crate::assembly::{InterfaceJacobian, InterfacePoint, InterfaceResidual, InterfaceTerm};
 use crate::kernels::cohesive::{response, CohesiveHistory};
+use crate::kernels::crack_flow;
 use crate::materials::CohesiveLaw;
 
 /// The cohesive traction (and contact with friction when the lips close) of `law`, from the
@@ -57,4 +60,192 @@ impl<F: Fn(&[f64; 3]) -> f64> InterfaceTerm for LipPressure<F> {
         r.traction[0] -= (self.pressure)(&p.x);
     }
     fn jacobian(&self, _p: &InterfacePoint, _j: &mut InterfaceJacobian) {}
+}
+
+/// The pore-pressure field pushing on both lips: t_n = -p (Pa), the crack fluid being the same
+/// continuous pressure as the matrix's.
+#[derive(Copy, Clone, Debug, Default)]
+pub struct FluidOnLips;
+
+impl InterfaceTerm for FluidOnLips {
+    fn residual(&self, p: &InterfacePoint, r: &mut InterfaceResidual) {
+        r.traction[0] -= p.now.pressure;
+    }
+    fn jacobian(&self, _p: &InterfacePoint, j: &mut InterfaceJacobian) {
+        j.traction_p[0] -= 1.0;
+    }
+}
+
+/// Fluid stored in the crack channel (m/s per unit crack area): the opening rate and the fluid
+/// compressibility, (w - w_n)/dt + (w/K_w)(p - p_n)/dt ([`crate::kernels::crack_flow`]). Needs
+/// the state at t_n (a transient assembly); adds nothing in a stationary one.
+#[derive(Copy, Clone, Debug)]
+pub struct ChannelStorage {
+    /// Fluid bulk modulus K_w (Pa).
+    pub fluid_modulus: f64,
+}
+
+impl InterfaceTerm for ChannelStorage {
+    fn residual(&self, p: &InterfacePoint, r: &mut InterfaceResidual) {
+        if let Some((prev, step)) = p.previous {
+            let (now, dt) = (p.now, step.dt());
+            r.f0 += crack_flow::f0_storage(
+                now.opening,
+                prev.opening,
+                now.pressure,
+                prev.pressure,
+                self.fluid_modulus,
+                dt,
+            );
+        }
+    }
+    fn jacobian(&self, p: &InterfacePoint, j: &mut InterfaceJacobian) {
+        if let Some((prev, step)) = p.previous {
+            let (now, dt, k) = (p.now, step.dt(), self.fluid_modulus);
+            j.f0_jump[0] +=
+                crack_flow::f0_storage_dw(now.opening, now.pressure, prev.pressure, k, dt);
+            j.f0_p += crack_flow::f0_storage_dp(now.opening, k, dt);
+        }
+    }
+}
+
+/// Flow along the crack channel by the cubic law (m^2/s): f1 = C(w) (theta dp/ds + (1 - theta)
+/// dp_n/ds), C = max(w, w_min)^3/(12 mu_w) at t_{n+1} ([`crate::kernels::crack_flow`]).
+#[derive(Copy, Clone, Debug)]
+pub struct ChannelFlow {
+    /// Fluid viscosity mu_w (Pa s).
+    pub viscosity: f64,
+    /// Smallest aperture the channel conducts with (m), so that closed and fresh interface
+    /// elements stay conductive.
+    pub min_aperture: f64,
+}
+
+impl ChannelFlow {
+    fn theta_and_previous(p: &InterfacePoint) -> (f64, f64) {
+        match p.previous {
+            Some((prev, step)) => (step.theta(), prev.dp_ds),
+            None => (1.0, p.now.dp_ds),
+        }
+    }
+}
+
+impl InterfaceTerm for ChannelFlow {
+    fn residual(&self, p: &InterfacePoint, r: &mut InterfaceResidual) {
+        let (theta, dp_n) = Self::theta_and_previous(p);
+        let c = crack_flow::conductivity(p.now.opening, self.viscosity, self.min_aperture);
+        r.f1 += crack_flow::f1(c, theta, p.now.dp_ds, dp_n);
+    }
+    fn jacobian(&self, p: &InterfacePoint, j: &mut InterfaceJacobian) {
+        let (theta, dp_n) = Self::theta_and_previous(p);
+        let w = p.now.opening;
+        let c = crack_flow::conductivity(w, self.viscosity, self.min_aperture);
+        let dc = crack_flow::conductivity_dw(w, self.viscosity, self.min_aperture);
+        j.f1_grad += crack_flow::f1_dgrad(c, theta);
+        j.f1_jump[0] += crack_flow::f1(dc, theta, p.now.dp_ds, dp_n);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::assembly::{
+        assemble_interface_jacobian, assemble_interface_residual, CellDofs, DenseMatrix, Field,
+        InterfaceFields, InterfaceQuadrature, InterfaceSet, Interleaved, TimeLevel, TimeStep,
+    };
+    use crate::fe::CellKind;
+    use crate::materials::{CohesiveLaw, CohesiveParameters};
+
+    struct PDofs;
+    impl CellDofs for PDofs {
+        fn cell_dofs(&self, _e: usize, nodes: &[usize], _nc: usize, dofs: &mut [usize]) {
+            for (d, &n) in dofs.iter_mut().zip(nodes) {
+                *d = 12 + n;
+            }
+        }
+    }
+
+    /// The crack terms together (cohesive softening, fluid on the lips, storage, cubic-law
+    /// flow) on one tilted line3 element: the assembled Jacobian is the derivative of the
+    /// assembled residual.
+    #[test]
+    fn crack_terms_jacobian_matches_finite_differences() {
+        let (a, b, m) = ([0.1, 0.2, 0.0], [0.7, 0.5, 0.0], [0.4, 0.35, 0.0]);
+        let coords = vec![a, b, m, a, b, m];
+        let law = CohesiveLaw::new(CohesiveParameters {
+            tensile_strength: 1e6,
+            fracture_energy: 100.0,
+            mixed_mode_weight: 1.0,
+            initial_opening: None,
+            normal_penalty: 1e13,
+            shear_penalty: 1e13,
+            friction: 0.6,
+            cohesion: 0.0,
+        })
+        .unwrap();
+        let history = vec![law.fresh_history(); 3];
+        let cohesive = CohesiveTraction::new(&law, &history);
+        let storage = ChannelStorage { fluid_modulus: 2e9 };
+        let flow = ChannelFlow {
+            viscosity: 1e-3,
+            min_aperture: 1e-6,
+        };
+        let terms: [&dyn InterfaceTerm; 4] = [&cohesive, &FluidOnLips, &storage, &flow];
+        // openings of 2e-5 .. 6e-5 m (softening branch: d_c = 2e-4 m), along the normal
+        let l = (0.45f64).sqrt();
+        let n = [-0.3 / l, 0.6 / l];
+        let mut state = vec![0.0; 14];
+        for (k, w) in [2e-5, 6e-5, 4e-5].iter().enumerate() {
+            state[2 * k] = w * n[0] + 1e-6;
+            state[2 * k + 1] = w * n[1];
+        }
+        state[12] = 2e6;
+        state[13] = 1.5e6;
+        let mut prev = vec![0.0; 14];
+        prev[12] = 1e6;
+        prev[13] = 1e6;
+        let tl = || {
+            Some(TimeLevel::new(
+                &prev,
+                TimeStep::backward_euler(0.1).unwrap(),
+            ))
+        };
+        let set = InterfaceSet {
+            coords: &coords,
+            kind: CellKind::Line3,
+            plus: &[0, 1, 2],
+            minus: &[3, 4, 5],
+            faces: &[0],
+            quadrature: InterfaceQuadrature::NewtonCotes,
+        };
+        let fields = InterfaceFields {
+            u: Field::vector(2, &Interleaved),
+            p: Some(Field::vertex_scalar(&PDofs)),
+        };
+        let r = |x: &Vec<f64>| {
+            let mut r = vec![0.0; 14];
+            assemble_interface_residual(&set, fields, x, tl(), &terms, &mut r).unwrap();
+            r
+        };
+        let mut k = DenseMatrix::zeros(14, 14);
+        assemble_interface_jacobian(&set, fields, &state, tl(), &terms, &mut k).unwrap();
+        for col in 0..14 {
+            // steps small against the openings (1e-10 m of >= 2e-5 m: no branch change) and
+            // the pressures (1 Pa of 1e6 Pa); central differences of smooth branches leave
+            // truncation ~ h^2 |R'''| far below 1e-6 of each row's largest entry
+            let h = if col < 12 { 1e-10 } else { 1.0 };
+            let (mut xp, mut xm) = (state.clone(), state.clone());
+            xp[col] += h;
+            xm[col] -= h;
+            let (rp, rm) = (r(&xp), r(&xm));
+            for row in 0..14 {
+                let fd = (rp[row] - rm[row]) / (2.0 * h);
+                let scale = (0..14).map(|c| k.get(row, c).abs()).fold(0.0, f64::max);
+                assert!(
+                    (fd - k.get(row, col)).abs() <= 1e-6 * scale,
+                    "row {row} col {col}: fd {fd:e} analytic {:e}",
+                    k.get(row, col)
+                );
+            }
+        }
+    }
 }
