@@ -591,8 +591,13 @@ fn choices_list_the_allowed() {
         "[physics] plane",
         &["\"strain\""],
     );
-    let text = full_with("kind = \"lame\"", "kind = \"sneddon\"");
-    expect_error(&text, line_of(&text, "kind"), "[exact] kind", &["\"lame\""]);
+    let text = full_with("kind = \"lame\"", "kind = \"griffith\"");
+    expect_error(
+        &text,
+        line_of(&text, "kind"),
+        "[exact] kind",
+        &["\"lame\"", "\"sneddon\""],
+    );
 }
 
 #[test]

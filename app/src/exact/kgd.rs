@@ -40,11 +40,13 @@
 //!   C = Gamma(5/3)/(2 sqrt(pi) Gamma(7/6)) = 2^(7/3) pi/(3 Gamma(1/3)^3) = 0.2745008.
 //! ```
 //!
-//! These are the hypergeometric pressure terms of Adachi & Detournay 2002; the constants here
-//! come from the derivation, which the unit tests check by evaluating the elasticity integral
-//! numerically. Near the tip the first term is singular: Pibar ~ -(1/3) (1-rho^2)^(-1/3) (the
-//! suction of a viscosity-dominated tip; evaluated there through the 1 - rho^2 transformation
-//! of 2F1, whose coefficients reduce to elementary ones). At the inlet Pibar(0) = 0.546875 and
+//! (The same hypergeometric form as the pressure terms of Adachi & Detournay 2002, as far as
+//! recalled; not checked against the paper.) The constants here come from the derivation, which
+//! the unit tests check against the elasticity integral evaluated numerically (to 1e-15) and
+//! against zero stress intensity and Betti reciprocity. Near the tip the first term is
+//! singular: Pibar ~ -(1/3) (1-rho^2)^(-1/3) (the suction of a viscosity-dominated tip;
+//! evaluated there through the 1 - rho^2 transformation of 2F1, whose coefficients reduce to
+//! elementary ones). At the inlet Pibar(0) = 0.546875 and
 //! the kink -pi B |rho| carries the injected flux.
 //!
 //! The approximate solution is not exactly conservative: with the quoted constants the volume
@@ -131,7 +133,8 @@ fn pressure_five_thirds(q: f64, y: f64) -> f64 {
 }
 
 /// The logarithmic opening term 4 sqrt(1-rho^2) + 2 rho^2 ln((1 - r)/(1 + r)), r = sqrt(1-rho^2),
-/// at q = |rho|, y = 1 - rho^2. It equals 4 r - 4 (1 - r^2) artanh(r) = sum_{k>=1} 8 r^(2k+1)/(4k^2-1),
+/// at q = |rho|, y = 1 - rho^2. It equals 4 r - 4 (1 - r^2) artanh(r)
+/// = sum_{k>=1} 8 r^(2k+1)/(4k^2-1),
 /// summed near the tips (r < 0.1) where the O(r) terms cancel; elsewhere it is evaluated as
 /// 4 r + 4 rho^2 (ln|rho| - ln(1 + r)), which avoids the cancellation in 1 - r.
 fn log_term(q: f64, y: f64) -> f64 {
@@ -436,7 +439,8 @@ mod tests {
         // Q0 x 16: K_m / 2.
         let k16 = Kgd { rate: 16e-4, ..k };
         assert!((k16.toughness_number() - 0.5 * k.toughness_number()).abs() < 1e-12);
-        // K_IC = sqrt(E' G_f): E = 9.6 GPa, nu = 0.2 -> E' = 10 GPa; G_f = 100 J/m^2 -> 1 MPa m^1/2.
+        // K_IC = sqrt(E' G_f): E = 9.6 GPa, nu = 0.2 -> E' = 10 GPa; G_f = 100 J/m^2
+        // -> 1 MPa m^1/2.
         let g = Kgd::from_fracture_energy(9.6e9, 0.2, 1e-3, 100.0, 1e-4);
         assert!((g.young_plane_strain - 1e10).abs() < 1e-3);
         assert!((g.toughness - 1e6).abs() < 1e-6);
@@ -511,7 +515,8 @@ mod tests {
         let (k, t) = (viscous(), 30.0);
         let w0 = k.m_epsilon(t) * k.m_length_scale(t) * GAMMA_M0 * 1.841_250_807_568_877;
         assert!((k.m_wellbore_opening(t) - w0).abs() < 1e-14 * w0);
-        // By hand: eps_m = (1e-2/(1e10 * 30))^(1/3) = 3.2183e-5, L_m = (1e10 * 1e-12 * 30^4/1e-2)^(1/6)
+        // By hand: eps_m = (1e-2/(1e10 * 30))^(1/3) = 3.2183e-5,
+        // L_m = (1e10 * 1e-12 * 30^4/1e-2)^(1/6)
         // = 30^(2/3) = 9.6549 m: l = 5.94741 m, w(0) = 3.2183e-5 * 9.6549 * 0.616 * 1.84125.
         assert!((k.m_half_length(t) - 0.616 * 30f64.powf(2.0 / 3.0)).abs() < 1e-12);
         assert!((k.m_half_length(t) - 5.947_41).abs() < 1e-5);
@@ -522,7 +527,7 @@ mod tests {
     fn m_vertex_tip_asymptote() {
         // Near the tip w -> 2^(1/3) 3^(5/6) (mu' V/E')^(1/3) (l - x)^(2/3), V = dl/dt = 2l/(3t)
         // (Desroches et al. 1994): A0 = sqrt(3) is that asymptote. The corrections are
-        // O((1 - rho)) and O((1 - rho)^(5/6)); at 1 - rho = 1e-6 they are < 2e-6.
+        // O((1 - rho)) and O((1 - rho)^(5/6)); at 1 - rho = 1e-6 about 2e-6.
         let (k, t) = (viscous(), 30.0);
         let l = k.m_half_length(t);
         let v = 2.0 * l / (3.0 * t);

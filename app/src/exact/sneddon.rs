@@ -69,7 +69,8 @@ impl Sneddon {
     /// Relative L2 error of a computed opening profile,
     ///
     /// ```text
-    ///   e = sqrt( int (w_h - w)^2 dx / int_{-a}^{a} w_max^2 dx ) = ||w_h - w||_2 / (w_max sqrt(2a)),
+    ///   e = sqrt( int (w_h - w)^2 dx / int_{-a}^{a} w_max^2 dx )
+    ///     = ||w_h - w||_2 / (w_max sqrt(2a)),
     /// ```
     ///
     /// from samples (x_i, w_h(x_i)) (m, m) in any order, e.g. the nodal openings along the crack.
