@@ -546,6 +546,7 @@ pub fn run(
         solution: None,
         errors: None,
         crack: None,
+        fracture: None,
         timings: vec![("time_loop".to_string(), start.elapsed().as_secs_f64())],
     })
 }

@@ -1991,12 +1991,12 @@ impl Doc<'_> {
             Some(f) => {
                 let span = f.span();
                 let f = self.fracture(f)?;
-                if model == Model::Biot {
+                if model == Model::Biot && f.lip_pressure.is_some() {
                     return Err(self.err(
                         &span,
-                        "[fracture]",
-                        "cracks in model = \"biot\" are not implemented yet: [fracture] works \
-                         with model = \"elasticity\" (pre-existing cracks under a lip_pressure)",
+                        "[fracture] lip_pressure",
+                        "in model = \"biot\" the lips carry the pore pressure field: \
+                         lip_pressure is for model = \"elasticity\"",
                     ));
                 }
                 Some(f)

@@ -3,11 +3,16 @@
 
 use crate::config::{Case, Fracture};
 use crate::discretization::Discretization;
-use crate::parallel::Fatal;
-use porofrac_mesh::Mesh;
-use porofrac_physics::assembly::{InterfaceQuadrature, InterfaceSet};
+use crate::parallel::{all_gather_f64, Fatal};
+use mpi::topology::SimpleCommunicator;
+use petsc::{InsertMode, Vector};
+use porofrac_mesh::{CrackTip, Mesh};
+use porofrac_physics::assembly::{InterfaceQuadrature, InterfaceSet, InterfaceTerm};
 use porofrac_physics::kernels::cohesive::CohesiveHistory;
-use porofrac_physics::materials::{CohesiveLaw, CohesiveParameters};
+use porofrac_physics::kernels::Tensor;
+use porofrac_physics::materials::{CohesiveLaw, CohesiveParameters, Poroelastic};
+use porofrac_physics::terms::{ChannelFlow, ChannelStorage, CohesiveTraction, FluidOnLips};
+use std::collections::BTreeSet;
 
 /// Splits the facets of every group of `[fracture] cracks` (in file order, each group's facets in
 /// mesh order), identically on every rank. A group with a boundary facet is an input error.
@@ -99,5 +104,295 @@ pub fn separated(law: &CohesiveLaw) -> CohesiveHistory {
     CohesiveHistory {
         d_max: law.critical_opening(),
         slip_plastic: 0.0,
+    }
+}
+
+/// The crack model of a poroelastic case: the cohesive law, the fluid in the channel and where
+/// cracks may grow.
+pub struct CrackModel {
+    /// The cohesive law of every interface element.
+    pub law: CohesiveLaw,
+    /// Tensile strength sigma_t of the Rankine criterion (Pa).
+    pub strength: f64,
+    /// Fluid bulk modulus in the channel (Pa).
+    pub fluid_modulus: f64,
+    /// Fluid viscosity in the channel (Pa s).
+    pub viscosity: f64,
+    /// Smallest conducting aperture (m).
+    pub min_aperture: f64,
+    /// The facets cracks may grow into (sorted parent vertices); `None`: every interior facet.
+    pub paths: Option<BTreeSet<Vec<usize>>>,
+    /// Most re-solves of one time station; reaching it is reported, never silent.
+    pub max_resolves: usize,
+}
+
+/// The interface terms of a [`CrackModel`] at one time station.
+pub struct CrackTerms<'a> {
+    cohesive: CohesiveTraction<'a>,
+    storage: ChannelStorage,
+    flow: ChannelFlow,
+}
+
+impl CrackTerms<'_> {
+    /// The terms, for the interface assembly.
+    pub fn list(&self) -> Vec<&dyn InterfaceTerm> {
+        vec![&self.cohesive, &FluidOnLips, &self.storage, &self.flow]
+    }
+}
+
+impl CrackModel {
+    /// The crack model of a case with `[fracture]` whose first material is `material`, on a
+    /// mesh whose shortest edge is `h_min` (m).
+    pub fn new(
+        case: &Case,
+        mesh: &Mesh,
+        material: &Poroelastic,
+        h_min: f64,
+    ) -> Result<Option<CrackModel>, Fatal> {
+        let Some(f) = &case.fracture else {
+            return Ok(None);
+        };
+        let young = material.drained().young();
+        let law = cohesive_law(case, f, young, h_min)?;
+        let paths = if f.paths.is_empty() {
+            None
+        } else {
+            let mut keys = BTreeSet::new();
+            for (name, _) in &f.paths {
+                let group = mesh.group(name).expect("groups were checked against the mesh");
+                for &facet in &group.entities {
+                    let mut k: Vec<usize> = mesh
+                        .facets
+                        .vertices(facet)
+                        .iter()
+                        .map(|&v| mesh.parent(v))
+                        .collect();
+                    k.sort_unstable();
+                    keys.insert(k);
+                }
+            }
+            Some(keys)
+        };
+        Ok(Some(CrackModel {
+            strength: f.tensile_strength,
+            fluid_modulus: material.fluid_modulus(),
+            viscosity: material.viscosity(),
+            // a thousandth of the cohesive law's critical opening: closed and fresh elements
+            // conduct, yet orders of magnitude below the open crack's w^3
+            min_aperture: 1e-3 * law.critical_opening(),
+            law,
+            paths,
+            max_resolves: 100,
+        }))
+    }
+
+    /// The terms with the cohesive history of the last accepted station.
+    pub fn terms<'a>(&'a self, history: &'a [CohesiveHistory]) -> CrackTerms<'a> {
+        CrackTerms {
+            cohesive: CohesiveTraction::new(&self.law, history),
+            storage: ChannelStorage {
+                fluid_modulus: self.fluid_modulus,
+            },
+            flow: ChannelFlow {
+                viscosity: self.viscosity,
+                min_aperture: self.min_aperture,
+            },
+        }
+    }
+}
+
+/// A tip and the stress the Rankine criterion reads there.
+#[derive(Copy, Clone, Debug)]
+pub struct TipStress {
+    /// The tip.
+    pub tip: CrackTip,
+    /// Maximum principal effective stress (Pa, tension positive) of the tip's sample.
+    pub sigma_1: f64,
+    /// Its direction (unit).
+    pub direction: [f64; 3],
+}
+
+/// The stress at every crack tip (collective), sampled the same way whatever the partition: the
+/// area-weighted mean of the cells' mean effective stress over the cells around the tip vertex
+/// that lie ahead of it (centroid on the far side of the tip from the crack: (c - tip) . (tip -
+/// behind) > 0; all of them if none does). Each rank evaluates its own cells with
+/// `effective_stress(cells)`; the samples are gathered and summed in cell order on every rank.
+pub fn tip_stresses(
+    world: &SimpleCommunicator,
+    disc: &Discretization,
+    effective_stress: impl Fn(&[usize]) -> Result<Vec<Tensor>, Fatal>,
+) -> Result<Vec<TipStress>, Fatal> {
+    let mesh = &disc.mesh;
+    let tips = mesh.crack_tips();
+    if tips.is_empty() {
+        return Ok(Vec::new());
+    }
+    let nv = mesh.cells.kind.n_vertices();
+    let centroid = |c: usize| {
+        let mut x = [0.0; 3];
+        for &n in mesh.cells.vertices(c) {
+            for d in 0..3 {
+                x[d] += mesh.coords[n][d] / nv as f64;
+            }
+        }
+        x
+    };
+    let area = |c: usize| {
+        let v = mesh.cells.vertices(c);
+        let (a, b, e) = (mesh.coords[v[0]], mesh.coords[v[1]], mesh.coords[v[2]]);
+        0.5 * ((b[0] - a[0]) * (e[1] - a[1]) - (e[0] - a[0]) * (b[1] - a[1])).abs()
+    };
+    // (tip, cell) of every fan cell, ahead ones flagged
+    let mut fan: Vec<(usize, usize, bool)> = Vec::new();
+    for (k, tip) in tips.iter().enumerate() {
+        let (t, b) = (mesh.coords[tip.vertex], mesh.coords[tip.behind]);
+        for c in 0..mesh.cells.len() {
+            if mesh.cells.vertices(c).iter().any(|&n| mesh.parent(n) == tip.vertex) {
+                let x = centroid(c);
+                let ahead = (0..3).map(|d| (x[d] - t[d]) * (t[d] - b[d])).sum::<f64>() > 0.0;
+                fan.push((k, c, ahead));
+            }
+        }
+    }
+    let mine: Vec<usize> = fan
+        .iter()
+        .filter(|f| disc.cell_part[f.1] == disc.rank)
+        .map(|f| f.1)
+        .collect();
+    let stress = effective_stress(&mine)?;
+    let mut local = Vec::with_capacity(mine.len() * 5);
+    for (c, s) in mine.iter().zip(&stress) {
+        local.extend([*c as f64, area(*c), s[0][0], s[1][1], s[0][1]]);
+    }
+    let all = all_gather_f64(world, &local);
+    let mut by_cell: std::collections::BTreeMap<usize, [f64; 4]> = Default::default();
+    for r in all.chunks_exact(5) {
+        by_cell.insert(r[0] as usize, [r[1], r[2], r[3], r[4]]);
+    }
+    let mut out = Vec::with_capacity(tips.len());
+    for (k, tip) in tips.iter().enumerate() {
+        let cells: Vec<&(usize, usize, bool)> = fan.iter().filter(|f| f.0 == k).collect();
+        let any_ahead = cells.iter().any(|f| f.2);
+        let (mut w, mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0, 0.0);
+        for f in cells.iter().filter(|f| f.2 || !any_ahead) {
+            let [a, xx, yy, xy] = by_cell[&f.1];
+            w += a;
+            sxx += a * xx;
+            syy += a * yy;
+            sxy += a * xy;
+        }
+        let (sxx, syy, sxy) = (sxx / w, syy / w, sxy / w);
+        let mean = 0.5 * (sxx + syy);
+        let radius = (0.25 * (sxx - syy).powi(2) + sxy * sxy).sqrt();
+        let angle = 0.5 * (2.0 * sxy).atan2(sxx - syy);
+        out.push(TipStress {
+            tip: *tip,
+            sigma_1: mean + radius,
+            direction: [angle.cos(), angle.sin(), 0.0],
+        });
+    }
+    Ok(out)
+}
+
+/// The facets to split: at each tip whose stress reaches the strength, the facet ahead most
+/// nearly normal to the principal direction (see [`Mesh::growth_facet`]), once each.
+pub fn rankine_splits(mesh: &Mesh, model: &CrackModel, stresses: &[TipStress]) -> Vec<Vec<usize>> {
+    let mut out: Vec<Vec<usize>> = Vec::new();
+    for s in stresses.iter().filter(|s| s.sigma_1 >= model.strength) {
+        let eligible = |edge: &[usize]| model.paths.as_ref().is_none_or(|p| p.contains(edge));
+        if let Some(edge) = mesh.growth_facet(&s.tip, s.direction, eligible) {
+            let e = edge.to_vec();
+            if !out.iter().any(|o| {
+                let (mut a, mut b) = (o.clone(), e.clone());
+                a.sort_unstable();
+                b.sort_unstable();
+                a == b
+            }) {
+                out.push(e);
+            }
+        }
+    }
+    out
+}
+
+/// `old_x` (numbered by `old`) in the numbering of `new`, the same mesh after more splits that
+/// made `copies` (`(new node, node copied)`, in order) into `new_x` (ghosts updated): a node keeps
+/// its values, a copy takes those of the node it was copied from, the pressure lives on the
+/// parents. Collective.
+pub fn transfer(
+    world: &SimpleCommunicator,
+    old: &Discretization,
+    new: &Discretization,
+    copies: &[(usize, usize)],
+    old_x: &Vector,
+    new_x: &mut Vector,
+) -> Result<(), Fatal> {
+    let all = all_gather_f64(world, &old_x.with_array(|a| a.to_vec())?);
+    let n_old = old.mesh.coords.len();
+    let mut origin: Vec<usize> = (0..new.mesh.coords.len()).collect();
+    for &(n, from) in copies {
+        origin[n] = if from < n_old { from } else { origin[from] };
+    }
+    let owned = new.dofs.owned_range(new.rank);
+    let (mut rows, mut vals) = (Vec::new(), Vec::new());
+    for &n in new.dofs.owned_nodes(new.rank) {
+        for (fi, f) in new.dofs.fields().iter().enumerate() {
+            for c in 0..f.ncomp {
+                if let (Some(d), Some(od)) = (new.dofs.dof(fi, n, c), old.dofs.dof(fi, origin[n], c)) {
+                    if owned.contains(&d) {
+                        rows.push(d);
+                        vals.push(all[od]);
+                    }
+                }
+            }
+        }
+    }
+    new_x.set_values(&rows, &vals, InsertMode::Insert)?;
+    new_x.assemble()?;
+    new_x.ghost_update()?;
+    Ok(())
+}
+
+/// Checks that an injection point `x` (m) of a case with cracks is a vertex on a crack or a crack
+/// path (the wellbore feeds the crack): an input error at `loc` otherwise, naming the nearest
+/// such vertex.
+pub fn check_injection(
+    case: &Case,
+    mesh: &Mesh,
+    loc: &crate::config::Loc,
+    x: &[f64; 3],
+) -> Result<(), Fatal> {
+    let Some(f) = &case.fracture else {
+        return Ok(());
+    };
+    let mut nodes: BTreeSet<usize> = BTreeSet::new();
+    for (name, _) in f.cracks.iter().chain(&f.paths) {
+        let group = mesh.group(name).expect("groups were checked against the mesh");
+        for &facet in &group.entities {
+            nodes.extend(mesh.facets.vertices(facet).iter().map(|&v| mesh.parent(v)));
+        }
+    }
+    let tol = 1e-9 * mesh.stats().max_edge.max(f64::MIN_POSITIVE);
+    let dist = |n: usize| {
+        let y = mesh.coords[n];
+        ((y[0] - x[0]).powi(2) + (y[1] - x[1]).powi(2) + (y[2] - x[2]).powi(2)).sqrt()
+    };
+    let nearest = nodes.iter().copied().min_by(|&a, &b| dist(a).total_cmp(&dist(b)));
+    match nearest {
+        Some(n) if dist(n) <= tol => Ok(()),
+        Some(n) => {
+            let y = mesh.coords[n];
+            Err(Fatal::input(case.error_at(
+                loc,
+                format!(
+                    "source point ({}, {}) is not on a crack or crack path: with [fracture] an injection feeds the crack and must sit on a vertex of a [fracture] cracks or paths group (the nearest is ({}, {}), {:.3e} m away)",
+                    x[0], x[1], y[0], y[1], dist(n)
+                ),
+            )))
+        }
+        None => Err(Fatal::input(case.error_at(
+            loc,
+            "with [fracture] an injection feeds the crack: give [fracture] cracks or paths groups for it to sit on",
+        ))),
     }
 }

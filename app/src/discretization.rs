@@ -28,14 +28,26 @@ impl Discretization {
     pub fn new(world: &SimpleCommunicator, mesh: Mesh, fields: Vec<Field>) -> Result<Self, Fatal> {
         let nranks = world.size() as usize;
         let cell_part = agree(world, partition_cells(&mesh, nranks).map_err(Fatal::input))?;
+        Ok(Discretization::with_partition(world, mesh, cell_part, fields))
+    }
+
+    /// Numbers the DOFs of `fields` on `mesh` with a given cell partition (a mesh whose cracks
+    /// grew keeps the partition of its cells).
+    pub fn with_partition(
+        world: &SimpleCommunicator,
+        mesh: Mesh,
+        cell_part: Vec<usize>,
+        fields: Vec<Field>,
+    ) -> Self {
+        let nranks = world.size() as usize;
         let dofs = DofMap::new(&mesh, &cell_part, nranks, fields);
-        Ok(Discretization {
+        Discretization {
             mesh,
             cell_part,
             dofs,
             rank: world.rank() as usize,
             nranks,
-        })
+        }
     }
 
     /// Indices of the cells this rank assembles.

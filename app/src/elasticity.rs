@@ -315,6 +315,7 @@ pub fn run(
         solution: Some(solution),
         errors,
         crack,
+        fracture: None,
         timings: timer.0,
     })
 }

@@ -80,3 +80,27 @@ pub fn abort_all_ranks_on_panic() {
         }
     }));
 }
+
+/// Every rank's `local` values, concatenated in rank order, on every rank. Collective.
+pub fn all_gather_f64(world: &SimpleCommunicator, local: &[f64]) -> Vec<f64> {
+    use mpi::datatype::PartitionMut;
+    use mpi::Count;
+    let n = world.size() as usize;
+    let mut counts = vec![0 as Count; n];
+    world.all_gather_into(&(local.len() as Count), &mut counts[..]);
+    let displs: Vec<Count> = counts
+        .iter()
+        .scan(0, |acc, &c| {
+            let d = *acc;
+            *acc += c;
+            Some(d)
+        })
+        .collect();
+    let total: Count = counts.iter().sum();
+    let mut all = vec![0.0f64; total as usize];
+    {
+        let mut partition = PartitionMut::new(&mut all[..], counts, &displs[..]);
+        world.all_gather_varcount_into(local, &mut partition);
+    }
+    all
+}

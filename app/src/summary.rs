@@ -97,6 +97,8 @@ pub struct Report {
     pub errors: Option<ErrorReport>,
     /// The cracks, when the case has any.
     pub crack: Option<CrackReport>,
+    /// Crack growth of a poroelastic run: splits per step, the fluid volume balance.
+    pub fracture: Option<serde_json::Value>,
     /// Wall time per phase on this rank, s.
     pub timings: Vec<(String, f64)>,
 }
@@ -115,6 +117,8 @@ struct Summary<'a> {
     errors: &'a Option<ErrorReport>,
     #[serde(skip_serializing_if = "Option::is_none")]
     crack: &'a Option<CrackReport>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    fracture: &'a Option<serde_json::Value>,
     /// Wall time per phase, the maximum over ranks, s.
     wall_time_s: serde_json::Map<String, serde_json::Value>,
 }
@@ -147,6 +151,7 @@ pub fn write(
             solution: &report.solution,
             errors: &report.errors,
             crack: &report.crack,
+            fracture: &report.fracture,
             wall_time_s,
         };
         let path = out_dir.join("summary.json");
