@@ -22,7 +22,7 @@
 
 use mpi::traits::*;
 use petsc::Petsc;
-use porofrac::output::{CellType, OutputError, Writer};
+use porofrac::output::{CellType, CrackGrid, OutputError, Writer};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -309,6 +309,22 @@ fn fault_checks(world: &mpi::topology::SimpleCommunicator, petsc: &Petsc, dir: &
         assert!(err.to_string().contains("differ"), "rank {rank}: {err}");
     }
     w.point_field("p", 1, &vec![rank as f64; nn]).unwrap();
+    // A crack grid on rank 0 only: an error everywhere, not a deadlock; then one on every rank
+    // (rank 0's line3 cell only).
+    let lip = [[0.0, 0.5, 0.0], [0.5, 0.5, 0.0], [0.25, 0.5, 0.0]];
+    let n_lip = if rank == 0 { 3 } else { 0 };
+    let opening = [1e-3];
+    let fields = [("opening", 1, &opening[..n_lip / 3])];
+    let grid = CrackGrid {
+        coords: &lip[..n_lip],
+        nodes_per_cell: 3,
+        cell_fields: &fields,
+    };
+    if size > 1 {
+        let err = w.crack_grid((rank == 0).then_some(&grid)).unwrap_err();
+        assert!(err.to_string().contains("differ"), "rank {rank}: {err}");
+    }
+    w.crack_grid(Some(&grid)).unwrap();
     w.end_step().unwrap();
     // The index cannot be replaced: every rank gets the error, the old index stays.
     let squatter = dir.join("faults.xdmf.tmp");

@@ -1,36 +1,45 @@
 //! Biot poroelasticity driver: Taylor-Hood u (P2) - p (P1), theta time stepping, one PETSc SNES
-//! solve per time step (the problem is linear: one Newton step), output and history per step.
+//! solve per time step (without cracks the problem is linear: one Newton step), output and
+//! history per step; with `[fracture]`, cohesive cracks filled by the pore fluid that grow by the
+//! Rankine criterion, several elements per step if need be (see [`run`]).
 //!
 //! At each step, with the Dirichlet values of t_{n+1} put into the iterate, SNES solves
 //! R(x; x_n) = 0, where R is assembled from one pointwise term per PDE term (physics::terms) and
 //! constrained rows read x_i - g_i (their columns eliminated so du = 0 there).
 
 use crate::config::{Case, FluidBcKind, SourceAt};
+use crate::crack::{self, tip_stresses, CrackModel, Lips};
 use crate::discretization::{Discretization, MeshEntities};
 use crate::history::History;
 use crate::parallel::{agree, Fatal};
 use crate::probes::{self, find_cell, ProbeDofs};
 use crate::progress::Progress;
 use crate::regions::{constraints, displacement_loads, gravity, owned_facets, per_cell};
-use crate::results::Results;
+use crate::results::{CrackGrid, Results};
 use crate::solver;
 use crate::state::{LocalValues, MatSink, VecSink};
 use crate::summary::{MeshReport, Report, SolverReport};
+use mpi::collective::SystemOperation;
 use mpi::topology::SimpleCommunicator;
+use mpi::traits::*;
 use petsc::{IndexSet, InsertMode, Matrix, Petsc, Snes, Vector};
 use porofrac_mesh::{Field as MeshField, Mesh, Support};
 use porofrac_physics::assembly::{
-    assemble_boundary_residual, assemble_jacobian, assemble_residual, ByNode, CellSet, FacetSet,
-    Field, TimeLevel, TimeStep, VolumeTerm,
+    assemble_boundary_residual, assemble_interface_jacobian, assemble_interface_residual,
+    assemble_jacobian, assemble_residual, visit_interface_points, ByNode, CellSet, DofValues,
+    FacetSet, Field, InterfaceFields, InterfaceTerm, TimeLevel, TimeStep, VolumeTerm,
 };
 use porofrac_physics::fe::{FacetTabulation, Tabulation};
+use porofrac_physics::kernels::cohesive::{response, CohesiveHistory};
 use porofrac_physics::kernels::elasticity::von_mises;
+use porofrac_physics::kernels::Tensor;
 use porofrac_physics::materials::{
     Biot, Elastic, Permeability, Poroelastic, PoroelasticParameters,
 };
 use porofrac_physics::terms::{
     cell_darcy_velocity, cell_poroelastic_stress, point_source_residual, BiotCoupling, BodyForce,
-    Darcy, Elasticity, FixedStress, FluidFlux, FluidSource, InitialStress, Storage, StrainRate,
+    ChannelStorage, Darcy, Elasticity, FixedStress, FluidFlux, FluidSource, InitialStress, Storage,
+    StrainRate,
 };
 use std::path::Path;
 use std::time::Instant;
@@ -65,10 +74,10 @@ fn poroelastic(m: &crate::config::Material) -> Result<Poroelastic, String> {
     .map_err(|e| e.to_string())
 }
 
-/// A point source located in its cell: the cell's vertex pressure DOFs and their weights.
+/// A point source located in its cell (the cell's vertex pressure DOFs carry it with the P1
+/// weights of `located`).
 struct PointSource {
     cell: usize,
-    dofs: Vec<usize>,
     located: porofrac_physics::fe::LocatedPoint,
     rate: f64,
     function: crate::config::TimeFunction,
@@ -107,7 +116,401 @@ fn group_measure(mesh: &Mesh, group: &porofrac_mesh::Group) -> Result<f64, Fatal
     Ok(total)
 }
 
+/// What the solve of one time step sees that does not depend on the mesh's cracks: the case, the
+/// volume terms (numbered by cell), the sources and the crack model.
+struct Model<'a> {
+    case: &'a Case,
+    dim: usize,
+    materials: &'a [Poroelastic],
+    volume_terms: Vec<&'a dyn VolumeTerm>,
+    fixed_stress: &'a dyn VolumeTerm,
+    sources: &'a [PointSource],
+    group_sources: &'a [GroupSource],
+    cracks: Option<&'a crack::CrackModel>,
+    /// Factor on the fluid mass-balance rows of the residual and the Jacobian (1 without
+    /// cracks), so that Newton's norms weigh both equations alike: a volume rate per node (m^2/s
+    /// in 2D) times E dt/h becomes a force per node (N/m) of the displacement error it reflects.
+    p_scale: f64,
+}
+
+/// Everything numbered by the DOF map: rebuilt when a crack grows.
+struct System {
+    disc: Discretization,
+    ghosts: Vec<usize>,
+    jac: Matrix,
+    /// The preconditioning matrix of the `fieldsplit` preset.
+    pre: Option<Matrix>,
+    /// The iterate (and, between steps, the state).
+    x: Vector,
+    is_u: IndexSet,
+    is_p: IndexSet,
+    lips: Lips,
+    probes: Vec<ProbeDofs>,
+    /// The pressure DOFs of each point source's cell.
+    source_dofs: Vec<Vec<usize>>,
+}
+
+impl System {
+    /// The DOF map, PETSc objects, crack lips and probes of `mesh` on the partition `cell_part`.
+    /// Collective.
+    fn new(
+        world: &SimpleCommunicator,
+        petsc: &Petsc,
+        case: &Case,
+        mesh: Mesh,
+        cell_part: Vec<usize>,
+        sources: &[PointSource],
+        with_preconditioner: bool,
+    ) -> Result<System, Fatal> {
+        let dim = mesh.dim;
+        let fields = vec![
+            MeshField::new("displacement", dim, Support::AllNodes),
+            MeshField::new("pressure", 1, Support::Vertices),
+        ];
+        let disc = Discretization::with_partition(world, mesh, cell_part, fields);
+        let (dofs, rank) = (&disc.dofs, disc.rank);
+        let ghosts = disc.ghosts();
+        let jac = disc.matrix(petsc, 1)?;
+        let pre = if with_preconditioner {
+            Some(disc.matrix(petsc, 1)?)
+        } else {
+            None
+        };
+        let x = disc.ghosted_vector(petsc, &ghosts)?;
+        let mut is_u = IndexSet::new_general(petsc, &dofs.field_owned_dofs(U, rank))?;
+        let is_p = IndexSet::new_general(petsc, &dofs.field_owned_dofs(P, rank))?;
+        // The u split (nodes of `dim` interlaced rows) carries the rigid-body near-null space,
+        // which PCFIELDSPLIT attaches to its sub-matrix for GAMG / BoomerAMG (DESIGN.md s.6).
+        is_u.set_block_size(dim)?;
+        is_u.compose_near_null_space(&disc.rigid_body_coordinates(petsc, U)?)?;
+        let probes = agree(world, probes::resolve(case, &disc, U, Some(P)))?;
+        let source_dofs = sources
+            .iter()
+            .map(|s| {
+                let mut pd = Vec::new();
+                dofs.cell_dofs(P, &disc.mesh, s.cell, &mut pd);
+                pd
+            })
+            .collect();
+        let lips = Lips::new(&disc);
+        Ok(System {
+            disc,
+            ghosts,
+            jac,
+            pre,
+            x,
+            is_u,
+            is_p,
+            lips,
+            probes,
+            source_dofs,
+        })
+    }
+
+    fn state(&self) -> Result<LocalValues, Fatal> {
+        Ok(LocalValues::new(&self.x, &self.ghosts)?)
+    }
+}
+
+/// The outcome of one attempt at a time step.
+struct Attempt {
+    /// SNES converged.
+    converged: bool,
+    newton: usize,
+    report: SolverReport,
+    /// The owned entries of the unconstrained residual at the solution, when asked for (the
+    /// reactions on the momentum rows, the fluid balance of the constrained pressure rows).
+    unconstrained: Option<Vec<f64>>,
+}
+
+/// Solves the step from `prev` (the state at t_n, in `sys`'s numbering) over `level` to time `t`
+/// (s) into `sys.x`. Collective. A SNES that does not converge is an [`Attempt`] with
+/// `converged = false`; a failing assembly or PETSc is an error.
+#[allow(clippy::too_many_arguments)]
+fn solve_step(
+    petsc: &Petsc,
+    model: &Model<'_>,
+    sys: &mut System,
+    prev: &LocalValues,
+    level: TimeStep,
+    t: f64,
+    history: &[CohesiveHistory],
+    residual_scale: &mut f64,
+    want_unconstrained: bool,
+) -> Result<Attempt, Fatal> {
+    let case = model.case;
+    let dim = model.dim;
+    let t_theta = t - (1.0 - level.theta()) * level.dt();
+    let System {
+        disc,
+        ghosts,
+        jac,
+        pre,
+        x,
+        is_u,
+        is_p,
+        lips,
+        source_dofs,
+        ..
+    } = sys;
+    let (mesh, dofs, rank) = (&disc.mesh, &disc.dofs, disc.rank);
+    let owned = dofs.owned_range(rank);
+    let owned_cells = disc.owned_cells();
+    let cells = MeshEntities::cells(mesh);
+    let facets = MeshEntities::facets(mesh);
+    let udofs = ByNode(|node, c| {
+        dofs.dof(U, node, c)
+            .expect("every node carries displacement")
+    });
+    let pdofs = ByNode(|node, _| dofs.dof(P, node, 0).expect("every vertex carries pressure"));
+    let fe_fields = [Field::vector(dim, &udofs), Field::vertex_scalar(&pdofs)];
+    let set = CellSet {
+        coords: &mesh.coords,
+        topology: &cells,
+        cells: &owned_cells,
+    };
+    let lip_set = lips.set(mesh);
+    let lip_fields = InterfaceFields {
+        u: fe_fields[U],
+        p: Some(fe_fields[P]),
+    };
+    let crack_terms = model.cracks.map(|c| c.terms(history));
+    let interface_terms: Vec<&dyn InterfaceTerm> =
+        crack_terms.as_ref().map(|t| t.list()).unwrap_or_default();
+    let interface_terms = interface_terms.as_slice();
+
+    // Boundary loads: tractions at t_{n+1} (momentum is taken there), fluxes at t_{n+theta}.
+    let mut loads = displacement_loads(case, disc, t);
+    let mut cell_sources = Vec::new();
+    for g in model.group_sources {
+        let density = g.rate * g.function.eval(t_theta) / g.measure;
+        if g.on_cells {
+            let cells = &mesh.group(&g.group).expect("checked").entities;
+            cell_sources.push(FluidSource::new(move |c, _| {
+                if cells.binary_search(&c).is_ok() {
+                    density
+                } else {
+                    0.0
+                }
+            }));
+        } else {
+            // Injection is an inflow: a negative outward flux.
+            loads.push((
+                owned_facets(disc, &g.group),
+                Box::new(FluidFlux::new(move |_, _| -density)),
+            ));
+        }
+    }
+    let mut step_terms = model.volume_terms.clone();
+    step_terms.extend(cell_sources.iter().map(|s| s as &dyn VolumeTerm));
+    for bc in &case.fluid_bcs {
+        if let FluidBcKind::FluidFlux(q) = bc.kind {
+            let q = q * bc.function.eval(t_theta);
+            loads.push((
+                owned_facets(disc, &bc.group),
+                Box::new(FluidFlux::new(move |_, _| q)),
+            ));
+        }
+    }
+    let (fixed, fixed_values) = constraints(case, disc, t);
+    x.set_values(&fixed, &fixed_values, InsertMode::Insert)?;
+    x.assemble()?;
+
+    // R(x) without the constrained rows replaced: on the momentum rows, internal minus external
+    // forces (what the reaction probes sum).
+    let unconstrained = |xk: &Vector, f: &mut Vector| -> Result<(), String> {
+        let e = |e: &dyn std::fmt::Display| e.to_string();
+        let state = LocalValues::new(xk, ghosts).map_err(|x| e(&x))?;
+        f.zero().map_err(|x| e(&x))?;
+        let tl = || Some(TimeLevel::new(prev, level));
+        let mut result =
+            assemble_residual(&set, &fe_fields, &state, tl(), &step_terms, &mut VecSink(f))
+                .map_err(|x| e(&x));
+        if result.is_ok() && !interface_terms.is_empty() {
+            result = assemble_interface_residual(
+                &lip_set,
+                lip_fields,
+                &state,
+                tl(),
+                interface_terms,
+                &mut VecSink(f),
+            )
+            .map_err(|x| e(&x));
+        }
+        for (mine, term) in &loads {
+            let fset = FacetSet {
+                coords: &mesh.coords,
+                topology: &facets,
+                facets: mine,
+            };
+            if result.is_ok() {
+                result = assemble_boundary_residual(
+                    &fset,
+                    &fe_fields,
+                    &state,
+                    &[term.as_ref()],
+                    &mut VecSink(f),
+                )
+                .map_err(|x| e(&x));
+            }
+        }
+        for (s, sd) in model.sources.iter().zip(source_dofs.iter()) {
+            if disc.cell_part[s.cell] == rank {
+                let vals = point_source_residual(s.rate * s.function.eval(t_theta), &s.located);
+                f.set_values(sd, &vals, InsertMode::Add)
+                    .map_err(|x| e(&x))?;
+            }
+        }
+        // Assembly is collective: every rank gets here, even after a local failure.
+        f.assemble().map_err(|x| e(&x))?;
+        result
+    };
+    let p_rows = dofs.field_owned_range(P, rank);
+    let p_scale = model.p_scale;
+    let residual = |xk: &Vector, f: &mut Vector| -> Result<(), String> {
+        let e = |e: &dyn std::fmt::Display| e.to_string();
+        unconstrained(xk, f)?;
+        let start = owned.start;
+        let xa = xk.with_array(|a| a.to_vec()).map_err(|x| e(&x))?;
+        f.with_array_mut(|fa| {
+            if p_scale != 1.0 {
+                for v in &mut fa[p_rows.start - start..p_rows.end - start] {
+                    *v *= p_scale;
+                }
+            }
+            for (&d, &gv) in fixed.iter().zip(&fixed_values) {
+                fa[d - start] = xa[d - start] - gv;
+            }
+        })
+        .map_err(|x| e(&x))
+    };
+    // The fixed-stress diagonal of the preconditioning matrix (it depends on dt only).
+    let fixed_stress_diagonal = match pre {
+        Some(_) => {
+            let mut d = x.duplicate()?;
+            d.zero()?;
+            let tl = Some(TimeLevel::new(prev, level));
+            let terms = [model.fixed_stress];
+            let assembled =
+                assemble_residual(&set, &fe_fields, prev, tl, &terms, &mut VecSink(&mut d));
+            d.assemble()?;
+            assembled.map_err(Fatal::runtime)?;
+            Some(d)
+        }
+        None => None,
+    };
+    let row_scale = if p_scale != 1.0 {
+        let mut l = x.duplicate()?;
+        l.set(1.0)?;
+        let start = owned.start;
+        l.with_array_mut(|a| {
+            for v in &mut a[p_rows.start - start..p_rows.end - start] {
+                *v = p_scale;
+            }
+        })?;
+        Some(l)
+    } else {
+        None
+    };
+    // The Jacobian, or with `diagonal` the preconditioning matrix, with the constraints imposed
+    // symmetrically (and the mass-balance rows scaled by p_scale).
+    let assemble_matrix =
+        |xk: &Vector, a: &mut Matrix, diagonal: Option<&Vector>| -> Result<(), String> {
+            let e = |e: &dyn std::fmt::Display| e.to_string();
+            let state = LocalValues::new(xk, ghosts).map_err(|x| e(&x))?;
+            a.zero_entries().map_err(|x| e(&x))?;
+            let tl = || Some(TimeLevel::new(prev, level));
+            let mut result = assemble_jacobian(
+                &set,
+                &fe_fields,
+                &state,
+                tl(),
+                &model.volume_terms,
+                &mut MatSink(a),
+            )
+            .map_err(|x| e(&x));
+            if result.is_ok() && !interface_terms.is_empty() {
+                result = assemble_interface_jacobian(
+                    &lip_set,
+                    lip_fields,
+                    &state,
+                    tl(),
+                    interface_terms,
+                    &mut MatSink(a),
+                )
+                .map_err(|x| e(&x));
+            }
+            a.assemble().map_err(|x| e(&x))?;
+            result?;
+            if let Some(d) = diagonal {
+                a.add_to_diagonal(d).map_err(|x| e(&x))?;
+            }
+            if let Some(l) = &row_scale {
+                a.scale_rows(l).map_err(|x| e(&x))?;
+            }
+            a.zero_rows_columns(&fixed, 1.0, None, None)
+                .map_err(|x| e(&x))
+        };
+    let jacobian = |xk: &Vector, a: &mut Matrix| assemble_matrix(xk, a, None);
+    // Newton stops once |F| falls below 1e-12 of the largest initial residual seen (the scale of
+    // the loads): the momentum and mass rows carry different units, and once the load is on, the
+    // initial residual of a step is many orders below it, while the round-off floor of the
+    // momentum rows grows with the internal forces (about 1e-13 of the load scale).
+    let mut f0 = x.duplicate()?;
+    residual(x, &mut f0).map_err(Fatal::runtime)?;
+    *residual_scale = residual_scale.max(f0.norm2()?);
+    let mut snes = Snes::new(petsc)?;
+    snes.set_tolerances(Some(1e-12 * *residual_scale), None, None, None, None)?;
+    snes.set_function(None, residual)?;
+    match pre.as_mut() {
+        None => snes.set_jacobian(jac, jacobian)?,
+        Some(pre) => snes.set_jacobian_with_preconditioner(jac, pre, |xk, a, p| {
+            jacobian(xk, a)?;
+            assemble_matrix(xk, p, fixed_stress_diagonal.as_ref())
+        })?,
+    }
+    snes.set_from_options()?;
+    {
+        let mut ksp = snes.ksp()?;
+        ksp.set_fieldsplit_is("u", is_u)?;
+        ksp.set_fieldsplit_is("p", is_p)?;
+    }
+    snes.solve(x)
+        .map_err(|e| Fatal::runtime(format!("t = {t:.6e} s: {e}")))?;
+    let ksp = snes.ksp()?;
+    let report = SolverReport {
+        ksp_type: ksp.ksp_type()?,
+        pc_type: ksp.pc_type()?,
+        iterations: snes.linear_iterations()?,
+        residual_norm: snes.function_norm()?,
+        converged_reason: snes.converged_reason()?,
+        reason: snes.reason_name()?,
+    };
+    let newton = snes.iterations()?;
+    drop(snes);
+    x.ghost_update()?;
+    let converged = report.converged_reason > 0;
+    let unconstrained = if want_unconstrained && converged {
+        unconstrained(x, &mut f0).map_err(Fatal::runtime)?;
+        Some(f0.with_array(|a| a.to_vec())?)
+    } else {
+        None
+    };
+    Ok(Attempt {
+        converged,
+        newton,
+        report,
+        unconstrained,
+    })
+}
+
 /// Solves the case's Biot problem over `[time]` and writes the time series. Collective.
+///
+/// With `[fracture]`, each time station is solved, the crack tips are checked against the
+/// Rankine criterion, violating tips are split and the same station is solved again from the
+/// state at t_n on the new mesh, until no tip violates it (DESIGN.md s.3): a crack may advance
+/// several elements within one step, and crack events never change the time step. A station
+/// whose Newton solve diverges is cut in halves (at most 8 times).
 pub fn run(
     world: &SimpleCommunicator,
     petsc: &Petsc,
@@ -118,20 +521,24 @@ pub fn run(
 ) -> Result<Report, Fatal> {
     let start = Instant::now();
     let time = case.time.as_ref().expect("model biot has [time]");
+    let mut mesh = mesh;
+    agree(world, crack::insert_cracks(case, &mut mesh))?;
     let dim = mesh.dim;
-    let fields = vec![
-        MeshField::new("displacement", dim, Support::AllNodes),
-        MeshField::new("pressure", 1, Support::Vertices),
-    ];
-    let disc = Discretization::new(world, mesh, fields)?;
-    let (mesh, dofs, rank) = (&disc.mesh, &disc.dofs, disc.rank);
-    let materials = agree(world, per_cell(case, mesh, poroelastic))?;
+    let h_min = mesh.stats().min_edge;
+    let nranks = world.size() as usize;
+    let cell_part = agree(
+        world,
+        porofrac_mesh::partition_cells(&mesh, nranks).map_err(Fatal::input),
+    )?;
+    let materials = agree(world, per_cell(case, &mesh, poroelastic))?;
+    let rank = world.rank() as usize;
     if rank == 0 && !quiet {
         println!(
             "porofrac: {}",
             materials[0].describe().replace('\n', "\n  ")
         );
     }
+    let cracks = agree(world, CrackModel::new(case, &mesh, &materials[0], h_min))?;
 
     // Point sources, located once (every rank finds the same cell; its owner adds the load), and
     // sources spread evenly over a group of facets (as an inflow) or cells (as a volume source).
@@ -144,7 +551,7 @@ pub fn run(
                 let group = mesh
                     .group(name)
                     .expect("groups were checked against the mesh");
-                let measure = agree(world, group_measure(mesh, group))?;
+                let measure = agree(world, group_measure(&mesh, group))?;
                 if measure.is_nan() || measure <= 0.0 || group.dim + 1 < mesh.dim {
                     return Err(Fatal::input(case.error_at(
                         &s.loc,
@@ -161,7 +568,7 @@ pub fn run(
                 continue;
             }
         };
-        let (cell, located) = find_cell(mesh, x).ok_or_else(|| {
+        let (cell, located) = find_cell(&mesh, x).ok_or_else(|| {
             Fatal::input(case.error_at(
                 &s.loc,
                 format!(
@@ -170,34 +577,18 @@ pub fn run(
                 ),
             ))
         })?;
-        let mut pd = Vec::new();
-        dofs.cell_dofs(P, mesh, cell, &mut pd);
+        if cracks.is_some() {
+            agree(world, crack::check_injection(case, &mesh, &s.loc, x))?;
+        }
         sources.push(PointSource {
             cell,
-            dofs: pd,
             located,
             rate: s.rate,
             function: s.function.clone(),
         });
     }
-    let probes = agree(world, probes::resolve(case, &disc, U, Some(P)))?;
-    let need_residual = probes::need_residual(&probes);
 
-    // Discretisation seen by the physics crate.
-    let owned_cells = disc.owned_cells();
-    let cells = MeshEntities::cells(mesh);
-    let facets = MeshEntities::facets(mesh);
-    let udofs = ByNode(|node, c| {
-        dofs.dof(U, node, c)
-            .expect("every node carries displacement")
-    });
-    let pdofs = ByNode(|node, _| dofs.dof(P, node, 0).expect("every vertex carries pressure"));
-    let fe_fields = [Field::vector(dim, &udofs), Field::vertex_scalar(&pdofs)];
-    let set = CellSet {
-        coords: &mesh.coords,
-        topology: &cells,
-        cells: &owned_cells,
-    };
+    // The volume terms, numbered by cell (a split renumbers no cell).
     let g = gravity(case);
     let mat = |c: usize| materials[c];
     let elastic = Elasticity::new(|c| materials[c].drained());
@@ -220,299 +611,299 @@ pub fn run(
     if initial.is_set() {
         volume_terms.push(&in_situ);
     }
-
-    // PETSc objects.
-    let owned = dofs.owned_range(rank);
-    let n_global = dofs.n_global();
-    let ghosts = disc.ghosts();
-    let mut jac = disc.matrix(petsc, 1)?;
-    let mut x = disc.ghosted_vector(petsc, &ghosts)?;
-    let mut is_u = IndexSet::new_general(petsc, &dofs.field_owned_dofs(U, rank))?;
-    let is_p = IndexSet::new_general(petsc, &dofs.field_owned_dofs(P, rank))?;
-    // The u split (nodes of `dim` interlaced rows) carries the rigid-body near-null space, which
-    // PCFIELDSPLIT attaches to its sub-matrix for GAMG / BoomerAMG (DESIGN.md s.6).
-    is_u.set_block_size(dim)?;
-    is_u.compose_near_null_space(&disc.rigid_body_coordinates(petsc, U)?)?;
-
-    // Initial state: u = 0, p from [initial].
-    let (p_rows, p_vals): (Vec<usize>, Vec<f64>) = dofs
-        .owned_nodes(rank)
-        .iter()
-        .filter_map(|&n| {
-            dofs.dof(P, n, 0)
-                .map(|d| (d, case.initial.pore_pressure_at(mesh.coords[n])))
-        })
-        .unzip();
-    x.set_values(&p_rows, &p_vals, InsertMode::Insert)?;
-    x.assemble()?;
-    x.ghost_update()?;
-
-    let mut results = Results::create(world, petsc, &disc, out_dir, &case.name)?;
-    let mut history = History::create(
-        world,
-        out_dir,
-        &case
-            .probes
-            .iter()
-            .map(|p| p.name.clone())
-            .collect::<Vec<_>>(),
-    )?;
-    let write_fields = |results: &mut Results, t: f64, state: &LocalValues| -> Result<(), Fatal> {
-        let stress = agree(
-            world,
-            cell_poroelastic_stress(
-                &set,
-                &fe_fields,
-                U,
-                P,
-                state,
-                mat,
-                initial.is_set().then_some(in_situ_state),
-            )
-            .map_err(Fatal::runtime),
-        )?;
-        let q = agree(
-            world,
-            cell_darcy_velocity(&set, &fe_fields, P, state, mat, g).map_err(Fatal::runtime),
-        )?;
-        let flat =
-            |f: &dyn Fn(&porofrac_physics::terms::PoroelasticStress) -> [[f64; 3]; 3]| -> Vec<f64> {
-                stress
-                    .iter()
-                    .flat_map(|s| f(s).into_iter().flatten())
-                    .collect()
-            };
-        let total = flat(&|s| s.total);
-        let effective = flat(&|s| s.effective);
-        let vm: Vec<f64> = stress.iter().map(|s| von_mises(&s.total)).collect();
-        let q: Vec<f64> = q.into_iter().flatten().collect();
-        results.write_step(
-            t,
-            &[("displacement", U, state), ("pressure", P, state)],
-            &[
-                ("stress", 9, &total),
-                ("effective_stress", 9, &effective),
-                ("von_mises", 1, &vm),
-                ("darcy_velocity", 3, &q),
-            ],
-        )
+    let fixed_stress = FixedStress::new(mat);
+    let model = Model {
+        case,
+        dim,
+        materials: &materials,
+        volume_terms,
+        fixed_stress: &fixed_stress,
+        sources: &sources,
+        group_sources: &group_sources,
+        cracks: cracks.as_ref(),
+        p_scale: match &cracks {
+            Some(_) => materials[0].drained().young() * time.dt / h_min,
+            None => 1.0,
+        },
     };
-    write_fields(&mut results, 0.0, &LocalValues::new(&x, &ghosts)?)?;
 
     solver::apply_options(
-        solver::LINEAR_NEWTON,
+        if cracks.is_some() {
+            solver::NONLINEAR_NEWTON
+        } else {
+            solver::LINEAR_NEWTON
+        },
         case.solver.preset.as_str(),
         &case.petsc_options(),
     )?;
-    // The preconditioning matrix of a Schur field split that takes its Schur preconditioner from
-    // the p-p block (the `fieldsplit` preset): the Jacobian plus the lumped fixed-stress term.
-    let fixed_stress = FixedStress::new(mat);
-    let mut preconditioner = if solver::schur_from_preconditioning_matrix()? {
-        Some(disc.matrix(petsc, 1)?)
-    } else {
-        None
+    let with_preconditioner = solver::schur_from_preconditioning_matrix()?;
+    let mut sys = System::new(
+        world,
+        petsc,
+        case,
+        mesh,
+        cell_part,
+        &sources,
+        with_preconditioner,
+    )?;
+    let need_residual = probes::need_residual(&sys.probes);
+
+    // Initial state: u = 0, p from [initial].
+    {
+        let (dofs, mesh) = (&sys.disc.dofs, &sys.disc.mesh);
+        let (p_rows, p_vals): (Vec<usize>, Vec<f64>) = dofs
+            .owned_nodes(rank)
+            .iter()
+            .filter_map(|&n| {
+                dofs.dof(P, n, 0)
+                    .filter(|_| mesh.parent(n) == n)
+                    .map(|d| (d, case.initial.pore_pressure_at(mesh.coords[n])))
+            })
+            .unzip();
+        sys.x.set_values(&p_rows, &p_vals, InsertMode::Insert)?;
+        sys.x.assemble()?;
+        sys.x.ghost_update()?;
+    }
+    let npts = sys.lips.set(&sys.disc.mesh).rule().len();
+    // Cohesive history per interface point; pre-existing cracks are fully separated.
+    let mut history: Vec<CohesiveHistory> = match &cracks {
+        Some(c) => vec![crack::separated(&c.law); sys.disc.mesh.crack_faces().len() * npts],
+        None => Vec::new(),
     };
+    // The tips the case starts with name the crack_length_<k> columns (k = 0, 1, ...).
+    let mut tips: Vec<usize> = sys
+        .disc
+        .mesh
+        .crack_tips()
+        .iter()
+        .map(|t| t.vertex)
+        .collect();
+    let injection_at = case.sources.iter().find_map(|s| match &s.at {
+        SourceAt::Point(x) => Some(*x),
+        SourceAt::Group(_) => None,
+    });
+
+    let mut results = Results::create(world, petsc, &sys.disc, out_dir, &case.name)?;
+    let mut columns: Vec<String> = Vec::new();
+    if cracks.is_some() {
+        if injection_at.is_some() {
+            columns.push("injection_pressure".into());
+        }
+        columns.push("crack_length".into());
+        columns.extend((0..tips.len()).map(|k| format!("crack_length_{k}")));
+        if injection_at.is_some() {
+            columns.push("mouth_opening".into());
+        }
+        columns.extend(["splits".into(), "resolves".into()]);
+    }
+    columns.extend(case.probes.iter().map(|p| p.name.clone()));
+    let mut history_csv = History::create(world, out_dir, &columns)?;
+    write_fields(world, &mut results, &model, &sys, &history, 0.0)?;
+
     let nsteps = (time.t_end / time.dt - 1e-9).ceil() as usize;
     let (mut newton_total, mut krylov_total) = (0usize, 0usize);
     let mut progress = Progress::new(rank, quiet, nsteps);
     let mut last = SolverReport::default();
-    // Newton stops once |F| falls below 1e-12 of the largest initial residual seen (the scale of
-    // the loads): the momentum and mass rows carry different units, and once the load is on, the
-    // initial residual of a step is many orders below it, while the round-off floor of the
-    // momentum rows grows with the internal forces (about 1e-13 of the load scale).
     let mut residual_scale = 0.0f64;
+    let mut balance = MassBalance::default();
+    let mut splits_per_step: Vec<usize> = Vec::new();
+    let mut capped_stations = 0usize;
+    let mut t_prev = 0.0;
+    // The state one accepted step back and that step's dt (runs with cracks).
+    let mut older: Option<(Vector, f64)> = None;
     for step in 1..=nsteps {
-        let t_prev = (step - 1) as f64 * time.dt;
-        let t = (step as f64 * time.dt).min(time.t_end);
-        let dt = t - t_prev;
-        let t_theta = t_prev + time.theta * dt;
-        let prev = LocalValues::new(&x, &ghosts)?;
-        let level = TimeStep::new(dt, time.theta).map_err(Fatal::input)?;
-
-        // Boundary loads: tractions at t_{n+1} (momentum is taken there), fluxes at t_{n+theta}.
-        let mut loads = displacement_loads(case, &disc, t);
-        let mut cell_sources = Vec::new();
-        for g in &group_sources {
-            let density = g.rate * g.function.eval(t_theta) / g.measure;
-            if g.on_cells {
-                let cells = &mesh.group(&g.group).expect("checked").entities;
-                cell_sources.push(FluidSource::new(move |c, _| {
-                    if cells.binary_search(&c).is_ok() {
-                        density
-                    } else {
-                        0.0
-                    }
-                }));
+        let t_station = (step as f64 * time.dt).min(time.t_end);
+        // The step in use: the station's, halved on each Newton failure, doubled back after each
+        // success (never past the station).
+        let mut cuts = 0usize;
+        let mut dt_sub = t_station - t_prev;
+        while t_prev < t_station * (1.0 - 1e-12) {
+            let dt = dt_sub.min(t_station - t_prev);
+            let t = if dt == t_station - t_prev {
+                t_station
             } else {
-                // Injection is an inflow: a negative outward flux.
-                loads.push((
-                    owned_facets(&disc, &g.group),
-                    Box::new(FluidFlux::new(move |_, _| -density)),
-                ));
+                t_prev + dt
+            };
+            let level = TimeStep::new(dt, time.theta).map_err(Fatal::input)?;
+            let mut prev_x = sys.x.duplicate()?;
+            prev_x.copy_from(&sys.x)?;
+            prev_x.ghost_update()?;
+            // The first guess: the state at t_n extrapolated linearly from t_{n-1} (Newton on
+            // the cubic law converges much faster from it than from the state at t_n).
+            if let Some((old, dt_old)) = &older {
+                sys.x.axpy(dt / dt_old, &prev_x)?;
+                sys.x.axpy(-dt / dt_old, old)?;
+                sys.x.ghost_update()?;
             }
-        }
-        let mut step_terms = volume_terms.clone();
-        step_terms.extend(cell_sources.iter().map(|s| s as &dyn VolumeTerm));
-        for bc in &case.fluid_bcs {
-            if let FluidBcKind::FluidFlux(q) = bc.kind {
-                let q = q * bc.function.eval(t_theta);
-                loads.push((
-                    owned_facets(&disc, &bc.group),
-                    Box::new(FluidFlux::new(move |_, _| q)),
-                ));
-            }
-        }
-        let (fixed, fixed_values) = constraints(case, &disc, t);
-        x.set_values(&fixed, &fixed_values, InsertMode::Insert)?;
-        x.assemble()?;
-
-        // R(x) without the constrained rows replaced: on the momentum rows, internal minus
-        // external forces (what the reaction probes sum).
-        let unconstrained = |xk: &Vector, f: &mut Vector| -> Result<(), String> {
-            let e = |e: &dyn std::fmt::Display| e.to_string();
-            let state = LocalValues::new(xk, &ghosts).map_err(|x| e(&x))?;
-            f.zero().map_err(|x| e(&x))?;
-            let tl = Some(TimeLevel::new(&prev, level));
-            let assembled =
-                assemble_residual(&set, &fe_fields, &state, tl, &step_terms, &mut VecSink(f));
-            let mut result = assembled.map_err(|x| e(&x));
-            for (mine, term) in &loads {
-                let fset = FacetSet {
-                    coords: &mesh.coords,
-                    topology: &facets,
-                    facets: mine,
+            let (mut resolves, mut splits) = (0usize, 0usize);
+            let (mut station_newton, mut station_krylov) = (0usize, 0usize);
+            let attempt = loop {
+                let prev = LocalValues::new(&prev_x, &sys.ghosts)?;
+                let attempt = solve_step(
+                    petsc,
+                    &model,
+                    &mut sys,
+                    &prev,
+                    level,
+                    t,
+                    &history,
+                    &mut residual_scale,
+                    need_residual || cracks.is_some(),
+                )?;
+                newton_total += attempt.newton;
+                krylov_total += attempt.report.iterations;
+                station_newton += attempt.newton;
+                station_krylov += attempt.report.iterations;
+                if !attempt.converged {
+                    break attempt;
+                }
+                let Some(cm) = &cracks else {
+                    break attempt;
                 };
-                if result.is_ok() {
-                    result = assemble_boundary_residual(
-                        &fset,
-                        &fe_fields,
-                        &state,
-                        &[term.as_ref()],
-                        &mut VecSink(f),
-                    )
-                    .map_err(|x| e(&x));
+                let stresses = tip_stresses(world, &sys.disc, |cells| {
+                    effective_stresses(&model, &sys, cells)
+                })?;
+                let split = crack::rankine_splits(&sys.disc.mesh, cm, &stresses);
+                if split.is_empty() {
+                    break attempt;
                 }
-            }
-            for s in sources.iter().filter(|s| disc.cell_part[s.cell] == rank) {
-                let vals = point_source_residual(s.rate * s.function.eval(t_theta), &s.located);
-                f.set_values(&s.dofs, &vals, InsertMode::Add)
-                    .map_err(|x| e(&x))?;
-            }
-            // Assembly is collective: every rank gets here, even after a local failure.
-            f.assemble().map_err(|x| e(&x))?;
-            result
-        };
-        let residual = |xk: &Vector, f: &mut Vector| -> Result<(), String> {
-            let e = |e: &dyn std::fmt::Display| e.to_string();
-            unconstrained(xk, f)?;
-            let start = owned.start;
-            let xa = xk.with_array(|a| a.to_vec()).map_err(|x| e(&x))?;
-            f.with_array_mut(|fa| {
-                for (&d, &gv) in fixed.iter().zip(&fixed_values) {
-                    fa[d - start] = xa[d - start] - gv;
+                if resolves == cm.max_resolves {
+                    capped_stations += 1;
+                    if rank == 0 {
+                        eprintln!(
+                            "porofrac: warning: t = {t:.6e} s: {} tips still violate the tensile strength after {resolves} re-solves of the station (the cap); going on",
+                            split.len()
+                        );
+                    }
+                    break attempt;
                 }
-            })
-            .map_err(|x| e(&x))
-        };
-        // The fixed-stress diagonal of the preconditioning matrix (it depends on dt only).
-        let fixed_stress_diagonal = match preconditioner {
-            Some(_) => {
-                let mut d = x.duplicate()?;
-                d.zero()?;
-                let tl = Some(TimeLevel::new(&prev, level));
-                let terms = [&fixed_stress as &dyn VolumeTerm];
-                let assembled =
-                    assemble_residual(&set, &fe_fields, &prev, tl, &terms, &mut VecSink(&mut d));
-                d.assemble()?;
-                assembled.map_err(Fatal::runtime)?;
-                Some(d)
-            }
-            None => None,
-        };
-        // The Jacobian, or with `diagonal` the preconditioning matrix, with the constraints
-        // imposed symmetrically.
-        let assemble_matrix =
-            |xk: &Vector, a: &mut Matrix, diagonal: Option<&Vector>| -> Result<(), String> {
-                let e = |e: &dyn std::fmt::Display| e.to_string();
-                let state = LocalValues::new(xk, &ghosts).map_err(|x| e(&x))?;
-                a.zero_entries().map_err(|x| e(&x))?;
-                let tl = Some(TimeLevel::new(&prev, level));
-                let result =
-                    assemble_jacobian(&set, &fe_fields, &state, tl, &volume_terms, &mut MatSink(a))
-                        .map_err(|x| e(&x));
-                a.assemble().map_err(|x| e(&x))?;
-                result?;
-                if let Some(d) = diagonal {
-                    a.add_to_diagonal(d).map_err(|x| e(&x))?;
+                // Split, rebuild, and solve the station again from the state at t_n.
+                let mut mesh = sys.disc.mesh.clone();
+                let report = agree(world, mesh.split_facets(&split).map_err(Fatal::runtime))?;
+                for (k, tip) in tips.iter_mut().enumerate() {
+                    let _ = k;
+                    if let Some(e) = split.iter().find(|e| e.contains(tip)) {
+                        *tip = if e[0] == *tip { e[1] } else { e[0] };
+                    }
                 }
-                a.zero_rows_columns(&fixed, 1.0, None, None)
-                    .map_err(|x| e(&x))
+                let mut new_sys = System::new(
+                    world,
+                    petsc,
+                    case,
+                    mesh,
+                    sys.disc.cell_part.clone(),
+                    &sources,
+                    with_preconditioner,
+                )?;
+                let mut new_prev = new_sys.x.duplicate()?;
+                crack::transfer(
+                    world,
+                    &sys.disc,
+                    &new_sys.disc,
+                    &report.copies,
+                    &prev_x,
+                    &mut new_prev,
+                )?;
+                crack::transfer(
+                    world,
+                    &sys.disc,
+                    &new_sys.disc,
+                    &report.copies,
+                    &sys.x,
+                    &mut new_sys.x,
+                )?;
+                if let Some((old, _)) = older.as_mut() {
+                    let mut moved = new_sys.x.duplicate()?;
+                    crack::transfer(
+                        world,
+                        &sys.disc,
+                        &new_sys.disc,
+                        &report.copies,
+                        old,
+                        &mut moved,
+                    )?;
+                    *old = moved;
+                }
+                history.resize(
+                    new_sys.disc.mesh.crack_faces().len() * npts,
+                    cm.law.fresh_history(),
+                );
+                sys = new_sys;
+                prev_x = new_prev;
+                results.remesh(&sys.disc)?;
+                resolves += 1;
+                splits += split.len();
             };
-        let jacobian = |xk: &Vector, a: &mut Matrix| assemble_matrix(xk, a, None);
-        let mut f0 = x.duplicate()?;
-        residual(&x, &mut f0).map_err(Fatal::runtime)?;
-        residual_scale = residual_scale.max(f0.norm2()?);
-        let report = {
-            let mut snes = Snes::new(petsc)?;
-            snes.set_tolerances(Some(1e-12 * residual_scale), None, None, None, None)?;
-            snes.set_function(None, residual)?;
-            match preconditioner.as_mut() {
-                None => snes.set_jacobian(&mut jac, jacobian)?,
-                Some(pre) => snes.set_jacobian_with_preconditioner(&mut jac, pre, |xk, a, p| {
-                    jacobian(xk, a)?;
-                    assemble_matrix(xk, p, fixed_stress_diagonal.as_ref())
-                })?,
+            if !attempt.converged {
+                cuts += 1;
+                dt_sub = dt / 2.0;
+                if cuts > 8 {
+                    return Err(Fatal::runtime(format!(
+                        "t = {t:.6e} s: Newton did not converge ({}) after {} iterations, |F| = {:.3e}, with dt cut 8 times to {dt:.3e} s",
+                        attempt.report.reason, attempt.newton, attempt.report.residual_norm
+                    )));
+                }
+                sys.x.copy_from(&prev_x)?;
+                sys.x.ghost_update()?;
+                if rank == 0 && !quiet {
+                    println!(
+                        "porofrac: t = {t:.6e} s: Newton diverged ({}), cutting dt to {:.3e} s",
+                        attempt.report.reason,
+                        dt / 2.0
+                    );
+                }
+                continue;
             }
-            snes.set_from_options()?;
-            {
-                let mut ksp = snes.ksp()?;
-                ksp.set_fieldsplit_is("u", &is_u)?;
-                ksp.set_fieldsplit_is("p", &is_p)?;
+            // The station is accepted: the cohesive history moves on.
+            let state = sys.state()?;
+            if let Some(cm) = &cracks {
+                let prev = LocalValues::new(&prev_x, &sys.ghosts)?;
+                update_history(&sys, cm, &state, &mut history)?;
+                balance.step(
+                    world,
+                    &model,
+                    &sys,
+                    &state,
+                    &prev,
+                    level,
+                    t,
+                    attempt.unconstrained.as_deref(),
+                )?;
+                splits_per_step.push(splits);
             }
-            snes.solve(&mut x)
-                .map_err(|e| Fatal::runtime(format!("time step {step} (t = {t:.6e} s): {e}")))?;
-            let ksp = snes.ksp()?;
-            let report = SolverReport {
-                ksp_type: ksp.ksp_type()?,
-                pc_type: ksp.pc_type()?,
-                iterations: snes.linear_iterations()?,
-                residual_norm: snes.function_norm()?,
-                converged_reason: snes.converged_reason()?,
-                reason: snes.reason_name()?,
-            };
-            let newton = snes.iterations()?;
-            if report.converged_reason < 0 {
-                return Err(Fatal::runtime(format!(
-                    "time step {step} (t = {t:.6e} s): Newton did not converge ({}) after {newton} iterations, |F| = {:.3e}",
-                    report.reason, report.residual_norm
-                )));
+            // Newton and Krylov iterations of the station, re-solves included.
+            let mut row = vec![t, dt, station_newton as f64, station_krylov as f64];
+            if let Some(cm) = &cracks {
+                row.extend(crack_columns(
+                    world,
+                    &model,
+                    &sys,
+                    cm,
+                    &state,
+                    injection_at,
+                    &tips,
+                )?);
+                row.extend([splits as f64, resolves as f64]);
             }
-            newton_total += newton;
-            krylov_total += report.iterations;
-            // The reactions: the unconstrained residual at the converged state (collective).
-            let reactions = if need_residual {
-                x.ghost_update()?;
-                unconstrained(&x, &mut f0).map_err(Fatal::runtime)?;
-                Some(f0.with_array(|a| a.to_vec())?)
-            } else {
-                None
-            };
-            history_row(
+            row.extend(probes::values(
                 world,
-                &mut history,
-                &disc,
-                &probes,
-                &x,
-                &ghosts,
-                reactions.as_deref(),
-                t,
-                dt,
-                newton,
-                report.iterations,
-            )?;
-            report
-        };
-        x.ghost_update()?;
+                &sys.disc,
+                &sys.probes,
+                &state,
+                attempt.unconstrained.as_deref(),
+            ));
+            history_csv.row(world, &row)?;
+            last = attempt.report;
+            t_prev = t;
+            if cracks.is_some() {
+                older = Some((prev_x, dt));
+            }
+            if cuts > 0 {
+                cuts -= 1;
+                dt_sub *= 2.0;
+            }
+        }
+        let t = t_station;
         let is_output = time.output_every.is_some_and(|k| step % k == 0)
             || time
                 .output_times
@@ -520,19 +911,33 @@ pub fn run(
                 .any(|&to| (to - t).abs() <= 1e-9 * to.abs().max(time.dt))
             || step == nsteps;
         if is_output {
-            write_fields(&mut results, t, &LocalValues::new(&x, &ghosts)?)?;
+            write_fields(world, &mut results, &model, &sys, &history, t)?;
         }
-        progress.step(step, t, dt, newton_total, krylov_total, is_output);
-        last = report;
+        progress.step(step, t, time.dt, newton_total, krylov_total, is_output);
     }
     progress.finish();
     results.close()?;
+    let n_global = sys.disc.dofs.n_global();
     if rank == 0 && !quiet {
         println!(
             "porofrac: {n_global} DOFs on {} ranks, {nsteps} steps to t = {:.6e} s: {newton_total} Newton and {krylov_total} Krylov iterations ({} + {})",
-            disc.nranks, time.t_end, last.ksp_type, last.pc_type
+            sys.disc.nranks, time.t_end, last.ksp_type, last.pc_type
         );
     }
+    let fracture = cracks.as_ref().map(|_| {
+        let mut distribution = std::collections::BTreeMap::new();
+        for &s in &splits_per_step {
+            *distribution.entry(s.to_string()).or_insert(0usize) += 1;
+        }
+        serde_json::json!({
+            "faces": sys.disc.mesh.crack_faces().len(),
+            "splits": splits_per_step.iter().sum::<usize>(),
+            "steps_by_splits": distribution,
+            "stations_at_resolve_cap": capped_stations,
+            "mass_balance": balance.report(),
+        })
+    });
+    let mesh = &sys.disc.mesh;
     Ok(Report {
         dofs: n_global,
         mesh: MeshReport {
@@ -540,36 +945,410 @@ pub fn run(
             nodes: mesh.coords.len(),
             cells: mesh.cells.len(),
         },
-        cells_assembled: owned_cells.len(),
-        assembly_mallocs: jac.info()?.mallocs,
+        cells_assembled: sys.disc.owned_cells().len(),
+        assembly_mallocs: sys.jac.info()?.mallocs,
         solver: last,
         solution: None,
         errors: None,
         crack: None,
-        fracture: None,
+        fracture,
         timings: vec![("time_loop".to_string(), start.elapsed().as_secs_f64())],
     })
 }
 
-/// Appends the history.csv row of a step: time and step (s), Newton and Krylov iterations, then
-/// the probes at the state `x` (with its ghost DOFs) and, for reactions, the owned entries of the
-/// unconstrained residual. Collective.
-#[allow(clippy::too_many_arguments)]
-fn history_row(
-    world: &SimpleCommunicator,
-    history: &mut History,
-    disc: &Discretization,
-    probes: &[ProbeDofs],
-    x: &Vector,
-    ghosts: &[usize],
-    residual: Option<&[f64]>,
-    t: f64,
-    dt: f64,
-    newton: usize,
-    krylov: usize,
+/// The u and p fields of `sys` for the physics crate.
+fn with_fields<R>(
+    sys: &System,
+    dim: usize,
+    f: impl FnOnce(&[Field<'_>; 2], &CellSet<'_>) -> R,
+) -> R {
+    let (mesh, dofs) = (&sys.disc.mesh, &sys.disc.dofs);
+    let udofs = ByNode(|node, c| {
+        dofs.dof(U, node, c)
+            .expect("every node carries displacement")
+    });
+    let pdofs = ByNode(|node, _| dofs.dof(P, node, 0).expect("every vertex carries pressure"));
+    let fe_fields = [Field::vector(dim, &udofs), Field::vertex_scalar(&pdofs)];
+    let owned_cells = sys.disc.owned_cells();
+    let cells = MeshEntities::cells(mesh);
+    let set = CellSet {
+        coords: &mesh.coords,
+        topology: &cells,
+        cells: &owned_cells,
+    };
+    f(&fe_fields, &set)
+}
+
+/// The mean effective stress of each of `cells` (this rank's), for the Rankine criterion.
+fn effective_stresses(
+    model: &Model<'_>,
+    sys: &System,
+    cells: &[usize],
+) -> Result<Vec<Tensor>, Fatal> {
+    let state = sys.state()?;
+    let initial = &model.case.initial;
+    let in_situ = |_: usize, x: &[f64; 3]| (initial.stress_at(*x), initial.pore_pressure_at(*x));
+    with_fields(sys, model.dim, |fields, set| {
+        let subset = CellSet { cells, ..*set };
+        cell_poroelastic_stress(
+            &subset,
+            fields,
+            U,
+            P,
+            &state,
+            |c| model.materials[c],
+            initial.is_set().then_some(in_situ),
+        )
+        .map(|s| s.into_iter().map(|s| s.effective).collect())
+        .map_err(Fatal::runtime)
+    })
+}
+
+/// Moves the cohesive history of this rank's interface points on to the accepted `state`.
+fn update_history(
+    sys: &System,
+    cm: &CrackModel,
+    state: &LocalValues,
+    history: &mut [CohesiveHistory],
 ) -> Result<(), Fatal> {
-    let state = LocalValues::new(x, ghosts)?;
-    let mut row = vec![t, dt, newton as f64, krylov as f64];
-    row.extend(probes::values(world, disc, probes, &state, residual));
-    history.row(world, &row)
+    let dim = sys.disc.mesh.dim;
+    let set = sys.lips.set(&sys.disc.mesh);
+    let mut updates = Vec::new();
+    with_fields(sys, dim, |fields, _| {
+        let lip_fields = InterfaceFields {
+            u: fields[U],
+            p: Some(fields[P]),
+        };
+        visit_interface_points(&set, lip_fields, state, None, |p| {
+            let k = p.face * p.n_points + p.q;
+            let r = response(&cm.law, [p.now.opening, p.now.slip], &history[k]);
+            updates.push((k, r.history));
+        })
+    })
+    .map_err(Fatal::runtime)?;
+    for (k, h) in updates {
+        history[k] = h;
+    }
+    Ok(())
+}
+
+/// A vector sink that only sums what it is given (volumes of fluid, m^3 or m^2 per unit
+/// thickness, when the terms are mass-balance rates times dt).
+struct Sum(f64);
+
+impl porofrac_physics::assembly::VectorSink for Sum {
+    type Error = std::convert::Infallible;
+    fn add(&mut self, _rows: &[usize], vals: &[f64]) -> Result<(), Self::Error> {
+        self.0 += vals.iter().sum::<f64>();
+        Ok(())
+    }
+}
+
+/// The fluid volume balance of a run with cracks (m^3, per unit thickness in 2D), step by step:
+/// injected = stored in the crack + stored in the matrix + out through fluid_flux boundaries +
+/// out through drained (pore_pressure) boundaries. Each part is integrated on its own: the
+/// matrix storage and strain-rate terms, the channel storage term, the flux terms, and the
+/// unconstrained residual of the constrained pressure rows. Their sum matches the injection up
+/// to the residual the Newton solve leaves on the free pressure rows.
+#[derive(Default)]
+struct MassBalance {
+    injected: f64,
+    crack: f64,
+    matrix: f64,
+    boundary_flux: f64,
+    drained: f64,
+    /// |imbalance| / injected after each step.
+    per_step: Vec<f64>,
+}
+
+impl MassBalance {
+    #[allow(clippy::too_many_arguments)]
+    fn step(
+        &mut self,
+        world: &SimpleCommunicator,
+        model: &Model<'_>,
+        sys: &System,
+        state: &LocalValues,
+        prev: &LocalValues,
+        level: TimeStep,
+        t: f64,
+        unconstrained: Option<&[f64]>,
+    ) -> Result<(), Fatal> {
+        let case = model.case;
+        let dt = level.dt();
+        let t_theta = t - (1.0 - level.theta()) * dt;
+        let mut injected: f64 = model
+            .sources
+            .iter()
+            .map(|s| s.rate * s.function.eval(t_theta) * dt)
+            .sum();
+        injected += model
+            .group_sources
+            .iter()
+            .map(|g| g.rate * g.function.eval(t_theta) * dt)
+            .sum::<f64>();
+        let tl = || Some(TimeLevel::new(prev, level));
+        let (mut matrix, mut crack, mut flux) = (Sum(0.0), Sum(0.0), Sum(0.0));
+        let mesh = &sys.disc.mesh;
+        let facets = MeshEntities::facets(mesh);
+        with_fields(sys, model.dim, |fields, set| -> Result<(), Fatal> {
+            let storage = Storage::new(|c| model.materials[c]);
+            let strain_rate = StrainRate::new(|c| model.materials[c]);
+            let terms: [&dyn VolumeTerm; 2] = [&storage, &strain_rate];
+            assemble_residual(set, fields, state, tl(), &terms, &mut matrix)
+                .map_err(Fatal::runtime)?;
+            if let Some(cm) = model.cracks {
+                let channel = ChannelStorage {
+                    fluid_modulus: cm.fluid_modulus,
+                };
+                let lip_fields = InterfaceFields {
+                    u: fields[U],
+                    p: Some(fields[P]),
+                };
+                assemble_interface_residual(
+                    &sys.lips.set(mesh),
+                    lip_fields,
+                    state,
+                    tl(),
+                    &[&channel],
+                    &mut crack,
+                )
+                .map_err(Fatal::runtime)?;
+            }
+            for bc in &case.fluid_bcs {
+                if let FluidBcKind::FluidFlux(q) = bc.kind {
+                    let q = q * bc.function.eval(t_theta);
+                    let term = FluidFlux::new(move |_, _| q);
+                    let mine = owned_facets(&sys.disc, &bc.group);
+                    let fset = FacetSet {
+                        coords: &mesh.coords,
+                        topology: &facets,
+                        facets: &mine,
+                    };
+                    assemble_boundary_residual(&fset, fields, state, &[&term], &mut flux)
+                        .map_err(Fatal::runtime)?;
+                }
+            }
+            Ok(())
+        })?;
+        // The drained boundaries: what the constrained pressure rows would need to balance.
+        let mut drained = 0.0;
+        if let Some(r) = unconstrained {
+            let (dofs, rank) = (&sys.disc.dofs, sys.disc.rank);
+            let (start, p_rows) = (
+                dofs.owned_range(rank).start,
+                dofs.field_owned_range(P, rank),
+            );
+            let (fixed, _) = constraints(case, &sys.disc, t);
+            drained = -fixed
+                .iter()
+                .filter(|d| p_rows.contains(d))
+                .map(|&d| r[d - start])
+                .sum::<f64>();
+        }
+        let local = [matrix.0 * dt, crack.0 * dt, flux.0 * dt, drained * dt];
+        let mut sum = [0.0; 4];
+        world.all_reduce_into(&local[..], &mut sum[..], SystemOperation::sum());
+        self.injected += injected;
+        self.matrix += sum[0];
+        self.crack += sum[1];
+        self.boundary_flux += sum[2];
+        self.drained += sum[3];
+        let stored = self.crack + self.matrix + self.boundary_flux + self.drained;
+        self.per_step.push(if self.injected != 0.0 {
+            (self.injected - stored).abs() / self.injected.abs()
+        } else {
+            (self.injected - stored).abs()
+        });
+        Ok(())
+    }
+
+    fn report(&self) -> serde_json::Value {
+        serde_json::json!({
+            "injected": self.injected,
+            "crack": self.crack,
+            "matrix": self.matrix,
+            "boundary_flux": self.boundary_flux,
+            "drained": self.drained,
+            "imbalance_max_rel": self.per_step.iter().copied().fold(0.0, f64::max),
+            "imbalance_rel_per_step": self.per_step,
+        })
+    }
+}
+
+/// The history.csv crack columns of a step: injection pressure (Pa, at the first point source, a
+/// crack node) if any, total crack length (m, one lip), the distance from the injection point (or
+/// the origin) to each tip (m), the opening at the injection point (m) if any. Collective.
+fn crack_columns(
+    world: &SimpleCommunicator,
+    model: &Model<'_>,
+    sys: &System,
+    _cm: &CrackModel,
+    state: &LocalValues,
+    injection_at: Option<[f64; 3]>,
+    tips: &[usize],
+) -> Result<Vec<f64>, Fatal> {
+    let (mesh, dofs, rank) = (&sys.disc.mesh, &sys.disc.dofs, sys.disc.rank);
+    let mut out = Vec::new();
+    let h = 1e-9 * mesh.stats().max_edge;
+    let near = |x: [f64; 3], y: [f64; 3]| (0..3).all(|d| (x[d] - y[d]).abs() <= h);
+    if let Some(xi) = injection_at {
+        // the vertex there (check_injection made sure there is one); its owner reads p
+        let mut local = 0.0;
+        if let Some(v) = (0..mesh.coords.len()).find(|&n| {
+            mesh.parent(n) == n && dofs.dof(P, n, 0).is_some() && near(mesh.coords[n], xi)
+        }) {
+            if dofs.node_owner(v) == rank {
+                local = state.value(dofs.dof(P, v, 0).expect("a vertex"));
+            }
+        }
+        let mut p = 0.0;
+        world.all_reduce_into(&local, &mut p, SystemOperation::sum());
+        out.push(p);
+    }
+    let length: f64 = (0..mesh.crack_faces().len())
+        .map(|f| {
+            let n: Vec<usize> = mesh.lip_nodes(f, 0).collect();
+            let (a, b) = (mesh.coords[n[0]], mesh.coords[n[1]]);
+            ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+        })
+        .sum();
+    out.push(length);
+    let origin = injection_at.unwrap_or([0.0; 3]);
+    for &tip in tips {
+        let x = mesh.coords[tip];
+        out.push(
+            ((x[0] - origin[0]).powi(2) + (x[1] - origin[1]).powi(2) + (x[2] - origin[2]).powi(2))
+                .sqrt(),
+        );
+    }
+    if let Some(xi) = injection_at {
+        let set = sys.lips.set(mesh);
+        let mut local = 0.0f64;
+        with_fields(sys, model.dim, |fields, _| {
+            let lip_fields = InterfaceFields {
+                u: fields[U],
+                p: Some(fields[P]),
+            };
+            visit_interface_points(&set, lip_fields, state, None, |p| {
+                if near(p.x, xi) {
+                    local = local.max(p.now.opening);
+                }
+            })
+        })
+        .map_err(Fatal::runtime)?;
+        let mut w = 0.0;
+        world.all_reduce_into(&local, &mut w, SystemOperation::max());
+        out.push(w);
+    }
+    Ok(out)
+}
+
+/// Writes the output fields of `sys` at time `t` (s). Collective.
+fn write_fields(
+    world: &SimpleCommunicator,
+    results: &mut Results,
+    model: &Model<'_>,
+    sys: &System,
+    history: &[CohesiveHistory],
+    t: f64,
+) -> Result<(), Fatal> {
+    let state = sys.state()?;
+    let initial = &model.case.initial;
+    let in_situ = |_: usize, x: &[f64; 3]| (initial.stress_at(*x), initial.pore_pressure_at(*x));
+    let g = gravity(model.case);
+    let mat = |c: usize| model.materials[c];
+    let (stress, q) = with_fields(sys, model.dim, |fields, set| {
+        (
+            cell_poroelastic_stress(
+                set,
+                fields,
+                U,
+                P,
+                &state,
+                mat,
+                initial.is_set().then_some(in_situ),
+            ),
+            cell_darcy_velocity(set, fields, P, &state, mat, g),
+        )
+    });
+    let stress = agree(world, stress.map_err(Fatal::runtime))?;
+    let q = agree(world, q.map_err(Fatal::runtime))?;
+    let flat = |f: &dyn Fn(&porofrac_physics::terms::PoroelasticStress) -> Tensor| -> Vec<f64> {
+        stress
+            .iter()
+            .flat_map(|s| f(s).into_iter().flatten())
+            .collect()
+    };
+    let total = flat(&|s| s.total);
+    let effective = flat(&|s| s.effective);
+    let vm: Vec<f64> = stress.iter().map(|s| von_mises(&s.total)).collect();
+    let q: Vec<f64> = q.into_iter().flatten().collect();
+    // The crack grid: this rank's interface elements, each field the mean over its points.
+    let (mut coords, mut fields) = (Vec::new(), vec![Vec::new(); 6]);
+    if let Some(cm) = model.cracks {
+        let mesh = &sys.disc.mesh;
+        for &f in &sys.lips.owned {
+            coords.extend(mesh.lip_nodes(f, 0).map(|n| mesh.coords[n]));
+        }
+        let set = sys.lips.set(mesh);
+        let mut sums = vec![[0.0f64; 6]; mesh.crack_faces().len()];
+        with_fields(sys, model.dim, |fe, _| {
+            let lip_fields = InterfaceFields {
+                u: fe[U],
+                p: Some(fe[P]),
+            };
+            visit_interface_points(&set, lip_fields, &state, None, |p| {
+                let h = &history[p.face * p.n_points + p.q];
+                let r = response(&cm.law, [p.now.opening, p.now.slip], h);
+                let w = 1.0 / p.n_points as f64;
+                let values = [
+                    p.now.opening,
+                    p.now.slip,
+                    r.traction[0],
+                    r.traction[1],
+                    r.damage,
+                    p.now.pressure,
+                ];
+                for (s, v) in sums[p.face].iter_mut().zip(values) {
+                    *s += w * v;
+                }
+            })
+        })
+        .map_err(Fatal::runtime)?;
+        for &f in &sys.lips.owned {
+            for (k, field) in fields.iter_mut().enumerate() {
+                field.push(sums[f][k]);
+            }
+        }
+    }
+    let names = [
+        "opening",
+        "slip",
+        "normal_traction",
+        "shear_traction",
+        "damage",
+        "pressure",
+    ];
+    let crack_fields: Vec<(&str, usize, &[f64])> = names
+        .iter()
+        .zip(&fields)
+        .map(|(n, v)| (*n, 1, v.as_slice()))
+        .collect();
+    let grid = CrackGrid {
+        coords: &coords,
+        nodes_per_cell: sys.disc.mesh.facets.kind.n_nodes(),
+        cell_fields: &crack_fields,
+    };
+    results.write_step_with_crack(
+        t,
+        &[("displacement", U, &state), ("pressure", P, &state)],
+        &[
+            ("stress", 9, &total),
+            ("effective_stress", 9, &effective),
+            ("von_mises", 1, &vm),
+            ("darcy_velocity", 3, &q),
+        ],
+        model.cracks.is_some().then_some(&grid),
+    )
 }

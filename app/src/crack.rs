@@ -159,7 +159,9 @@ impl CrackModel {
         } else {
             let mut keys = BTreeSet::new();
             for (name, _) in &f.paths {
-                let group = mesh.group(name).expect("groups were checked against the mesh");
+                let group = mesh
+                    .group(name)
+                    .expect("groups were checked against the mesh");
                 for &facet in &group.entities {
                     let mut k: Vec<usize> = mesh
                         .facets
@@ -231,8 +233,8 @@ pub fn tip_stresses(
     let centroid = |c: usize| {
         let mut x = [0.0; 3];
         for &n in mesh.cells.vertices(c) {
-            for d in 0..3 {
-                x[d] += mesh.coords[n][d] / nv as f64;
+            for (xd, cd) in x.iter_mut().zip(mesh.coords[n]) {
+                *xd += cd / nv as f64;
             }
         }
         x
@@ -247,7 +249,12 @@ pub fn tip_stresses(
     for (k, tip) in tips.iter().enumerate() {
         let (t, b) = (mesh.coords[tip.vertex], mesh.coords[tip.behind]);
         for c in 0..mesh.cells.len() {
-            if mesh.cells.vertices(c).iter().any(|&n| mesh.parent(n) == tip.vertex) {
+            if mesh
+                .cells
+                .vertices(c)
+                .iter()
+                .any(|&n| mesh.parent(n) == tip.vertex)
+            {
                 let x = centroid(c);
                 let ahead = (0..3).map(|d| (x[d] - t[d]) * (t[d] - b[d])).sum::<f64>() > 0.0;
                 fan.push((k, c, ahead));
@@ -338,7 +345,9 @@ pub fn transfer(
     for &n in new.dofs.owned_nodes(new.rank) {
         for (fi, f) in new.dofs.fields().iter().enumerate() {
             for c in 0..f.ncomp {
-                if let (Some(d), Some(od)) = (new.dofs.dof(fi, n, c), old.dofs.dof(fi, origin[n], c)) {
+                if let (Some(d), Some(od)) =
+                    (new.dofs.dof(fi, n, c), old.dofs.dof(fi, origin[n], c))
+                {
                     if owned.contains(&d) {
                         rows.push(d);
                         vals.push(all[od]);
@@ -367,7 +376,9 @@ pub fn check_injection(
     };
     let mut nodes: BTreeSet<usize> = BTreeSet::new();
     for (name, _) in f.cracks.iter().chain(&f.paths) {
-        let group = mesh.group(name).expect("groups were checked against the mesh");
+        let group = mesh
+            .group(name)
+            .expect("groups were checked against the mesh");
         for &facet in &group.entities {
             nodes.extend(mesh.facets.vertices(facet).iter().map(|&v| mesh.parent(v)));
         }
@@ -377,7 +388,10 @@ pub fn check_injection(
         let y = mesh.coords[n];
         ((y[0] - x[0]).powi(2) + (y[1] - x[1]).powi(2) + (y[2] - x[2]).powi(2)).sqrt()
     };
-    let nearest = nodes.iter().copied().min_by(|&a, &b| dist(a).total_cmp(&dist(b)));
+    let nearest = nodes
+        .iter()
+        .copied()
+        .min_by(|&a, &b| dist(a).total_cmp(&dist(b)));
     match nearest {
         Some(n) if dist(n) <= tol => Ok(()),
         Some(n) => {

@@ -28,7 +28,9 @@ impl Discretization {
     pub fn new(world: &SimpleCommunicator, mesh: Mesh, fields: Vec<Field>) -> Result<Self, Fatal> {
         let nranks = world.size() as usize;
         let cell_part = agree(world, partition_cells(&mesh, nranks).map_err(Fatal::input))?;
-        Ok(Discretization::with_partition(world, mesh, cell_part, fields))
+        Ok(Discretization::with_partition(
+            world, mesh, cell_part, fields,
+        ))
     }
 
     /// Numbers the DOFs of `fields` on `mesh` with a given cell partition (a mesh whose cracks

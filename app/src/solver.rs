@@ -79,6 +79,16 @@ pub fn schur_from_preconditioning_matrix() -> petsc::Result<bool> {
 pub const LINEAR_NEWTON: &[(&str, &str)] =
     &[("snes_type", "newtonls"), ("snes_linesearch_type", "basic")];
 
+/// SNES defaults of a nonlinear model (cohesive cracks with contact): Newton with a backtracking
+/// line search, no divergence test on the residual growth (the first iterate after a split or a
+/// fresh injection can raise |F| by many orders before Newton settles).
+pub const NONLINEAR_NEWTON: &[(&str, &str)] = &[
+    ("snes_type", "newtonls"),
+    ("snes_linesearch_type", "bt"),
+    ("snes_divergence_tolerance", "-1"),
+    ("snes_max_it", "50"),
+];
+
 /// Puts the model's defaults, the preset and the case's `[solver.petsc]` options (names with the
 /// leading dash) into PETSc's database, in that order of precedence, except those given on the
 /// command line (already in the database from PetscInitialize), which win.

@@ -217,6 +217,14 @@ impl Matrix {
         unsafe { chk!(MatDiagonalSet(self.raw, d.raw(), InsertMode::Add.raw())) }
     }
 
+    /// Scales row i by `l[i]`, `A[i][j] *= l[i]` (MatDiagonalScale with no right scaling;
+    /// collective, after assembly). `l` has the row layout of the matrix.
+    pub fn scale_rows(&mut self, l: &Vector) -> Result<()> {
+        // SAFETY: `self.raw` and `l.raw()` are valid; `l` is only read; a NULL right vector
+        // means no column scaling.
+        unsafe { chk!(MatDiagonalScale(self.raw, l.raw(), std::ptr::null_mut())) }
+    }
+
     /// Attaches the rigid-body modes built from nodal coordinates as the near-null space (for
     /// GAMG / BoomerAMG on elasticity): MatNullSpaceCreateRigidBody + MatSetNearNullSpace.
     /// `coords` has block size = space dimension (1, 2 or 3) and the same row layout as the matrix

@@ -14,13 +14,26 @@ Checks, at every time step (exit status 1 and one "FAIL:" line per problem other
   --point-fields a,b arrays present as point data (others may exist too)
   --cell-fields c,d  arrays present as cell data
   --volume V         total measure of the cells (volume for 3D cells, area for 2D, length for
-                     1D) from ParaView's IntegrateVariables equals V within --rtol (default 1e-9)
-  always             every cell has a positive measure (ParaView's CellSize; an inverted or
-                     mis-ordered quadratic cell fails) and all point/cell arrays are finite
+                     1D) from VTK's vtkIntegrateAttributes (ParaView's IntegrateVariables)
+                     equals V within --rtol (default 1e-9)
+  always             every cell has a positive measure (vtkCellSizeFilter, ParaView's CellSize;
+                     an inverted or mis-ordered quadratic cell fails) and all point/cell arrays
+                     are finite
   --png FILE         renders the last step coloured by |--color-by| (default displacement, else
                      the first point array) and checks the image is not blank
 
-With several blocks (e.g. a crack grid next to the bulk) the blocks are merged before checking.
+The checks above are on the bulk: the blocks of the data set whose cells have the largest
+dimension. Blocks of lower-dimensional cells are the crack grid (porofrac's `crack` collection of
+interface cells, lines in 2D, triangles in 3D), checked by:
+  --crack-cells N0,N1,...  number of crack cells per step (0: an empty or absent crack grid)
+  --crack-fields a,b       cell arrays of the crack at every step with crack cells
+  --crack-length L0,L1,... total measure of the crack cells per step (length in 2D), within
+                           --rtol; every crack cell has a positive measure
+  --crack-sum NAME=S0,S1,...  sum over the crack cells (all components) of cell array NAME per
+                           step (empty entries skip a step), within 1e-12 relative; repeatable
+
+--reader picks ParaView's reader: S (Xdmf3ReaderS, the default), T (Xdmf3ReaderT) or xdmf2
+(the XDMF 2 XDMFReader), the three ParaView offers for a .xdmf.
 """
 
 import argparse
@@ -30,27 +43,33 @@ import sys
 
 from paraview import servermanager as sm
 from paraview.simple import (
-    CellSize,
     ColorBy,
     Delete,
     ForceTime,
     GetActiveViewOrCreate,
     GetAnimationScene,
     GetColorTransferFunction,
-    IntegrateVariables,
-    MergeBlocks,
     ResetCamera,
     SaveScreenshot,
     Show,
 )
 
-try:
-    from paraview.simple import Xdmf3ReaderS as _Reader
-except ImportError:  # older ParaView: the XDMF 2 reader also reads our files
-    from paraview.simple import XDMFReader as _Reader
+import paraview.simple as _simple
 
 from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkFiltersParallel import vtkIntegrateAttributes
+from vtkmodules.vtkFiltersVerdict import vtkCellSizeFilter
 import numpy as np
+
+
+def open_reader(kind, path):
+    """ParaView's XDMF reader `kind` on `path` (S: Xdmf3ReaderS, T: Xdmf3ReaderT, xdmf2)."""
+    if kind == "xdmf2":
+        return _simple.XDMFReader(FileNames=[path])
+    name = {"S": "Xdmf3ReaderS", "T": "Xdmf3ReaderT"}[kind]
+    if not hasattr(_simple, name):  # older ParaView: the XDMF 2 reader also reads our files
+        return _simple.XDMFReader(FileNames=[path])
+    return getattr(_simple, name)(FileName=[path])
 
 FAILURES = []
 
@@ -80,26 +99,85 @@ def per_step(values, n_steps, what):
     return values
 
 
-def fetch(make, source):
-    """Runs filter `make` on `source`, fetches its output (blocks merged) into this process and
-    deletes the proxies again (a leftover IntegrateVariables proxy crashes pvbatch's exit when a
-    render view exists)."""
-    proxy = make(Input=source)
-    data = sm.Fetch(proxy)
-    if data.IsA("vtkCompositeDataSet"):
-        merged = MergeBlocks(Input=proxy)
-        data = sm.Fetch(merged)
-        Delete(merged)
-    Delete(proxy)
-    return data
-
-
 def array_names(attrs):
     return [attrs.GetArrayName(i) for i in range(attrs.GetNumberOfArrays())]
 
 
 def measure_name(dim):
     return {3: "Volume", 2: "Area", 1: "Length"}.get(dim)
+
+
+def leaves(data):
+    """The data sets of a data object: itself, or the non-empty leaves of a composite."""
+    if data is None:
+        return []
+    if not data.IsA("vtkDataObjectTree"):
+        return [data]
+    out = []
+    it = data.NewTreeIterator()
+    it.VisitOnlyLeavesOn()
+    it.SkipEmptyNodesOn()
+    it.InitTraversal()
+    while not it.IsDoneWithTraversal():
+        leaf = it.GetCurrentDataObject()
+        if leaf is not None and leaf.IsA("vtkDataSet"):
+            out.append(leaf)
+        it.GoToNextItem()
+    return out
+
+
+def cell_dim(ds):
+    """Largest cell dimension of a data set (-1 without cells), from its first 1000 cells."""
+    n = ds.GetNumberOfCells()
+    return max((ds.GetCell(i).GetCellDimension() for i in range(min(n, 1000))), default=-1)
+
+
+def measures(ds, dim):
+    """(per-cell measures, total) of a data set's cells of dimension `dim`: vtkCellSizeFilter
+    (ParaView's CellSize) and vtkIntegrateAttributes (ParaView's IntegrateVariables)."""
+    name = measure_name(dim)
+    size = vtkCellSizeFilter()
+    size.SetInputData(ds)
+    size.Update()
+    per_cell = vtk_to_numpy(size.GetOutput().GetCellData().GetArray(name))
+    integrate = vtkIntegrateAttributes()
+    integrate.SetInputData(ds)
+    integrate.Update()
+    total = integrate.GetOutput().GetCellData().GetArray(name).GetValue(0)
+    return per_cell, total
+
+
+def check_measures(where, parts, dim, expected, rtol, what):
+    """Positive measure per cell of `parts` (data sets of cells of dimension `dim`); the total
+    equals `expected` (if not None) within `rtol`."""
+    mname = measure_name(dim)
+    if mname is None:
+        return
+    total = 0.0
+    for ds in parts:
+        per_cell, part_total = measures(ds, dim)
+        total += part_total
+        bad = np.nonzero(per_cell <= 0.0)[0]
+        if bad.size:
+            fail(
+                f"{where}: {bad.size} {what} cells with non-positive {mname.lower()} "
+                f"(first: cell {bad[0]}, {per_cell[bad[0]]}); wrong node order or inverted cells"
+            )
+    if expected is not None:
+        if not math.isclose(total, expected, rel_tol=rtol, abs_tol=0.0):
+            fail(f"{where}: total {what} {mname.lower()} {total!r}, expected {expected!r} (rtol {rtol})")
+        else:
+            print(f"check_paraview: {where}: total {what} {mname.lower()} {total!r} OK")
+
+
+def float_list(text):
+    return [float(v) for v in text.split(",") if v.strip()]
+
+
+def crack_sum(text):
+    """NAME=S0,S1,... (an empty entry skips a step)."""
+    name, _, values = text.partition("=")
+    return name.strip(), [float(v) if v.strip() else None for v in values.split(",")]
 
 
 def main():
@@ -115,13 +193,18 @@ def main():
     ap.add_argument("--rtol", type=float, default=1e-9)
     ap.add_argument("--png")
     ap.add_argument("--color-by")
+    ap.add_argument("--reader", choices=["S", "T", "xdmf2"], default="S")
+    ap.add_argument("--crack-cells", type=int_list)
+    ap.add_argument("--crack-fields", type=name_list, default=[])
+    ap.add_argument("--crack-length", type=float_list)
+    ap.add_argument("--crack-sum", type=crack_sum, action="append", default=[])
     args = ap.parse_args()
 
     if not os.path.isfile(args.xdmf):
         fail(f"{args.xdmf}: no such file")
         return 1
 
-    reader = _Reader(FileName=[os.path.abspath(args.xdmf)])
+    reader = open_reader(args.reader, os.path.abspath(args.xdmf))
     reader.UpdatePipelineInformation()
     times = reader.TimestepValues
     if times is None:
@@ -144,10 +227,15 @@ def main():
 
     points = per_step(args.points, n_steps, "points")
     cells = per_step(args.cells, n_steps, "cells")
+    crack = {
+        "cells": per_step(args.crack_cells, n_steps, "crack-cells"),
+        "length": per_step(args.crack_length, n_steps, "crack-length"),
+        "sums": [(name, per_step(v, n_steps, f"crack-sum {name}")) for name, v in args.crack_sum],
+    }
     for k, t in enumerate(times):
         # ForceTime pins the step whatever the animation time is.
         forced = ForceTime(Input=reader, ForcedTime=t, IgnorePipelineTime=1)
-        check_step(forced, f"step {k} (t = {t})", points[k], cells[k], args)
+        check_step(forced, f"step {k} (t = {t})", k, points[k], cells[k], crack, args)
         Delete(forced)
 
     if args.png:
@@ -160,48 +248,65 @@ def main():
     return 0
 
 
-def check_step(forced, where, n_points, n_cells, args):
+def check_step(forced, where, k, n_points, n_cells, crack, args):
     """All checks of one time step, on the output of the ForceTime proxy `forced`."""
-    data = sm.Fetch(forced)
-    if data.IsA("vtkCompositeDataSet"):
-        data = fetch(MergeBlocks, forced)
-    have_points, have_cells = data.GetNumberOfPoints(), data.GetNumberOfCells()
+    parts = leaves(sm.Fetch(forced))
+    dims = [cell_dim(ds) for ds in parts]
+    top = max(dims, default=-1)
+    bulk = [ds for ds, d in zip(parts, dims) if d == top and d >= 0]
+    lips = [ds for ds, d in zip(parts, dims) if 0 <= d < top]
+    have_points = sum(ds.GetNumberOfPoints() for ds in bulk)
+    have_cells = sum(ds.GetNumberOfCells() for ds in bulk)
+    crack_cells = sum(ds.GetNumberOfCells() for ds in lips)
+    print(f"check_paraview: {where}: bulk {have_points} points, {have_cells} cells; "
+          f"crack {crack_cells} cells in {len(lips)} block(s)")
     if n_points is not None and have_points != n_points:
         fail(f"{where}: {have_points} points, expected {n_points}")
     if n_cells is not None and have_cells != n_cells:
         fail(f"{where}: {have_cells} cells, expected {n_cells}")
-    pd, cd = data.GetPointData(), data.GetCellData()
-    for name, attrs, kind in [(n, pd, "point") for n in args.point_fields] + [
-        (n, cd, "cell") for n in args.cell_fields
-    ]:
-        if attrs.GetArray(name) is None:
-            fail(f"{where}: no {kind} array {name!r} ({kind} arrays: {array_names(attrs)})")
-    for attrs, kind in ((pd, "point"), (cd, "cell")):
-        for name in array_names(attrs):
-            if not np.all(np.isfinite(vtk_to_numpy(attrs.GetArray(name)))):
-                fail(f"{where}: {kind} array {name!r} has non-finite values")
+    for ds in bulk:
+        pd, cd = ds.GetPointData(), ds.GetCellData()
+        for name, attrs, kind in [(n, pd, "point") for n in args.point_fields] + [
+            (n, cd, "cell") for n in args.cell_fields
+        ]:
+            if attrs.GetArray(name) is None:
+                fail(f"{where}: no {kind} array {name!r} ({kind} arrays: {array_names(attrs)})")
+    for ds in parts:
+        for attrs, kind in ((ds.GetPointData(), "point"), (ds.GetCellData(), "cell")):
+            for name in array_names(attrs):
+                if not np.all(np.isfinite(vtk_to_numpy(attrs.GetArray(name)))):
+                    fail(f"{where}: {kind} array {name!r} has non-finite values")
+
+    # The crack grid.
+    want = crack["cells"][k]
+    if want is not None and crack_cells != want:
+        fail(f"{where}: {crack_cells} crack cells, expected {want}")
+    if crack_cells:
+        for ds in lips:
+            cd = ds.GetCellData()
+            for name in args.crack_fields:
+                if cd.GetArray(name) is None:
+                    fail(f"{where}: no crack cell array {name!r} (crack cell arrays: {array_names(cd)})")
+        check_measures(where, lips, top - 1, crack["length"][k], args.rtol, "crack")
+        for name, sums in crack["sums"]:
+            if sums[k] is None:
+                continue
+            arrays = [ds.GetCellData().GetArray(name) for ds in lips]
+            if any(a is None for a in arrays):
+                continue  # reported above if it is a --crack-fields name
+            got = float(sum(vtk_to_numpy(a).sum() for a in arrays))
+            if not math.isclose(got, sums[k], rel_tol=1e-12, abs_tol=1e-300):
+                fail(f"{where}: crack {name} sums to {got!r}, expected {sums[k]!r}")
+            else:
+                print(f"check_paraview: {where}: crack {name} sum {got!r} OK")
+    elif crack["length"][k]:
+        fail(f"{where}: no crack cells, expected a crack of measure {crack['length'][k]}")
+
     if have_cells == 0:
         fail(f"{where}: no cells")
         return
-
     # Cell measures: positive per cell, and the total if asked for.
-    dim = max(data.GetCell(i).GetCellDimension() for i in range(min(have_cells, 1000)))
-    mname = measure_name(dim)
-    if mname is None:
-        return
-    per_cell = vtk_to_numpy(fetch(CellSize, forced).GetCellData().GetArray(mname))
-    bad = np.nonzero(per_cell <= 0.0)[0]
-    if bad.size:
-        fail(
-            f"{where}: {bad.size} cells with non-positive {mname.lower()} "
-            f"(first: cell {bad[0]}, {per_cell[bad[0]]}); wrong node order or inverted cells"
-        )
-    if args.volume is not None:
-        total = fetch(IntegrateVariables, forced).GetCellData().GetArray(mname).GetValue(0)
-        if not math.isclose(total, args.volume, rel_tol=args.rtol, abs_tol=0.0):
-            fail(f"{where}: total {mname.lower()} {total!r}, expected {args.volume!r} (rtol {args.rtol})")
-        else:
-            print(f"check_paraview: {where}: total {mname.lower()} {total!r} OK")
+    check_measures(where, bulk, top, args.volume, args.rtol, "bulk")
 
 
 def render(reader, t, args):

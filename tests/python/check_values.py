@@ -35,6 +35,12 @@ times, the same mesh up to the numbering of nodes and cells (matched by coordina
 since each rank writes its own rows), and the same fields: max|a - b| <= atol + rtol * max|b| per
 field (defaults 1e-12 / 0).
 
+The time series read is the last temporal collection of the Domain, as meshio reads it (porofrac
+writes the bulk last, after its `crack` collection of interface cells); --collection NAME picks
+another by name (e.g. --collection crack; steps with an empty crack grid then have no rows).
+Nodes at the same place (the copies of a node split by a crack, one per side) are told apart by
+the mean centroid of their cells.
+
 When all steps share one mesh, the file is also opened with meshio's XDMF TimeSeriesReader and
 its step count and array names must agree with this script's own reading.
 
@@ -72,7 +78,7 @@ class InputError(Exception):
 class Output:
     """An XDMF time series read with ElementTree and h5py (no XDMF library involved)."""
 
-    def __init__(self, path):
+    def __init__(self, path, collection_name=None):
         self.path = path
         self.dir = os.path.dirname(os.path.abspath(path))
         self.h5 = {}
@@ -85,13 +91,19 @@ class Output:
         domain = root.find("Domain")
         if domain is None:
             raise InputError(f"{path}: no <Domain>")
-        collection = None
-        for g in domain.iter("Grid"):
-            if g.get("GridType") == "Collection" and g.get("CollectionType") == "Temporal":
-                collection = g
-                break
-        if collection is None:
+        collections = [
+            g for g in domain.findall("Grid")
+            if g.get("GridType") == "Collection" and g.get("CollectionType") == "Temporal"
+        ]
+        if collection_name is not None:
+            collections = [g for g in collections if g.get("Name") == collection_name]
+            if not collections:
+                raise InputError(f"{path}: no temporal collection named {collection_name!r}")
+        if not collections:
             raise InputError(f"{path}: no temporal collection grid")
+        # meshio's choice: the last one.
+        collection = collections[-1]
+        self.collection_name = collection_name
         # meshio-style files keep the mesh in a uniform grid outside the collection.
         self.fallback_mesh = next(
             (g for g in domain.findall("Grid") if g.get("GridType", "Uniform") == "Uniform"), None
@@ -157,6 +169,13 @@ class Output:
         if part is None:
             raise InputError(f"{self.path}: step {k} has no <{tag}>")
         item = part.find("DataItem")
+        if item is None:
+            # An empty grid (a step without crack cells): no data.
+            top = g.find("Topology")
+            if top is not None and top.get("NumberOfElements") == "0":
+                npc = int(top.get("NodesPerElement", "1"))
+                return part, np.zeros((0, npc if tag == "Topology" else 3))
+            raise InputError(f"{self.path}: step {k} <{tag}> has no DataItem")
         return part, self.data_item(item, f"step {k} {tag}")
 
     def mesh(self, k, grid=None):
@@ -167,7 +186,7 @@ class Output:
             points = np.column_stack([points, np.zeros(len(points))])
         top, cells = self._mesh_part(g, "Topology", k)
         ttype = top.get("TopologyType") or top.get("Type")
-        key = tuple((p.find("DataItem").text or "").strip() for p in (geo, top))
+        key = tuple((getattr(p.find("DataItem"), "text", None) or "").strip() for p in (geo, top))
         return points, ttype, cells, key
 
     def fields(self, k, grid=None):
@@ -274,14 +293,24 @@ def check_expected(out, exp):
 def canonical_order(points, cells):
     """Node order by coordinates and cell order by centroid, plus the connectivity in canonical
     node numbers: two runs on different numbers of ranks number nodes and cells differently (each
-    rank writes its own block of rows), but the same mesh gives the same canonical form."""
-    key = np.round(points, 10)
+    rank writes its own block of rows), but the same mesh gives the same canonical form. Nodes at
+    the same place (copies of a node split by a crack) are ordered by the mean centroid of their
+    cells, which lie on different sides of the crack."""
+    conn = cells.astype(np.int64)
+    if conn.ndim == 1:
+        conn = conn.reshape(len(conn), 1)
+    centroids = points[conn].mean(axis=1) if len(conn) else np.zeros((0, 3))
+    side = np.zeros((len(points), 3))
+    count = np.zeros(len(points))
+    np.add.at(side, conn.ravel(), np.repeat(centroids, conn.shape[1], axis=0))
+    np.add.at(count, conn.ravel(), 1.0)
+    side = np.round(side / np.maximum(count, 1.0)[:, None], 10)
+    key = np.hstack([np.round(points, 10), side])
     node_order = np.lexsort(key.T[::-1])
     canonical = np.empty(len(points), dtype=np.int64)
     canonical[node_order] = np.arange(len(points))
-    centroids = np.round(points[cells.astype(np.int64)].mean(axis=1), 10)
-    cell_order = np.lexsort(centroids.T[::-1])
-    return node_order, cell_order, np.sort(canonical[cells.astype(np.int64)][cell_order], axis=1)
+    cell_order = np.lexsort(np.round(centroids, 10).T[::-1])
+    return node_order, cell_order, np.sort(canonical[conn][cell_order], axis=1)
 
 
 def check_same(a, b, rtol, atol):
@@ -300,7 +329,7 @@ def check_same(a, b, rtol, atol):
             continue
         na, cella, conna = canonical_order(pa, ca)
         nb, cellb, connb = canonical_order(pb, cb)
-        if not np.allclose(pa[na], pb[nb], rtol=0, atol=1e-9 * max(1.0, np.abs(pa).max())):
+        if not np.allclose(pa[na], pb[nb], rtol=0, atol=1e-9 * max(1.0, np.abs(pa).max(initial=0.0))):
             fail(f"{where}: geometry differs")
             continue
         if not np.array_equal(conna, connb):
@@ -315,7 +344,7 @@ def check_same(a, b, rtol, atol):
             if x.shape != y.shape:
                 fail(f"{where}: {key[0]} has shape {x.shape} vs {y.shape}")
                 continue
-            diff, scale = np.abs(x - y).max(), np.abs(y).max()
+            diff, scale = np.abs(x - y).max(initial=0.0), np.abs(y).max(initial=0.0)
             print(f"check_values: {where} {key[0]} ({key[1]}): max difference {diff:.3e}, relative {diff / max(scale, 1e-300):.3e}")
             if diff > atol + rtol * scale:
                 fail(f"{where}: {key[0]} ({key[1]}): max difference {diff:.3e} exceeds {atol} + {rtol} * {scale:.3e}")
@@ -342,6 +371,8 @@ def check_norms(out, norms, rtol):
 
 def check_meshio(out):
     """meshio must read the file the same way (only possible when the mesh never changes)."""
+    if out.collection_name is not None:
+        return
     keys = {out.mesh(k)[3] for k in range(len(out.steps))}
     if len(keys) != 1 or any(g.get("GridType") == "Collection" for g in out.steps):
         return
@@ -375,12 +406,13 @@ def main():
     ap.add_argument("expected", help="EXPECTED.json, or another .xdmf to compare with")
     ap.add_argument("--rtol", type=float, default=1e-12, help="for .xdmf comparison")
     ap.add_argument("--atol", type=float, default=0.0, help="for .xdmf comparison")
+    ap.add_argument("--collection", help="the temporal collection to read (default: the last)")
     args = ap.parse_args()
     try:
-        out = Output(args.xdmf)
+        out = Output(args.xdmf, args.collection)
         print(f"check_values: {args.xdmf}: {len(out.steps)} steps, times {out.times}")
         if args.expected.endswith(".xdmf"):
-            other = Output(args.expected)
+            other = Output(args.expected, args.collection)
             check_same(out, other, args.rtol, args.atol)
             other.close()
         else:

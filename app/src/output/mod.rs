@@ -13,6 +13,14 @@
 //! | `/mesh_<k>/...`         | as `/mesh`                     |      | mesh k >= 1 ([`Writer::new_mesh`]) |
 //! | `/step_<s>`             | group, attribute `time` (f64)  |      | output step s = 0, 1, ...      |
 //! | `/step_<s>/<field>`     | `N` or `N x c` (`M`, `M x c`)  | f64  | point (cell) field             |
+//! | `/crack/step_<s>`       | group, attribute `time` (f64)  |      | crack grid of step s (if any)  |
+//! | `/crack/step_<s>/geometry` | `E*k x 3`                   | f64  | lip node coordinates (m)       |
+//! | `/crack/step_<s>/topology` | `E x k`                     | i32  | `e*k .. e*k+k-1` (own nodes)   |
+//! | `/crack/step_<s>/<field>`  | `E` or `E x c`              | f64  | cell field of the crack cells  |
+//!
+//! The crack grid of a step ([`Writer::crack_grid`]) is `E` interface cells of `k` nodes each,
+//! every cell with its own `k` nodes (no sharing: rows `e*k ..` of `geometry`), written only for
+//! steps with at least one crack cell. Its cells follow the ranks' blocks like the mesh's.
 //!
 //! Scalars are stored 1-D, other fields as rows of `c` components (3 vector, 6 symmetric
 //! tensor, 9 full tensor, row-major). The topology is PETSc's integer type (`PetscInt`, 32-bit
@@ -25,6 +33,11 @@
 //! `Tensor`). HDF5 references name the file only (`<name>.h5:/step_0/displacement`) so the
 //! folder can be moved. Rank 0 rewrites the `.xdmf` atomically at every [`Writer::end_step`]: a
 //! run that dies leaves an index of the steps completed so far.
+//!
+//! Once a step has a crack grid, the `Domain` holds a second `Temporal` collection, `crack`,
+//! *before* the bulk one: one grid `crack_<s>` per step (an empty placeholder grid for steps
+//! without crack cells), at the times of the bulk steps. ParaView shows both as blocks; meshio
+//! reads the last collection, the bulk (see `xdmf.rs` for why the order and placeholders).
 //!
 //! # Parallel model
 //!
@@ -53,22 +66,22 @@
 //! multi-rank run should then report the error and call `MPI_Abort` (`world.abort(1)`), as
 //! `app/examples/output_mpi.rs` does.
 //!
-//! # Room for later
+//! # Topology changes
 //!
 //! A topology change (crack growth) is [`Writer::new_mesh`]: later steps reference
-//! `/mesh_<k>`. A second grid per step (crack interface cells) fits by turning each step grid into
-//! a `Spatial` collection; the HDF5 layout would gain `/step_<s>/crack/<field>`.
+//! `/mesh_<k>`, so the XDMF has a new grid from that step on.
 
 mod h5;
 mod xdmf;
 
+use mpi::collective::SystemOperation;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
 use petsc::{Petsc, Viewer};
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
 use std::path::{Path, PathBuf};
-use xdmf::{Center, Document, FieldRef, MeshRef, StepRef};
+use xdmf::{Center, CrackRef, Document, FieldRef, MeshRef, StepRef};
 
 /// Cell types the writer knows, with connectivity given in gmsh node order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -82,6 +95,11 @@ pub enum CellType {
     /// 10-node tetrahedron. Gmsh orders the last two edge nodes (2,3) then (1,3); XDMF/VTK
     /// order them (1,3) then (2,3), so local nodes 8 and 9 are swapped on output.
     Tet10,
+    /// 2-node line (XDMF `Polyline` of 2 nodes): crack lips in a tri3 mesh.
+    Line2,
+    /// 3-node line (gmsh order = XDMF `Edge_3` order: ends, then middle): crack lips in a tri6
+    /// mesh.
+    Line3,
 }
 
 impl CellType {
@@ -92,6 +110,8 @@ impl CellType {
             CellType::Tri6 => 6,
             CellType::Tet4 => 4,
             CellType::Tet10 => 10,
+            CellType::Line2 => 2,
+            CellType::Line3 => 3,
         }
     }
 
@@ -102,7 +122,23 @@ impl CellType {
             CellType::Tri6 => "Triangle_6",
             CellType::Tet4 => "Tetrahedron",
             CellType::Tet10 => "Tetrahedron_10",
+            CellType::Line2 => "Polyline",
+            CellType::Line3 => "Edge_3",
         }
+    }
+
+    /// The type of the interface cells (crack lips) of a mesh of this type, given their
+    /// number of nodes: lines in 2D, triangles in 3D.
+    fn facet_type(self, nodes_per_cell: usize) -> Option<CellType> {
+        let candidates: &[CellType] = match self {
+            CellType::Tri3 | CellType::Tri6 => &[CellType::Line2, CellType::Line3],
+            CellType::Tet4 | CellType::Tet10 => &[CellType::Tri3, CellType::Tri6],
+            CellType::Line2 | CellType::Line3 => &[],
+        };
+        candidates
+            .iter()
+            .copied()
+            .find(|c| c.nodes_per_cell() == nodes_per_cell)
     }
 
     /// For each XDMF local node, the gmsh local node it is taken from.
@@ -112,8 +148,23 @@ impl CellType {
             CellType::Tri6 => &[0, 1, 2, 3, 4, 5],
             CellType::Tet4 => &[0, 1, 2, 3],
             CellType::Tet10 => &[0, 1, 2, 3, 4, 5, 6, 7, 9, 8],
+            CellType::Line2 => &[0, 1],
+            CellType::Line3 => &[0, 1, 2],
         }
     }
+}
+
+/// The crack grid of one output step: this rank's interface elements.
+#[derive(Debug, Clone, Copy)]
+pub struct CrackGrid<'a> {
+    /// Node coordinates (m) of this rank's elements, `nodes_per_cell` per element, each element
+    /// with its own nodes (no sharing: lips are written as separate line cells; use the '+'
+    /// lip's coordinates), in gmsh node order (vertices, then mid-edge nodes).
+    pub coords: &'a [[f64; 3]],
+    /// 3 for line3 lips (2D), 2 for line2 (3 and 6 for tri3 and tri6 lips in 3D).
+    pub nodes_per_cell: usize,
+    /// Cell fields: (name, components, rows of this rank's elements in order).
+    pub cell_fields: &'a [(&'a str, usize, &'a [f64])],
 }
 
 /// Failure of an output operation. Every variant names the file concerned.
@@ -178,13 +229,17 @@ struct OpenStep {
     index: usize,
     time: f64,
     fields: Vec<FieldRef>,
+    /// Whether [`Writer::crack_grid`] was called in this step (even with no cells).
+    crack_done: bool,
+    crack: Option<CrackRef>,
 }
 
 /// Collective writer of a mesh and a time series of point and cell fields (see the module
 /// documentation for the file layout).
 ///
 /// Call [`Writer::create`], then per output step [`Writer::begin_step`], any number of
-/// [`Writer::point_field`] / [`Writer::cell_field`], and [`Writer::end_step`]; finally
+/// [`Writer::point_field`] / [`Writer::cell_field`], at most one [`Writer::crack_grid`], and
+/// [`Writer::end_step`]; after a topology change [`Writer::new_mesh`] between steps; finally
 /// [`Writer::close`] (dropping the writer also closes the file, collectively as well).
 pub struct Writer {
     comm: SimpleCommunicator,
@@ -193,6 +248,8 @@ pub struct Writer {
     /// PETSc's HDF5 viewer on the open file (`None` once closed).
     viewer: Option<Viewer>,
     doc: Document,
+    /// Cell type of the current mesh.
+    cell_type: CellType,
     nodes: Rows,
     cells: Rows,
     open: Option<OpenStep>,
@@ -432,6 +489,7 @@ impl Writer {
                 meshes: Vec::new(),
                 steps: Vec::new(),
             },
+            cell_type,
             nodes: Rows {
                 n_global: 0,
                 offset: 0,
@@ -514,6 +572,8 @@ impl Writer {
             index,
             time,
             fields: Vec::new(),
+            crack_done: false,
+            crack: None,
         });
         Ok(())
     }
@@ -529,6 +589,149 @@ impl Writer {
     /// [`Writer::point_field`]).
     pub fn cell_field(&mut self, name: &str, ncomp: usize, owned_rows: &[f64]) -> Result<()> {
         self.field(Center::Cell, name, ncomp, owned_rows)
+    }
+
+    /// Writes the crack grid of the open step to `/crack/step_<k>` (see the module
+    /// documentation): this rank's interface cells `grid` (each with its own nodes; the ranks'
+    /// cells follow each other in rank order, placed by an exclusive scan of their counts) and
+    /// their cell fields (1, 3, 6 or 9 components, not named `geometry` or `topology`). The cell
+    /// type follows from the mesh and `grid.nodes_per_cell`: 2 (line2) or 3 (line3) on a
+    /// triangle mesh, 3 (tri3) or 6 (tri6) on a tetrahedral mesh.
+    ///
+    /// Collective: every rank passes `Some` (a rank without interface cells passes an empty
+    /// grid with the same field names) or every rank passes `None` (no crack grid: a no-op).
+    /// When no rank has a cell nothing is written to the `.h5` and the `.xdmf` lists an empty
+    /// crack grid for the step. At most once per step.
+    pub fn crack_grid(&mut self, grid: Option<&CrackGrid<'_>>) -> Result<()> {
+        self.usable()?;
+        let index = self.open.as_ref().map_or(0, |s| s.index);
+        let what = format!("writing the crack grid /crack/step_{index}");
+        let npc = grid.map_or(0, |g| g.nodes_per_cell);
+        let n_local = grid.map_or(0, |g| g.coords.len() / npc.max(1));
+        let local = match (&self.open, grid) {
+            (None, _) => Err("crack grid outside a step (call begin_step first)".to_string()),
+            (Some(step), _) if step.crack_done => {
+                Err(format!("crack grid written twice in step {}", step.index))
+            }
+            (Some(_), None) => Ok(None),
+            (Some(_), Some(g)) => self.check_crack(g).map(Some),
+        }
+        .map_err(|msg| self.invalid(msg));
+        let key = fingerprint(&(
+            grid.is_some(),
+            npc,
+            grid.map(|g| {
+                g.cell_fields
+                    .iter()
+                    .map(|&(name, ncomp, _)| (name, ncomp))
+                    .collect::<Vec<_>>()
+            }),
+        ));
+        let Some(cell_type) = agree(&self.comm, &self.h5_path, &what, key, local)? else {
+            return Ok(());
+        };
+        let grid = grid.expect("Some on every rank (agreed)");
+
+        let count = n_local as u64;
+        let mut offset = 0u64;
+        let mut total = 0u64;
+        self.comm
+            .exclusive_scan_into(&count, &mut offset, SystemOperation::sum());
+        if self.comm.rank() == 0 {
+            offset = 0; // MPI leaves rank 0's exclusive-scan result undefined
+        }
+        self.comm
+            .all_reduce_into(&count, &mut total, SystemOperation::sum());
+        let (offset, total) = (offset as usize, total as usize);
+        let max_rows = petsc::Int::MAX as usize / 9;
+        if total.saturating_mul(npc) > max_rows {
+            // The same verdict on every rank (`total` is global).
+            return Err(self.invalid(format!(
+                "{total} crack cells of {npc} nodes: more than {max_rows} rows do not fit \
+                 PETSc's 32-bit indices"
+            )));
+        }
+        let step = self.open.as_mut().expect("checked above");
+        step.crack_done = true;
+        if total == 0 {
+            return Ok(());
+        }
+
+        let group = format!("/crack/step_{index}");
+        let time = step.time;
+        let geometry: Vec<f64> = grid.coords.iter().flatten().copied().collect();
+        let perm = cell_type.gmsh_of_xdmf();
+        let topology: Vec<usize> = (0..n_local)
+            .flat_map(|e| perm.iter().map(move |&g| (offset + e) * npc + g))
+            .collect();
+        let viewer = self.viewer();
+        let written = viewer
+            .write_attribute_f64(&group, "time", time)
+            .and_then(|()| h5::write_rows(viewer, &group, "geometry", 3, &geometry))
+            .and_then(|()| h5::write_index_rows(viewer, &group, "topology", npc, &topology))
+            .map_err(|source| self.h5_err(what.clone(), source));
+        self.agree_h5(&what, written)?;
+        let mut fields = Vec::with_capacity(grid.cell_fields.len());
+        for &(name, ncomp, rows) in grid.cell_fields {
+            let what = format!("writing crack field {group}/{name}");
+            let written = h5::write_rows(self.viewer(), &group, name, ncomp, rows)
+                .map_err(|source| self.h5_err(what.clone(), source));
+            self.agree_h5(&what, written)?;
+            fields.push(FieldRef {
+                name: name.to_string(),
+                center: Center::Cell,
+                ncomp,
+                dataset: format!("{group}/{name}"),
+            });
+        }
+        let step = self.open.as_mut().expect("checked above");
+        step.crack = Some(CrackRef {
+            group,
+            topology_type: cell_type.xdmf_name(),
+            nodes_per_cell: npc,
+            n_cells: total,
+            fields,
+        });
+        Ok(())
+    }
+
+    /// This rank's checks of a crack grid; returns its cell type.
+    fn check_crack(&self, g: &CrackGrid<'_>) -> std::result::Result<CellType, String> {
+        let npc = g.nodes_per_cell;
+        let cell_type = self.cell_type.facet_type(npc).ok_or_else(|| {
+            format!(
+                "crack cells of {npc} nodes do not fit a {:?} mesh",
+                self.cell_type
+            )
+        })?;
+        let n_local = g.coords.len() / npc;
+        if n_local * npc != g.coords.len() {
+            return Err(format!(
+                "{} crack node coordinates are not cells of {npc} nodes",
+                g.coords.len()
+            ));
+        }
+        for (i, &(name, ncomp, rows)) in g.cell_fields.iter().enumerate() {
+            check_name("crack field", name)?;
+            if name == "geometry" || name == "topology" {
+                return Err(format!("crack field name {name:?} is reserved"));
+            }
+            if xdmf::attribute_type(ncomp).is_none() {
+                return Err(format!(
+                    "crack field {name:?} has {ncomp} components; expected 1, 3, 6 or 9"
+                ));
+            }
+            if g.cell_fields[..i].iter().any(|f| f.0 == name) {
+                return Err(format!("crack field {name:?} given twice"));
+            }
+            if rows.len() != n_local * ncomp {
+                return Err(format!(
+                    "crack field {name:?}: {} values given, expected {n_local} cells x {ncomp}",
+                    rows.len()
+                ));
+            }
+        }
+        Ok(cell_type)
     }
 
     /// Closes the open step: flushes the HDF5 file, then rank 0 rewrites `<name>.xdmf` atomically
@@ -553,6 +756,7 @@ impl Writer {
             time: step.time,
             mesh: self.doc.meshes.len() - 1,
             fields: step.fields,
+            crack: step.crack,
         });
         self.agree_h5(&what, flushed)?;
         self.write_xdmf()
@@ -709,6 +913,7 @@ impl Writer {
             n_nodes: nodes.n_global,
             n_cells: cells.n_global,
         });
+        self.cell_type = cell_type;
         self.nodes = nodes;
         self.cells = cells;
         Ok(())

@@ -475,27 +475,75 @@ fn parse_xml(s: &str) -> Result<Vec<Elem>, String> {
 }
 
 /// Checks that `text` is well-formed XDMF 3 with `n_steps` grids whose every `DataItem` points
-/// at an existing dataset of the stated dimensions in the HDF5 file next to it.
-fn check_xdmf(dir: &Path, text: &str, n_steps: usize) {
+/// at an existing dataset of the stated dimensions in the HDF5 file next to it. With a crack
+/// collection (the first of two temporal collections) it must list a grid at every step's time
+/// too. Returns the number of crack grids with cells.
+fn check_xdmf(dir: &Path, text: &str, n_steps: usize) -> usize {
     let elems = parse_xml(text).unwrap_or_else(|e| panic!("malformed xdmf: {e}\n{text}"));
     assert_eq!(elems[0].name, "Xdmf");
     assert_eq!(elems[0].attrs["Version"], "3.0");
-    let grids: Vec<&Elem> = elems
-        .iter()
-        .filter(|e| {
-            e.name == "Grid" && e.attrs.get("GridType").map(String::as_str) == Some("Uniform")
-        })
+    let attr = |e: &Elem, k: &str| e.attrs.get(k).cloned().unwrap_or_default();
+    let domain = elems.iter().position(|e| e.name == "Domain").unwrap();
+    let collections: Vec<usize> = (0..elems.len())
+        .filter(|&i| elems[i].parent == Some(domain))
         .collect();
-    assert_eq!(grids.len(), n_steps);
-    let collection = elems
+    assert!(
+        collections.iter().all(|&i| elems[i].name == "Grid"
+            && attr(&elems[i], "GridType") == "Collection"
+            && attr(&elems[i], "CollectionType") == "Temporal"),
+        "the domain holds temporal collections only"
+    );
+    let children = |c: usize| -> Vec<usize> {
+        (0..elems.len())
+            .filter(|&i| elems[i].parent == Some(c) && elems[i].name == "Grid")
+            .collect()
+    };
+    let time = |g: usize| -> String {
+        let t = (0..elems.len())
+            .find(|&i| elems[i].parent == Some(g) && elems[i].name == "Time")
+            .expect("every grid has a time");
+        attr(&elems[t], "Value")
+    };
+    // The bulk is the last collection (meshio reads the last one).
+    let bulk = children(*collections.last().expect("temporal collection"));
+    assert_eq!(bulk.len(), n_steps);
+    assert!(bulk
         .iter()
-        .find(|e| {
-            e.name == "Grid"
-                && e.attrs.get("CollectionType").map(String::as_str) == Some("Temporal")
-        })
-        .expect("temporal collection");
-    assert_eq!(elems.iter().filter(|e| e.name == "Time").count(), n_steps);
-    let _ = collection;
+        .all(|&g| attr(&elems[g], "GridType") == "Uniform"));
+    let mut n_crack = 0;
+    match collections.len() {
+        1 => {}
+        2 => {
+            let c = collections[0];
+            assert_eq!(attr(&elems[c], "Name"), "crack");
+            let crack = children(c);
+            assert_eq!(crack.len(), n_steps, "a crack grid at every step");
+            for (&g, &b) in crack.iter().zip(&bulk) {
+                assert_eq!(attr(&elems[g], "GridType"), "Uniform");
+                assert_eq!(time(g), time(b), "crack and bulk grids at the same times");
+                let bulk_name = attr(&elems[b], "Name");
+                let step = bulk_name.strip_prefix("step_").unwrap();
+                assert_eq!(attr(&elems[g], "Name"), format!("crack_{step}"));
+                let topology = (0..elems.len())
+                    .find(|&i| elems[i].parent == Some(g) && elems[i].name == "Topology")
+                    .unwrap();
+                if attr(&elems[topology], "NumberOfElements") == "0" {
+                    // An empty placeholder: no data at all.
+                    assert!(
+                        !(0..elems.len()).any(|i| elems[i].parent == Some(topology)),
+                        "an empty crack grid has no DataItem"
+                    );
+                } else {
+                    n_crack += 1;
+                }
+            }
+        }
+        n => panic!("{n} collections in the domain"),
+    }
+    assert_eq!(
+        elems.iter().filter(|e| e.name == "Time").count(),
+        n_steps * collections.len()
+    );
     let mut files: BTreeMap<String, H5Dump> = BTreeMap::new();
     for item in elems.iter().filter(|e| e.name == "DataItem") {
         let (file, path) = item
@@ -530,6 +578,7 @@ fn check_xdmf(dir: &Path, text: &str, n_steps: usize) {
         let parent = &elems[item.parent.unwrap()];
         assert!(["Topology", "Geometry", "Attribute"].contains(&parent.name.as_str()));
     }
+    n_crack
 }
 
 // ---------------------------------------------------------------- the test
@@ -606,6 +655,8 @@ fn round_trip_and_errors(world: &SimpleCommunicator, petsc: &Petsc) {
         assert_eq!(f.f64("/mesh_1/geometry"), (vec![4, 3], tet.concat()));
         assert_eq!(f.f64("/step_1/von_mises"), (vec![1], vec![7.0]));
     }
+
+    crack_series(world, petsc, &dir);
 
     // Errors: name the file, leave the writer usable, never break the previous index.
     let blocker = tmp.path().join("a_file");
@@ -770,6 +821,223 @@ fn round_trip_and_errors(world: &SimpleCommunicator, petsc: &Petsc) {
     check_xdmf(&dir, &text, 3);
     assert!(!w.is_broken());
     w.close().unwrap();
+}
+
+/// Crack lips of `n` line3 elements along y = 0.5 starting at x = x0, each 0.25 m long.
+fn crack_lips(x0: f64, n: usize) -> Vec<[f64; 3]> {
+    (0..n)
+        .flat_map(|e| {
+            let a = x0 + 0.25 * e as f64;
+            [[a, 0.5, 0.0], [a + 0.25, 0.5, 0.0], [a + 0.125, 0.5, 0.0]]
+        })
+        .collect()
+}
+
+/// A series with a crack grid: none at step 0, an empty one at step 1, two line3 cells at
+/// step 2, then a new (tet4) mesh with one tri3 crack cell at step 3; plus the errors.
+fn crack_series(world: &SimpleCommunicator, petsc: &Petsc, dir: &Path) {
+    let (c, e) = tri6_mesh();
+    let mut w = Writer::create(
+        world,
+        petsc,
+        dir,
+        "crack",
+        CellType::Tri6,
+        9,
+        0,
+        &c,
+        2,
+        0,
+        &e,
+    )
+    .unwrap();
+    // Step 0: no crack grid at all.
+    w.begin_step(0.0).unwrap();
+    w.point_field("pressure", 1, &[1.0; 9]).unwrap();
+    w.crack_grid(None).unwrap();
+    w.end_step().unwrap();
+    let text = std::fs::read_to_string(w.xdmf_path()).unwrap();
+    assert_eq!(check_xdmf(dir, &text, 1), 0);
+    assert!(!text.contains("crack_0"), "no crack collection yet");
+    // Step 1: a crack grid without cells (on every rank).
+    let no_rows: &[f64] = &[];
+    let empty_fields = [("opening", 1, no_rows), ("traction", 3, no_rows)];
+    let empty = CrackGrid {
+        coords: &[],
+        nodes_per_cell: 3,
+        cell_fields: &empty_fields,
+    };
+    w.begin_step(1.0).unwrap();
+    w.crack_grid(Some(&empty)).unwrap();
+    assert!(
+        w.crack_grid(Some(&empty)).is_err(),
+        "one crack grid per step"
+    );
+    w.end_step().unwrap();
+    // Step 2: two line3 cells.
+    let lips = crack_lips(0.25, 2);
+    let opening = [1e-3, 2e-3];
+    let traction = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
+    let fields = [("opening", 1, &opening[..]), ("traction", 3, &traction[..])];
+    let grid = CrackGrid {
+        coords: &lips,
+        nodes_per_cell: 3,
+        cell_fields: &fields,
+    };
+    assert!(
+        matches!(w.crack_grid(Some(&grid)), Err(OutputError::Invalid { .. })),
+        "outside a step"
+    );
+    w.begin_step(2.0).unwrap();
+    let bad = |w: &mut Writer, g: CrackGrid<'_>, msg: &str| {
+        let err = w.crack_grid(Some(&g)).unwrap_err();
+        assert!(err.to_string().contains(msg), "{err}");
+    };
+    bad(
+        &mut w,
+        CrackGrid {
+            nodes_per_cell: 6,
+            ..grid
+        },
+        "do not fit",
+    );
+    bad(
+        &mut w,
+        CrackGrid {
+            coords: &lips[..5],
+            ..grid
+        },
+        "not cells of 3",
+    );
+    let short = [("opening", 1, &opening[..1])];
+    bad(
+        &mut w,
+        CrackGrid {
+            cell_fields: &short,
+            ..grid
+        },
+        "1 values given, expected 2",
+    );
+    let reserved = [("geometry", 1, &opening[..])];
+    bad(
+        &mut w,
+        CrackGrid {
+            cell_fields: &reserved,
+            ..grid
+        },
+        "reserved",
+    );
+    let twice = [("opening", 1, &opening[..]), ("opening", 1, &opening[..])];
+    bad(
+        &mut w,
+        CrackGrid {
+            cell_fields: &twice,
+            ..grid
+        },
+        "twice",
+    );
+    let two = [("opening", 2, &traction[..4])];
+    bad(
+        &mut w,
+        CrackGrid {
+            cell_fields: &two,
+            ..grid
+        },
+        "2 components",
+    );
+    w.point_field("pressure", 1, &[2.0; 9]).unwrap();
+    w.crack_grid(Some(&grid)).unwrap();
+    w.end_step().unwrap();
+    let text = std::fs::read_to_string(w.xdmf_path()).unwrap();
+    assert_eq!(check_xdmf(dir, &text, 3), 1);
+    assert!(text
+        .contains(r#"<Topology TopologyType="Edge_3" NumberOfElements="2" NodesPerElement="3">"#));
+    // Step 3: a new mesh (tet4) whose lips are tri3.
+    let (tc, te) = (
+        [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0],
+        ],
+        [0, 1, 2, 3],
+    );
+    w.new_mesh(CellType::Tet4, 4, 0, &tc, 1, 0, &te).unwrap();
+    w.begin_step(3.0).unwrap();
+    let tri = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+    let damage = [0.5];
+    let fields3 = [("damage", 1, &damage[..])];
+    bad(
+        &mut w,
+        CrackGrid {
+            coords: &lips[..2],
+            nodes_per_cell: 2,
+            cell_fields: &[],
+        },
+        "do not fit",
+    );
+    w.crack_grid(Some(&CrackGrid {
+        coords: &tri,
+        nodes_per_cell: 3,
+        cell_fields: &fields3,
+    }))
+    .unwrap();
+    w.end_step().unwrap();
+    let text = std::fs::read_to_string(w.xdmf_path()).unwrap();
+    assert_eq!(check_xdmf(dir, &text, 4), 2);
+    assert!(text.contains(
+        r#"<Topology TopologyType="Triangle" NumberOfElements="1" NodesPerElement="3">"#
+    ));
+    assert!(text.contains("crack.h5:/mesh_1/topology"));
+    // Steps 0 and 1 are empty placeholders, with the type of the first crack cells.
+    for s in [0, 1] {
+        assert!(text.contains(&format!(
+            "<Grid Name=\"crack_{s}\" GridType=\"Uniform\">\n        <Time Value=\"{s}.0\"/>\n        \
+             <Topology TopologyType=\"Edge_3\" NumberOfElements=\"0\" NodesPerElement=\"3\"/>\n        \
+             <Geometry GeometryType=\"None\"/>\n      </Grid>"
+        )));
+    }
+    assert!(!w.is_broken());
+    w.close().unwrap();
+
+    let f = H5Dump::read(&dir.join("crack.h5"));
+    let (shape, geo) = f.f64("/crack/step_2/geometry");
+    assert_eq!(shape, vec![6, 3]);
+    assert_eq!(geo, lips.concat());
+    let topo = f.ds("/crack/step_2/topology");
+    assert_eq!(
+        (topo.shape.clone(), topo.dtype.as_str()),
+        (vec![2, 3], "<i4")
+    );
+    assert_eq!(topo.ints, vec![0, 1, 2, 3, 4, 5]);
+    assert_eq!(f.f64("/crack/step_2/opening"), (vec![2], opening.to_vec()));
+    assert_eq!(
+        f.f64("/crack/step_2/traction"),
+        (vec![2, 3], traction.to_vec())
+    );
+    assert_eq!(f.attr_f64("/crack/step_2", "time"), 2.0);
+    assert_eq!(f.f64("/crack/step_3/geometry"), (vec![3, 3], tri.concat()));
+    assert_eq!(f.ds("/crack/step_3/topology").ints, vec![0, 1, 2]);
+    assert_eq!(f.f64("/crack/step_3/damage"), (vec![1], vec![0.5]));
+    assert_eq!(f.attr_f64("/crack/step_3", "time"), 3.0);
+    // Nothing for the steps without crack cells.
+    let mut groups = f.groups.clone();
+    groups.sort();
+    assert_eq!(
+        groups,
+        [
+            "/",
+            "/crack",
+            "/crack/step_2",
+            "/crack/step_3",
+            "/mesh",
+            "/mesh_1",
+            "/step_0",
+            "/step_1",
+            "/step_2",
+            "/step_3"
+        ]
+    );
 }
 
 #[test]

@@ -6,6 +6,17 @@
 //! later grids at another mesh group. HDF5 references are `<file name>:<h5 path>` with the file
 //! name relative to the `.xdmf`, so the output folder can be moved.
 //!
+//! Once some step has a crack grid, a second `Temporal` collection named `crack` comes *before*
+//! the bulk collection in the `Domain` (ParaView shows the two as blocks of a multiblock data
+//! set). It has one grid `crack_<s>` per step, at the same times as the bulk grids: the step's
+//! interface cells, or an empty placeholder (`NumberOfElements="0"`, no data) for a step without
+//! crack cells. The order and the placeholders are what the readers need (checked with
+//! ParaView 5.11 and meshio 5): meshio's `TimeSeriesReader` reads the *last* collection of the
+//! domain, so the bulk must come last; ParaView's XDMF 2 reader reports no time steps at all
+//! when the first collection lacks some of the times; and an empty grid must carry no
+//! `DataItem` (a zero-size dataset crashes ParaView's Xdmf3 readers, zero-size inline data its
+//! XDMF 2 reader) and `GeometryType="None"` (else the Xdmf3 readers print a warning).
+//!
 //! Nothing here touches MPI or HDF5; rank 0 renders the document and writes it atomically with
 //! [`write_atomic`].
 
@@ -59,6 +70,22 @@ pub(crate) struct FieldRef {
     pub dataset: String,
 }
 
+/// The crack grid of one step: interface cells, each with its own nodes (cell `e` uses nodes
+/// `e * nodes_per_cell ..`), and their cell fields.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct CrackRef {
+    /// HDF5 group holding `geometry`, `topology` and the fields, e.g. `/crack/step_3`.
+    pub group: String,
+    /// XDMF topology type, e.g. `Edge_3`.
+    pub topology_type: &'static str,
+    /// Nodes per cell.
+    pub nodes_per_cell: usize,
+    /// Global number of cells (> 0).
+    pub n_cells: usize,
+    /// Cell fields (`Center::Cell`).
+    pub fields: Vec<FieldRef>,
+}
+
 /// One completed output step.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct StepRef {
@@ -67,6 +94,8 @@ pub(crate) struct StepRef {
     /// Index into [`Document::meshes`].
     pub mesh: usize,
     pub fields: Vec<FieldRef>,
+    /// The step's crack grid; `None` when the step has no crack cells.
+    pub crack: Option<CrackRef>,
 }
 
 /// The whole XDMF document.
@@ -116,6 +145,88 @@ fn dims(rows: usize, ncomp: usize) -> String {
     }
 }
 
+/// The mesh part of one uniform grid.
+struct GridMesh<'a> {
+    topology_type: &'a str,
+    nodes_per_cell: usize,
+    n_cells: usize,
+    n_nodes: usize,
+    /// HDF5 group with `geometry` and `topology` (`None`: an empty grid without data).
+    group: Option<&'a str>,
+}
+
+/// Renders one `Uniform` grid at `time` with its attributes (8 spaces of indentation for its
+/// children).
+fn uniform_grid(
+    x: &mut String,
+    h5: &str,
+    name: &str,
+    time: f64,
+    mesh: &GridMesh,
+    fields: &[FieldRef],
+) {
+    // `write!` into a String cannot fail.
+    let _ = writeln!(
+        x,
+        r#"      <Grid Name="{}" GridType="Uniform">"#,
+        escape(name)
+    );
+    // `{:?}` prints the shortest representation that round-trips (exponent when large or
+    // small), which every XDMF reader parses.
+    let _ = writeln!(x, r#"        <Time Value="{time:?}"/>"#);
+    let Some(group) = mesh.group else {
+        let _ = writeln!(
+            x,
+            r#"        <Topology TopologyType="{}" NumberOfElements="0" NodesPerElement="{}"/>"#,
+            mesh.topology_type, mesh.nodes_per_cell
+        );
+        let _ = writeln!(x, r#"        <Geometry GeometryType="None"/>"#);
+        let _ = writeln!(x, "      </Grid>");
+        return;
+    };
+    let group = escape(group);
+    let _ = writeln!(
+        x,
+        r#"        <Topology TopologyType="{}" NumberOfElements="{}" NodesPerElement="{}">"#,
+        mesh.topology_type, mesh.n_cells, mesh.nodes_per_cell
+    );
+    let _ = writeln!(
+        x,
+        r#"          <DataItem Dimensions="{} {}" NumberType="Int" Precision="{}" Format="HDF">{}:{}/topology</DataItem>"#,
+        mesh.n_cells, mesh.nodes_per_cell, TOPOLOGY_PRECISION, h5, group
+    );
+    let _ = writeln!(x, "        </Topology>");
+    let _ = writeln!(x, r#"        <Geometry GeometryType="XYZ">"#);
+    let _ = writeln!(
+        x,
+        r#"          <DataItem Dimensions="{} 3" NumberType="Float" Precision="8" Format="HDF">{}:{}/geometry</DataItem>"#,
+        mesh.n_nodes, h5, group
+    );
+    let _ = writeln!(x, "        </Geometry>");
+    for f in fields {
+        let rows = match f.center {
+            Center::Node => mesh.n_nodes,
+            Center::Cell => mesh.n_cells,
+        };
+        let _ = writeln!(
+            x,
+            r#"        <Attribute Name="{}" AttributeType="{}" Center="{}">"#,
+            escape(&f.name),
+            attribute_type(f.ncomp).unwrap_or("Matrix"),
+            f.center.xdmf()
+        );
+        let _ = writeln!(
+            x,
+            r#"          <DataItem Dimensions="{}" NumberType="Float" Precision="8" Format="HDF">{}:{}</DataItem>"#,
+            dims(rows, f.ncomp),
+            h5,
+            escape(&f.dataset)
+        );
+        let _ = writeln!(x, "        </Attribute>");
+    }
+    let _ = writeln!(x, "      </Grid>");
+}
+
 impl Document {
     /// Renders the document as XDMF 3 XML.
     pub fn render(&self) -> String {
@@ -128,6 +239,40 @@ impl Document {
             r#"<Xdmf Version="3.0" xmlns:xi="http://www.w3.org/2001/XInclude">"#
         );
         let _ = writeln!(x, "  <Domain>");
+        // The crack collection first, the bulk last (see the module documentation).
+        if let Some(first) = self.steps.iter().find_map(|s| s.crack.as_ref()) {
+            let _ = writeln!(
+                x,
+                r#"    <Grid Name="crack" GridType="Collection" CollectionType="Temporal">"#
+            );
+            for step in &self.steps {
+                let name = format!("crack_{}", step.index);
+                let (mesh, fields) = match &step.crack {
+                    Some(c) => (
+                        GridMesh {
+                            topology_type: c.topology_type,
+                            nodes_per_cell: c.nodes_per_cell,
+                            n_cells: c.n_cells,
+                            n_nodes: c.n_cells * c.nodes_per_cell,
+                            group: Some(&c.group),
+                        },
+                        &c.fields[..],
+                    ),
+                    None => (
+                        GridMesh {
+                            topology_type: first.topology_type,
+                            nodes_per_cell: first.nodes_per_cell,
+                            n_cells: 0,
+                            n_nodes: 0,
+                            group: None,
+                        },
+                        &[][..],
+                    ),
+                };
+                uniform_grid(&mut x, &h5, &name, step.time, &mesh, fields);
+            }
+            let _ = writeln!(x, "    </Grid>");
+        }
         let _ = writeln!(
             x,
             r#"    <Grid Name="{}" GridType="Collection" CollectionType="Temporal">"#,
@@ -135,60 +280,15 @@ impl Document {
         );
         for step in &self.steps {
             let mesh = &self.meshes[step.mesh];
-            let _ = writeln!(
-                x,
-                r#"      <Grid Name="step_{}" GridType="Uniform">"#,
-                step.index
-            );
-            // `{:?}` prints the shortest representation that round-trips (exponent when large or
-            // small), which every XDMF reader parses.
-            let _ = writeln!(x, r#"        <Time Value="{:?}"/>"#, step.time);
-            let _ = writeln!(
-                x,
-                r#"        <Topology TopologyType="{}" NumberOfElements="{}" NodesPerElement="{}">"#,
-                mesh.topology_type, mesh.n_cells, mesh.nodes_per_cell
-            );
-            let _ = writeln!(
-                x,
-                r#"          <DataItem Dimensions="{} {}" NumberType="Int" Precision="{}" Format="HDF">{}:{}/topology</DataItem>"#,
-                mesh.n_cells,
-                mesh.nodes_per_cell,
-                TOPOLOGY_PRECISION,
-                h5,
-                escape(&mesh.group)
-            );
-            let _ = writeln!(x, "        </Topology>");
-            let _ = writeln!(x, r#"        <Geometry GeometryType="XYZ">"#);
-            let _ = writeln!(
-                x,
-                r#"          <DataItem Dimensions="{} 3" NumberType="Float" Precision="8" Format="HDF">{}:{}/geometry</DataItem>"#,
-                mesh.n_nodes,
-                h5,
-                escape(&mesh.group)
-            );
-            let _ = writeln!(x, "        </Geometry>");
-            for f in &step.fields {
-                let rows = match f.center {
-                    Center::Node => mesh.n_nodes,
-                    Center::Cell => mesh.n_cells,
-                };
-                let _ = writeln!(
-                    x,
-                    r#"        <Attribute Name="{}" AttributeType="{}" Center="{}">"#,
-                    escape(&f.name),
-                    attribute_type(f.ncomp).unwrap_or("Matrix"),
-                    f.center.xdmf()
-                );
-                let _ = writeln!(
-                    x,
-                    r#"          <DataItem Dimensions="{}" NumberType="Float" Precision="8" Format="HDF">{}:{}</DataItem>"#,
-                    dims(rows, f.ncomp),
-                    h5,
-                    escape(&f.dataset)
-                );
-                let _ = writeln!(x, "        </Attribute>");
-            }
-            let _ = writeln!(x, "      </Grid>");
+            let grid = GridMesh {
+                topology_type: mesh.topology_type,
+                nodes_per_cell: mesh.nodes_per_cell,
+                n_cells: mesh.n_cells,
+                n_nodes: mesh.n_nodes,
+                group: Some(&mesh.group),
+            };
+            let name = format!("step_{}", step.index);
+            uniform_grid(&mut x, &h5, &name, step.time, &grid, &step.fields);
         }
         let _ = writeln!(x, "    </Grid>");
         let _ = writeln!(x, "  </Domain>");
@@ -278,6 +378,7 @@ mod tests {
                         dataset: "/step_0/stress".into(),
                     },
                 ],
+                crack: None,
             }],
         }
     }
@@ -294,6 +395,58 @@ mod tests {
         assert!(x.contains(r#"<Attribute Name="stress" AttributeType="Tensor" Center="Cell">"#));
         assert_eq!(x.matches("<Grid ").count(), 2);
         assert_eq!(x.matches("</Grid>").count(), 2);
+        assert!(
+            !x.contains("crack"),
+            "no crack collection without crack grids"
+        );
+    }
+
+    #[test]
+    fn crack_collection_comes_first_with_placeholders() {
+        let mut d = doc();
+        let mut step1 = d.steps[0].clone();
+        step1.index = 1;
+        step1.time = 2.0;
+        step1.crack = Some(CrackRef {
+            group: "/crack/step_1".into(),
+            topology_type: "Edge_3",
+            nodes_per_cell: 3,
+            n_cells: 4,
+            fields: vec![FieldRef {
+                name: "opening".into(),
+                center: Center::Cell,
+                ncomp: 1,
+                dataset: "/crack/step_1/opening".into(),
+            }],
+        });
+        d.steps.push(step1);
+        let x = d.render();
+        let crack = x
+            .find(r#"<Grid Name="crack" GridType="Collection" CollectionType="Temporal">"#)
+            .expect("crack collection");
+        let bulk = x
+            .find(r#"<Grid Name="a&amp;b" GridType="Collection""#)
+            .unwrap();
+        assert!(crack < bulk, "the bulk collection must come last (meshio)");
+        // Step 0 has no crack: an empty placeholder at its time, without data.
+        let placeholder = [
+            r#"      <Grid Name="crack_0" GridType="Uniform">"#,
+            r#"        <Time Value="1e-7"/>"#,
+            r#"        <Topology TopologyType="Edge_3" NumberOfElements="0" NodesPerElement="3"/>"#,
+            r#"        <Geometry GeometryType="None"/>"#,
+            r#"      </Grid>"#,
+        ];
+        assert!(x.contains(&(placeholder.join("\n") + "\n")), "{x}");
+        assert!(x.contains(
+            r#"<Topology TopologyType="Edge_3" NumberOfElements="4" NodesPerElement="3">"#
+        ));
+        assert!(x.contains(r#"Dimensions="4 3" NumberType="Int" Precision="4" Format="HDF">a&amp;b.h5:/crack/step_1/topology<"#));
+        assert!(x.contains(r#"Dimensions="12 3" NumberType="Float" Precision="8" Format="HDF">a&amp;b.h5:/crack/step_1/geometry<"#));
+        assert!(x.contains(r#"Dimensions="4" NumberType="Float" Precision="8" Format="HDF">a&amp;b.h5:/crack/step_1/opening<"#));
+        // Two collections, two bulk grids, two crack grids.
+        assert_eq!(x.matches("<Grid ").count(), 6);
+        assert_eq!(x.matches("</Grid>").count(), 6);
+        assert_eq!(x.matches("<Time ").count(), 4);
     }
 
     #[test]

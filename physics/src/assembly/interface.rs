@@ -404,6 +404,9 @@ where
     V: DofValues + ?Sized,
     S: VectorSink + ?Sized,
 {
+    if set.faces.is_empty() {
+        return Ok(());
+    }
     check(&fields)?;
     let mut ev = InterfaceEval::new(*set, fields)?;
     let (nn, nv, dim) = (set.kind.n_nodes(), set.kind.n_vertices(), 2);
@@ -455,6 +458,9 @@ where
     V: DofValues + ?Sized,
     S: MatrixSink + ?Sized,
 {
+    if set.faces.is_empty() {
+        return Ok(());
+    }
     check(&fields)?;
     let mut ev = InterfaceEval::new(*set, fields)?;
     let (nn, nv, dim) = (set.kind.n_nodes(), set.kind.n_vertices(), 2);
