@@ -717,6 +717,9 @@ pub fn run(
         // success (never past the station).
         let mut cuts = 0usize;
         let mut dt_sub = t_station - t_prev;
+        // Splits and re-solves since the last accepted (sub-)step: a split made in an attempt
+        // that then failed stays (the crack exists), and counts for the step that passes.
+        let (mut resolves, mut splits) = (0usize, 0usize);
         while t_prev < t_station * (1.0 - 1e-12) {
             let dt = dt_sub.min(t_station - t_prev);
             let t = if dt == t_station - t_prev {
@@ -735,7 +738,6 @@ pub fn run(
                 sys.x.axpy(-dt / dt_old, old)?;
                 sys.x.ghost_update()?;
             }
-            let (mut resolves, mut splits) = (0usize, 0usize);
             let (mut station_newton, mut station_krylov) = (0usize, 0usize);
             let attempt = loop {
                 let prev = LocalValues::new(&prev_x, &sys.ghosts)?;
@@ -898,6 +900,7 @@ pub fn run(
             if cracks.is_some() {
                 older = Some((prev_x, dt));
             }
+            (resolves, splits) = (0, 0);
             if cuts > 0 {
                 cuts -= 1;
                 dt_sub *= 2.0;

@@ -68,3 +68,36 @@ fn tensile_strength_not_positive() {
         &["case.toml:", "[fracture] tensile_strength", "positive"],
     );
 }
+
+#[test]
+fn injection_off_the_crack_path() {
+    let d = tempfile::tempdir().unwrap();
+    let f = case_variant(
+        "stepwise",
+        d.path(),
+        &[("point = [0.0, 0.0]", "point = [0.0, 1.0]")],
+    );
+    assert_input_error(
+        &f,
+        &[
+            "case.toml:",
+            "[[source]]",
+            "not on a crack or crack path",
+            "nearest",
+        ],
+    );
+}
+
+#[test]
+fn lip_pressure_in_model_biot() {
+    let d = tempfile::tempdir().unwrap();
+    let f = case_variant(
+        "stepwise",
+        d.path(),
+        &[(
+            "fracture_energy = \"10 J/m^2\"",
+            "fracture_energy = \"10 J/m^2\"\nlip_pressure = \"1 MPa\"",
+        )],
+    );
+    assert_input_error(&f, &["case.toml:", "lip_pressure", "pore pressure field"]);
+}
