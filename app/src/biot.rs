@@ -539,6 +539,11 @@ pub fn run(
         );
     }
     let cracks = agree(world, CrackModel::new(case, &mesh, &materials[0], h_min))?;
+    if let Some(w) = cracks.as_ref().and_then(|c| c.warning.as_ref()) {
+        if rank == 0 {
+            eprintln!("porofrac: warning: {w}");
+        }
+    }
 
     // Point sources, located once (every rank finds the same cell; its owner adds the load), and
     // sources spread evenly over a group of facets (as an inflow) or cells (as a volume source).

@@ -124,6 +124,8 @@ pub struct CrackModel {
     pub paths: Option<BTreeSet<Vec<usize>>>,
     /// Most re-solves of one time station; reaching it is reported, never silent.
     pub max_resolves: usize,
+    /// A warning for the run log when the cohesive process zone is under-resolved.
+    pub warning: Option<String>,
 }
 
 /// The interface terms of a [`CrackModel`] at one time station.
@@ -175,7 +177,36 @@ impl CrackModel {
             }
             Some(keys)
         };
+        // The process zone against the facets the crack runs along (its path, or its start).
+        let groups = if f.paths.is_empty() {
+            &f.cracks
+        } else {
+            &f.paths
+        };
+        let longest = groups
+            .iter()
+            .flat_map(|(name, _)| {
+                let g = mesh
+                    .group(name)
+                    .expect("groups were checked against the mesh");
+                g.entities.iter().map(|&facet| {
+                    let v = mesh.facets.vertices(facet);
+                    let (a, b) = (mesh.coords[v[0]], mesh.coords[v[1]]);
+                    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+                })
+            })
+            .fold(0.0, f64::max);
+        let nu = material.drained().poisson();
+        let l_cz = law.process_zone_length(young / (1.0 - nu * nu));
+        let warning = (longest > 0.0 && l_cz < 3.0 * longest).then(|| {
+            format!(
+                "{}: the process zone E' G_f/sigma_t^2 = {l_cz:.3e} m spans {:.2} of the largest elements ({longest:.3e} m) along the crack path, fewer than 3 (about 30 give mesh-independent results): refine the path or check tensile_strength and fracture_energy",
+                case.path.display(),
+                l_cz / longest
+            )
+        });
         Ok(Some(CrackModel {
+            warning,
             strength: f.tensile_strength,
             fluid_modulus: material.fluid_modulus(),
             viscosity: material.viscosity(),

@@ -101,3 +101,32 @@ fn lip_pressure_in_model_biot() {
     );
     assert_input_error(&f, &["case.toml:", "lip_pressure", "pore pressure field"]);
 }
+
+#[test]
+fn under_resolved_process_zone_is_a_warning_naming_the_numbers() {
+    // cases/stepwise: E' G_f/sigma_t^2 = 15e9 Pa x 10 J/m^2 / (2 MPa)^2 = 3.8e-2 m against 5e-2 m
+    // elements along the path. One step is enough: the warning comes before the time loop.
+    let run = run_case(
+        "stepwise",
+        &[
+            ("t_end = \"1 s\"", "t_end = \"0.05 s\""),
+            (
+                "output_times = [\"0.5 s\", \"1 s\"]",
+                "output_times = [\"0.05 s\"]",
+            ),
+        ],
+        2,
+        &["--quiet"],
+    );
+    let warnings: Vec<&str> = run
+        .run
+        .stderr
+        .lines()
+        .filter(|l| l.contains("warning") && l.contains("process zone"))
+        .collect();
+    assert_eq!(warnings.len(), 1, "stderr:\n{}", run.run.stderr);
+    // gmsh places the path nodes to about 1e-4 of the target size
+    for s in ["case.toml", "3.750e-2 m", "(5.00", "e-2 m)", "fewer than 3"] {
+        assert!(warnings[0].contains(s), "{s:?} missing in {}", warnings[0]);
+    }
+}
