@@ -716,6 +716,8 @@ pub fn run(
     let mut t_prev = 0.0;
     // The state one accepted step back and that step's dt (runs with cracks).
     let mut older: Option<(Vector, f64)> = None;
+    // Whether the mesh has split since the last output step.
+    let mut remeshed = false;
     for step in 1..=nsteps {
         let t_station = (step as f64 * time.dt).min(time.t_end);
         // The step in use: the station's, halved on each Newton failure, doubled back after each
@@ -787,8 +789,7 @@ pub fn run(
                 // Split, rebuild, and solve the station again from the state at t_n.
                 let mut mesh = sys.disc.mesh.clone();
                 let report = agree(world, mesh.split_facets(&split).map_err(Fatal::runtime))?;
-                for (k, tip) in tips.iter_mut().enumerate() {
-                    let _ = k;
+                for tip in tips.iter_mut() {
                     if let Some(e) = split.iter().find(|e| e.contains(tip)) {
                         *tip = if e[0] == *tip { e[1] } else { e[0] };
                     }
@@ -837,7 +838,7 @@ pub fn run(
                 );
                 sys = new_sys;
                 prev_x = new_prev;
-                results.remesh(&sys.disc)?;
+                remeshed = true;
                 resolves += 1;
                 splits += split.len();
             };
@@ -880,12 +881,11 @@ pub fn run(
             }
             // Newton and Krylov iterations of the station, re-solves included.
             let mut row = vec![t, dt, station_newton as f64, station_krylov as f64];
-            if let Some(cm) = &cracks {
+            if cracks.is_some() {
                 row.extend(crack_columns(
                     world,
                     &model,
                     &sys,
-                    cm,
                     &state,
                     injection_at,
                     &tips,
@@ -919,6 +919,11 @@ pub fn run(
                 .any(|&to| (to - t).abs() <= 1e-9 * to.abs().max(time.dt))
             || step == nsteps;
         if is_output {
+            // the output mesh follows the splits made since the last output
+            if remeshed {
+                results.remesh(&sys.disc)?;
+                remeshed = false;
+            }
             write_fields(world, &mut results, &model, &sys, &history, t)?;
         }
         progress.step(step, t, time.dt, newton_total, krylov_total, is_output);
@@ -1191,7 +1196,6 @@ fn crack_columns(
     world: &SimpleCommunicator,
     model: &Model<'_>,
     sys: &System,
-    _cm: &CrackModel,
     state: &LocalValues,
     injection_at: Option<[f64; 3]>,
     tips: &[usize],

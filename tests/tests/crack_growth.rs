@@ -1,7 +1,8 @@
 //! Requirement (issue 4, crack driver): a fluid-driven crack grows along its path by the Rankine
 //! criterion, splitting and re-solving the same time station, identically on 1, 2 and 3 ranks
 //! (the same split sequence and crack lengths), symmetrically about the wellbore, with the fluid
-//! volume balance closed to 1e-6 of the injected volume at every step.
+//! volume balance closed to 1e-6 of the injected volume at every step; and ParaView opens the
+//! result with the grown crack as its own grid.
 
 use porofrac_tests::*;
 
@@ -81,4 +82,37 @@ fn crack_grows_symmetrically_with_closed_mass_balance_and_rank_independent_split
             );
         }
     }
+}
+
+#[test]
+fn grown_crack_opens_in_paraview_as_its_own_grid() {
+    let run = coarse(2);
+    let h = History::read(&run.out);
+    let length = *h.column("crack_length").last().unwrap();
+    let faces = run.summary["fracture"]["faces"].as_u64().unwrap();
+    let xdmf = run.out.join("stepwise.xdmf");
+    // the notch is 2 elements of 0.2 m at t = 0; at the end the crack grid has every face, and
+    // its length (ParaView's integration of the line cells) is the history's total to 1e-9
+    let r = command(
+        "xvfb-run",
+        &[
+            "-a",
+            "pvbatch",
+            script("check_paraview.py").to_str().unwrap(),
+            xdmf.to_str().unwrap(),
+            "--steps",
+            "2",
+            "--point-fields",
+            "displacement,pressure",
+            "--crack-fields",
+            "opening,slip,normal_traction,shear_traction,damage,pressure",
+            "--crack-cells",
+            &format!("2,{faces}"),
+            "--crack-length",
+            &format!("0.4,{length}"),
+        ],
+        300,
+    );
+    eprintln!("{}{}", r.stdout, r.stderr);
+    r.ok();
 }
