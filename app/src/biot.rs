@@ -127,6 +127,8 @@ struct Model<'a> {
     sources: &'a [PointSource],
     group_sources: &'a [GroupSource],
     cracks: Option<&'a crack::CrackModel>,
+    /// Shortest cell edge (m), the scale of geometric tolerances.
+    h_min: f64,
     /// Factor on the fluid mass-balance rows of the residual and the Jacobian (1 without
     /// cracks), so that Newton's norms weigh both equations alike: a volume rate per node (m^2/s
     /// in 2D) times E dt/h becomes a force per node (N/m) of the displacement error it reflects.
@@ -626,6 +628,7 @@ pub fn run(
         sources: &sources,
         group_sources: &group_sources,
         cracks: cracks.as_ref(),
+        h_min,
         p_scale: match &cracks {
             Some(_) => materials[0].drained().young() * time.dt / h_min,
             None => 1.0,
@@ -992,6 +995,25 @@ fn with_fields<R>(
     f(&fe_fields, &set)
 }
 
+/// Calls `visit` at every point of this rank's interface elements (Newton-Cotes, as assembled)
+/// at `state`.
+fn visit_lips(
+    sys: &System,
+    dim: usize,
+    state: &LocalValues,
+    visit: impl FnMut(&porofrac_physics::assembly::InterfacePoint),
+) -> Result<(), Fatal> {
+    let set = sys.lips.set(&sys.disc.mesh);
+    with_fields(sys, dim, |fields, _| {
+        let lip_fields = InterfaceFields {
+            u: fields[U],
+            p: Some(fields[P]),
+        };
+        visit_interface_points(&set, lip_fields, state, None, visit)
+    })
+    .map_err(Fatal::runtime)
+}
+
 /// The mean effective stress of each of `cells` (this rank's), for the Rankine criterion.
 fn effective_stresses(
     model: &Model<'_>,
@@ -1024,21 +1046,12 @@ fn update_history(
     state: &LocalValues,
     history: &mut [CohesiveHistory],
 ) -> Result<(), Fatal> {
-    let dim = sys.disc.mesh.dim;
-    let set = sys.lips.set(&sys.disc.mesh);
     let mut updates = Vec::new();
-    with_fields(sys, dim, |fields, _| {
-        let lip_fields = InterfaceFields {
-            u: fields[U],
-            p: Some(fields[P]),
-        };
-        visit_interface_points(&set, lip_fields, state, None, |p| {
-            let k = p.face * p.n_points + p.q;
-            let r = response(&cm.law, [p.now.opening, p.now.slip], &history[k]);
-            updates.push((k, r.history));
-        })
-    })
-    .map_err(Fatal::runtime)?;
+    visit_lips(sys, sys.disc.mesh.dim, state, |p| {
+        let k = p.face * p.n_points + p.q;
+        let r = response(&cm.law, [p.now.opening, p.now.slip], &history[k]);
+        updates.push((k, r.history));
+    })?;
     for (k, h) in updates {
         history[k] = h;
     }
@@ -1202,7 +1215,7 @@ fn crack_columns(
 ) -> Result<Vec<f64>, Fatal> {
     let (mesh, dofs, rank) = (&sys.disc.mesh, &sys.disc.dofs, sys.disc.rank);
     let mut out = Vec::new();
-    let h = 1e-9 * mesh.stats().max_edge;
+    let h = 1e-9 * model.h_min;
     let near = |x: [f64; 3], y: [f64; 3]| (0..3).all(|d| (x[d] - y[d]).abs() <= h);
     if let Some(xi) = injection_at {
         // the vertex there (check_injection made sure there is one); its owner reads p
@@ -1235,20 +1248,12 @@ fn crack_columns(
         );
     }
     if let Some(xi) = injection_at {
-        let set = sys.lips.set(mesh);
         let mut local = 0.0f64;
-        with_fields(sys, model.dim, |fields, _| {
-            let lip_fields = InterfaceFields {
-                u: fields[U],
-                p: Some(fields[P]),
-            };
-            visit_interface_points(&set, lip_fields, state, None, |p| {
-                if near(p.x, xi) {
-                    local = local.max(p.now.opening);
-                }
-            })
-        })
-        .map_err(Fatal::runtime)?;
+        visit_lips(sys, model.dim, state, |p| {
+            if near(p.x, xi) {
+                local = local.max(p.now.opening);
+            }
+        })?;
         let mut w = 0.0;
         world.all_reduce_into(&local, &mut w, SystemOperation::max());
         out.push(w);
@@ -1303,31 +1308,23 @@ fn write_fields(
         for &f in &sys.lips.owned {
             coords.extend(mesh.lip_nodes(f, 0).map(|n| mesh.coords[n]));
         }
-        let set = sys.lips.set(mesh);
         let mut sums = vec![[0.0f64; 6]; mesh.crack_faces().len()];
-        with_fields(sys, model.dim, |fe, _| {
-            let lip_fields = InterfaceFields {
-                u: fe[U],
-                p: Some(fe[P]),
-            };
-            visit_interface_points(&set, lip_fields, &state, None, |p| {
-                let h = &history[p.face * p.n_points + p.q];
-                let r = response(&cm.law, [p.now.opening, p.now.slip], h);
-                let w = 1.0 / p.n_points as f64;
-                let values = [
-                    p.now.opening,
-                    p.now.slip,
-                    r.traction[0],
-                    r.traction[1],
-                    r.damage,
-                    p.now.pressure,
-                ];
-                for (s, v) in sums[p.face].iter_mut().zip(values) {
-                    *s += w * v;
-                }
-            })
-        })
-        .map_err(Fatal::runtime)?;
+        visit_lips(sys, model.dim, &state, |p| {
+            let h = &history[p.face * p.n_points + p.q];
+            let r = response(&cm.law, [p.now.opening, p.now.slip], h);
+            let w = 1.0 / p.n_points as f64;
+            let values = [
+                p.now.opening,
+                p.now.slip,
+                r.traction[0],
+                r.traction[1],
+                r.damage,
+                p.now.pressure,
+            ];
+            for (s, v) in sums[p.face].iter_mut().zip(values) {
+                *s += w * v;
+            }
+        })?;
         for &f in &sys.lips.owned {
             for (k, field) in fields.iter_mut().enumerate() {
                 field.push(sums[f][k]);
