@@ -41,6 +41,7 @@ use porofrac_physics::terms::{
     ChannelStorage, Darcy, Elasticity, FixedStress, FluidFlux, FluidSource, InitialStress, Storage,
     StrainRate,
 };
+use std::collections::BTreeMap;
 use std::path::Path;
 use std::time::Instant;
 
@@ -699,6 +700,7 @@ pub fn run(
         }
         columns.push("crack_length".into());
         columns.extend((0..tips.len()).map(|k| format!("crack_length_{k}")));
+        columns.extend((0..tips.len()).map(|k| format!("open_length_{k}")));
         if injection_at.is_some() {
             columns.push("mouth_opening".into());
         }
@@ -941,7 +943,7 @@ pub fn run(
         );
     }
     let fracture = cracks.as_ref().map(|_| {
-        let mut distribution = std::collections::BTreeMap::new();
+        let mut distribution = BTreeMap::new();
         for &s in &splits_per_step {
             *distribution.entry(s.to_string()).or_insert(0usize) += 1;
         }
@@ -1247,6 +1249,7 @@ fn crack_columns(
                 .sqrt(),
         );
     }
+    out.extend(open_lengths(world, model, sys, state, origin, tips)?);
     if let Some(xi) = injection_at {
         let mut local = 0.0f64;
         visit_lips(sys, model.dim, state, |p| {
@@ -1259,6 +1262,63 @@ fn crack_columns(
         out.push(w);
     }
     Ok(out)
+}
+
+/// The open length of each wing (m): the largest distance from `origin` of a lip point whose
+/// opening reaches the critical opening d_c of the cohesive law (the traction-free, fluid-loaded
+/// part of the crack; the cohesive zone ahead, and faces split but held shut, do not count),
+/// linearly interpolated between the quadrature points of a face, each point counted for the
+/// nearest of `tips`. This is the length that compares with LEFM solutions (KGD, Sneddon), whose
+/// crack carries no traction. 0 for a tip with no such point. Collective.
+fn open_lengths(
+    world: &SimpleCommunicator,
+    model: &Model<'_>,
+    sys: &System,
+    state: &LocalValues,
+    origin: [f64; 3],
+    tips: &[usize],
+) -> Result<Vec<f64>, Fatal> {
+    let Some(cracks) = model.cracks else {
+        return Ok(vec![0.0; tips.len()]);
+    };
+    let d_c = cracks.law.critical_opening();
+    let mesh = &sys.disc.mesh;
+    let dist = |x: [f64; 3], y: [f64; 3]| {
+        ((x[0] - y[0]).powi(2) + (x[1] - y[1]).powi(2) + (x[2] - y[2]).powi(2)).sqrt()
+    };
+    // (distance from the origin, opening, nearest tip) of the points of each face
+    let mut faces: BTreeMap<usize, Vec<(f64, f64, usize)>> = BTreeMap::new();
+    visit_lips(sys, model.dim, state, |p| {
+        let nearest = (0..tips.len())
+            .min_by(|&a, &b| {
+                dist(p.x, mesh.coords[tips[a]]).total_cmp(&dist(p.x, mesh.coords[tips[b]]))
+            })
+            .unwrap_or(0);
+        faces
+            .entry(p.face)
+            .or_default()
+            .push((dist(p.x, origin), p.now.opening, nearest));
+    })?;
+    let mut local = vec![0.0f64; tips.len()];
+    for points in faces.values_mut() {
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for (i, &(r, w, k)) in points.iter().enumerate() {
+            if w < d_c {
+                continue;
+            }
+            // where the opening falls below d_c on the way to the next point, if it does
+            let end = match points.get(i + 1) {
+                Some(&(r1, w1, _)) if w1 < d_c => r + (r1 - r) * (w - d_c) / (w - w1),
+                _ => r,
+            };
+            if k < local.len() {
+                local[k] = local[k].max(end);
+            }
+        }
+    }
+    let mut global = vec![0.0f64; tips.len()];
+    world.all_reduce_into(&local[..], &mut global[..], SystemOperation::max());
+    Ok(global)
 }
 
 /// Writes the output fields of `sys` at time `t` (s). Collective.
