@@ -81,10 +81,14 @@ pub const LINEAR_NEWTON: &[(&str, &str)] =
 
 /// SNES defaults of a nonlinear model (cohesive cracks with contact): Newton with a backtracking
 /// line search, no divergence test on the residual growth (the first iterate after a split or a
-/// fresh injection can raise |F| by many orders before Newton settles).
+/// fresh injection can raise |F| by many orders before Newton settles), and no cap on the step's
+/// 2-norm: the line search's default `maxstep` of 1e8 would shrink every step whose pressure part
+/// (Pa) is large, which a fresh injection's first steps always are (1e9 and more), and Newton would
+/// creep at lambda ~ 0.01.
 pub const NONLINEAR_NEWTON: &[(&str, &str)] = &[
     ("snes_type", "newtonls"),
     ("snes_linesearch_type", "bt"),
+    ("snes_linesearch_maxstep", "1e300"),
     ("snes_divergence_tolerance", "-1"),
     ("snes_max_it", "50"),
 ];

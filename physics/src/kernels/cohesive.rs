@@ -40,22 +40,28 @@
 //!   memory, so when they touch again they stick where they touch (keeping the old value
 //!   would load the stick spring with all the slip made while open and put the closing
 //!   lips straight onto the friction limit).
-//! - Closed lips (w < 0; contact replaces the cohesive normal secant):
-//!   t_n = k_n w (< 0, compression), and Coulomb friction on the trial
-//!   t_s* = k_s (s - s_p) with the limit F = mu_f |t_n| + c_f (1 - D), D the damage of
-//!   the history (the cohesion of a natural fracture degrades as the bond softens; D is
-//!   frozen while closed):
-//!   - [`CohesiveBranch::Stick`]: |t_s*| <= F: t_s = t_s*, tangent diag(k_n, k_s).
-//!   - [`CohesiveBranch::Slip`]: |t_s*| > F: t_s = F sign(t_s*), updated plastic slip
-//!     s_p = s - t_s / k_s, tangent [[k_n, 0], [-mu_f k_n sign(t_s*), 0]]
-//!     (d|t_n|/dw = -k_n for w < 0).
+//! - Closed lips (w < 0; contact replaces the cohesive normal secant): t_n = k_n w
+//!   (< 0, compression). The shear traction is the bond's plus friction,
+//!   t_s = t_s^b + t_s^f:
+//!   - the bond as if the lips were at w = 0: t_s^b and its tangent are those of the open
+//!     law at [0, s] (so the effective opening is beta |s|; 0 once separated), and the
+//!     history takes its d_max: slip under compression damages the bond as it does at
+//!     w = 0, and nothing jumps at closure;
+//!   - Coulomb friction on the trial t_s* = k_s (s - s_p) with the limit
+//!     F = mu_f |t_n| + c_f (1 - D), D the damage of the updated history (the cohesion of
+//!     a natural fracture degrades as the bond softens):
+//!     - [`CohesiveBranch::Stick`]: |t_s*| <= F: t_s^f = t_s*, d t_s^f/ds = k_s.
+//!     - [`CohesiveBranch::Slip`]: |t_s*| > F: t_s^f = F sign(t_s*), updated plastic slip
+//!       s_p = s - t_s^f / k_s, d t_s^f/dw = -mu_f k_n sign(t_s*) (d|t_n|/dw = -k_n for
+//!       w < 0), d t_s^f/ds = 0.
 //!
-//!   d_max is unchanged while closed (no damage in compression or frictional sliding).
-//!
-//! t_n is continuous through w = 0 (both sides give 0); its stiffness jumps from
-//! T(d_max)/d_max to k_n (continuous for an intact interface when
-//! k_n = [`CohesiveLaw::initial_stiffness`]), and t_s jumps from the cohesive shear
-//! traction to the friction one.
+//! Both tractions are continuous through w = 0 when c_f = 0 (the hydraulic-fracture case):
+//! t_n is 0 from both sides, and F = 0 at w = 0, so t_s is the bond's on both sides. The
+//! normal stiffness jumps from the open branch's to k_n (a kink, not a jump; continuous
+//! for an intact interface when k_n = [`CohesiveLaw::initial_stiffness`]). A cohesion
+//! c_f > 0 makes t_s jump by up to c_f (1 - D) at closure. A residual that jumps where the
+//! lips touch would stall Newton for lips held near w = 0 (by fluid suction ahead of a
+//! viscous tip, for one).
 //!
 //! Damage (-): D = (d_max - d0)/(d_c - d0) clamped to [0, 1], of the updated history
 //! ([`CohesiveLaw::damage`]).
@@ -174,11 +180,14 @@ fn open(law: &CohesiveLaw, w: f64, s: f64, d_max: f64) -> CohesiveResponse {
     }
 }
 
-/// Closed lips (w < 0): penalty contact and Coulomb friction.
+/// Closed lips (w < 0): penalty contact, the bond's shear resistance and Coulomb friction.
 fn contact(law: &CohesiveLaw, w: f64, s: f64, d_max: f64, slip_plastic: f64) -> CohesiveResponse {
     let (k_n, k_s, mu_f) = (law.normal_penalty(), law.shear_penalty(), law.friction());
+    // The bond as at w = 0: its shear traction, tangent and (shear) damage, so that t_s and the
+    // history are continuous through closure. It is 0 once the bond is separated.
+    let bond = open(law, 0.0, s, d_max);
     let mut history = CohesiveHistory {
-        d_max,
+        d_max: bond.history.d_max,
         slip_plastic,
     };
     let damage = law.damage(&history);
@@ -186,25 +195,26 @@ fn contact(law: &CohesiveLaw, w: f64, s: f64, d_max: f64, slip_plastic: f64) -> 
     // |t_n| = -t_n for w < 0.
     let limit = -mu_f * t_n + law.cohesion() * (1.0 - damage);
     let trial = k_s * (s - slip_plastic);
-    if trial.abs() <= limit {
-        CohesiveResponse {
-            traction: [t_n, trial],
-            tangent: [[k_n, 0.0], [0.0, k_s]],
-            history,
-            damage,
-            branch: CohesiveBranch::Stick,
-        }
+    let (friction, d_fric, branch) = if trial.abs() <= limit {
+        (trial, [0.0, k_s], CohesiveBranch::Stick)
     } else {
         let sign = trial.signum();
         let t_s = sign * limit;
         history.slip_plastic = s - t_s / k_s;
-        CohesiveResponse {
-            traction: [t_n, t_s],
-            tangent: [[k_n, 0.0], [-mu_f * k_n * sign, 0.0]],
-            history,
-            damage,
-            branch: CohesiveBranch::Slip,
-        }
+        (t_s, [-mu_f * k_n * sign, 0.0], CohesiveBranch::Slip)
+    };
+    CohesiveResponse {
+        traction: [t_n, bond.traction[1] + friction],
+        tangent: [
+            [k_n, 0.0],
+            [
+                bond.tangent[1][0] + d_fric[0],
+                bond.tangent[1][1] + d_fric[1],
+            ],
+        ],
+        history,
+        damage,
+        branch,
     }
 }
 
@@ -403,12 +413,13 @@ mod tests {
         // Both contact branches are affine in delta (the damage is frozen): central
         // differences exact up to rounding ~ eps |t| / h = 2e-16 * 1e6 / 1e-10 = 2 Pa/m
         // against k_n = 5e12 Pa/m: tolerance 1e-9 of k_n.
+        // Friction alone: a separated bond (no bond shear, D = 1 so no cohesion).
         let law = law();
         let k_n = law.normal_penalty();
-        let h0 = law.fresh_history();
-        // w = -1e-7: |t_n| = 5e5 Pa, F = 0.6 * 5e5 + 1e5 = 4e5 Pa; stick below
-        // |s - s_p| = F / k_s = 2e-7 m.
-        for s in [0.0, 1e-7, -1.5e-7] {
+        let h0 = hist(law.critical_opening(), 0.0);
+        // w = -1e-7: |t_n| = 5e5 Pa, F = 0.6 * 5e5 = 3e5 Pa; stick below
+        // |s - s_p| = F / k_s = 1.5e-7 m.
+        for s in [0.0, 1e-7, -1.2e-7] {
             check_tangent(
                 &law,
                 [-1e-7, s],
@@ -645,7 +656,8 @@ mod tests {
         let w = -2e-7;
         let t_n = k_n * w; // -1e6 Pa
         let limit = 0.6 * t_n.abs(); // 6e5 Pa: stick up to |s - s_p| = 3e-7 m
-        let h0 = law.fresh_history();
+        // Friction alone: a separated bond.
+        let h0 = hist(law.critical_opening(), 0.0);
         // Stick below the limit.
         let r = response(&law, [w, 2.9e-7], &h0);
         assert_eq!(r.branch, CohesiveBranch::Stick);
@@ -683,15 +695,17 @@ mod tests {
         assert_eq!(r.branch, CohesiveBranch::Slip);
         assert_eq!(r.traction[1], 0.0);
         assert_eq!(r.tangent, [[k_n, 0.0], [0.0, 0.0]]);
-        // Cohesion adds to the limit and degrades with the damage.
+        // Cohesion adds to the limit and degrades with the damage; the bond's own shear
+        // traction (at a slip below d_max / beta it unloads along its secant) adds to it.
         let lc = CohesiveLaw::new(params()).unwrap();
         let (c, limit_fric) = (lc.cohesion(), 0.6 * t_n.abs());
-        let r = response(&lc, [w, 1e-3], &lc.fresh_history());
-        assert!((r.traction[1] - (limit_fric + c)).abs() < 1e-6);
         let damaged = hist(0.5 * (lc.initial_opening() + lc.critical_opening()), 0.0);
-        let r = response(&lc, [w, 1e-3], &damaged);
+        let s = 5e-7;
+        let bond = response(&lc, [0.0, s], &damaged).traction[1];
+        let r = response(&lc, [w, s], &damaged);
+        assert_eq!(r.branch, CohesiveBranch::Slip);
         assert!((r.damage - 0.5).abs() < 1e-12);
-        assert!((r.traction[1] - (limit_fric + 0.5 * c)).abs() < 1e-6);
+        assert!((r.traction[1] - (bond + limit_fric + 0.5 * c)).abs() < 1e-6);
         let r = response(&lc, [w, 1e-3], &hist(1.0, 0.0));
         assert!((r.traction[1] - limit_fric).abs() < 1e-6);
     }
@@ -703,10 +717,13 @@ mod tests {
         let r = response(&law, [1e-8, 1e-7], &h);
         assert_eq!(r.branch, CohesiveBranch::Initial);
         assert_eq!(r.history.slip_plastic, 1e-7);
-        // Closing at the same slip: stick, unstressed.
+        // Closing at the same slip: friction sticks unstressed; the shear traction is the
+        // bond's, as just before closing.
         let c = response(&law, [-1e-9, 1e-7], &r.history);
         assert_eq!(c.branch, CohesiveBranch::Stick);
-        assert_eq!(c.traction[1], 0.0);
+        let bond = response(&law, [0.0, 1e-7], &r.history).traction[1];
+        assert!(bond > 0.0);
+        assert_eq!(c.traction[1], bond);
         // t_n -> 0 from both sides of w = 0.
         let eps = 1e-15;
         let (a, b) = (
@@ -716,6 +733,50 @@ mod tests {
         assert!(a.traction[0] > 0.0 && b.traction[0] < 0.0);
         assert!(a.traction[0] < 1e-2 && b.traction[0].abs() < 1e-2);
         assert_eq!(response(&law, [0.0, 0.0], &h).traction[0], 0.0);
+    }
+
+    #[test]
+    fn shear_traction_and_history_are_continuous_through_closure() {
+        // Frictional contact without cohesion (the hydraulic-fracture case): intact, softening
+        // and separated bonds under a slip, closing through w = 0. The jump of t_s across
+        // +-eps is its slope (<= ~1e13 Pa/m) times 2 eps = 2e-15 m: ~ 0.02 Pa against
+        // tractions ~ 1e5 to 1e6 Pa; 1 Pa is the bound.
+        let mut p = params();
+        p.cohesion = 0.0;
+        let law = CohesiveLaw::new(p).unwrap();
+        let eps = 1e-15;
+        for (h, s) in [
+            (law.fresh_history(), 1e-7),
+            (law.fresh_history(), 5e-5),
+            (hist(1e-4, 2e-5), 3e-5),
+            (hist(1e-4, 2e-5), -8e-5),
+            (hist(law.critical_opening(), 1e-6), 4e-6),
+        ] {
+            let (a, b) = (response(&law, [eps, s], &h), response(&law, [-eps, s], &h));
+            assert!(
+                (a.traction[1] - b.traction[1]).abs() < 1.0,
+                "t_s jumps at closure from {:e} to {:e} Pa (history {h:?}, slip {s:e})",
+                a.traction[1],
+                b.traction[1]
+            );
+            assert!((a.traction[0] - b.traction[0]).abs() < 1.0);
+            assert_eq!(a.history.d_max, b.history.d_max, "{h:?}, slip {s:e}");
+            // slip under compression damages the bond as at w = 0
+            let c = response(&law, [-1e-7, s], &h);
+            assert_eq!(c.history.d_max, a.history.d_max);
+        }
+        // The bond + stick tangent checked against differences (the bond on its linear
+        // initial branch, friction sticking: affine, tolerance as in the contact test).
+        let h0 = law.fresh_history();
+        check_tangent(
+            &law,
+            [-1e-7, 5e-11],
+            &h0,
+            1e-11,
+            CohesiveBranch::Stick,
+            1e-9,
+            law.normal_penalty(),
+        );
     }
 
     #[test]
