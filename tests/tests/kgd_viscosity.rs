@@ -5,9 +5,9 @@
 //! grow alike; and 1, 2 and 3 ranks give the same split sequence and crack lengths.
 //!
 //! Measured (cases/kgd-viscosity/README.md): at the case's own resolution the opening and the
-//! pressure are within 2 to 4 % and the open length 7 to 8 % long after t = 2 s. The coarse
-//! variants here are quicker and further off; the test asserts their errors, and that they fall
-//! under refinement.
+//! pressure are within 5 % from t = 2 s on (1.7 to 4.7 %), the open length 7.4 % long at 2 s and
+//! 5.0 % at 8 to 10 s. The coarse variants here are quicker and further off; the test asserts
+//! their errors, and that they fall under refinement.
 
 use porofrac::exact::kgd::Kgd;
 use porofrac_tests::*;
@@ -30,7 +30,7 @@ fn variant(h0: f64, q: f64, dt: f64, ranks: usize) -> CaseRun {
                 "parameters = { L = 40.0, L_path = 6.0, l0 = 0.2, h0 = 0.05, q = 20.0, h_far = 8.0 }",
                 &mesh,
             ),
-            ("t_end = \"9 s\"", "t_end = \"4 s\""),
+            ("t_end = \"10 s\"", "t_end = \"4 s\""),
             ("dt = \"0.1 s\"", &step),
         ],
         ranks,
