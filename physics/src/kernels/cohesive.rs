@@ -656,6 +656,7 @@ mod tests {
         let w = -2e-7;
         let t_n = k_n * w; // -1e6 Pa
         let limit = 0.6 * t_n.abs(); // 6e5 Pa: stick up to |s - s_p| = 3e-7 m
+
         // Friction alone: a separated bond.
         let h0 = hist(law.critical_opening(), 0.0);
         // Stick below the limit.
