@@ -1206,7 +1206,8 @@ impl MassBalance {
 
 /// The history.csv crack columns of a step: injection pressure (Pa, at the first point source, a
 /// crack node) if any, total crack length (m, one lip), the distance from the injection point (or
-/// the origin) to each tip (m), the opening at the injection point (m) if any. Collective.
+/// the origin) to each tip (m), the open length of each wing (m, [`open_lengths`]), the opening at
+/// the injection point (m) if any. Collective.
 fn crack_columns(
     world: &SimpleCommunicator,
     model: &Model<'_>,
@@ -1268,8 +1269,8 @@ fn crack_columns(
 /// opening reaches the critical opening d_c of the cohesive law (the traction-free, fluid-loaded
 /// part of the crack; the cohesive zone ahead, and faces split but held shut, do not count),
 /// linearly interpolated between the quadrature points of a face, each point counted for the
-/// nearest of `tips`. This is the length that compares with LEFM solutions (KGD, Sneddon), whose
-/// crack carries no traction. 0 for a tip with no such point. Collective.
+/// nearest of `tips`. This is the length that compares with LEFM solutions (KGD), whose crack
+/// carries no traction. 0 for a tip with no such point. Collective.
 fn open_lengths(
     world: &SimpleCommunicator,
     model: &Model<'_>,
