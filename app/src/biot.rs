@@ -1237,18 +1237,13 @@ fn crack_columns(
     let length: f64 = (0..mesh.crack_faces().len())
         .map(|f| {
             let n: Vec<usize> = mesh.lip_nodes(f, 0).collect();
-            let (a, b) = (mesh.coords[n[0]], mesh.coords[n[1]]);
-            ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+            crack::distance(&mesh.coords[n[0]], &mesh.coords[n[1]])
         })
         .sum();
     out.push(length);
     let origin = injection_at.unwrap_or([0.0; 3]);
     for &tip in tips {
-        let x = mesh.coords[tip];
-        out.push(
-            ((x[0] - origin[0]).powi(2) + (x[1] - origin[1]).powi(2) + (x[2] - origin[2]).powi(2))
-                .sqrt(),
-        );
+        out.push(crack::distance(&mesh.coords[tip], &origin));
     }
     out.extend(open_lengths(world, model, sys, state, origin, tips)?);
     if let Some(xi) = injection_at {
@@ -1284,9 +1279,7 @@ fn open_lengths(
     };
     let d_c = cracks.law.critical_opening();
     let mesh = &sys.disc.mesh;
-    let dist = |x: [f64; 3], y: [f64; 3]| {
-        ((x[0] - y[0]).powi(2) + (x[1] - y[1]).powi(2) + (x[2] - y[2]).powi(2)).sqrt()
-    };
+    let dist = |x: [f64; 3], y: [f64; 3]| crack::distance(&x, &y);
     // (distance from the origin, opening, nearest tip) of the points of each face
     let mut faces: BTreeMap<usize, Vec<(f64, f64, usize)>> = BTreeMap::new();
     visit_lips(sys, model.dim, state, |p| {

@@ -99,6 +99,11 @@ pub fn cohesive_law(
     .map_err(|e| Fatal::input(case.error_at(&fracture.loc, e.to_string())))
 }
 
+/// The distance between the points `a` and `b` (m).
+pub fn distance(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
 /// The history of a pre-existing crack: fully separated (its lips carry no cohesive traction).
 pub fn separated(law: &CohesiveLaw) -> CohesiveHistory {
     CohesiveHistory {
@@ -191,8 +196,7 @@ impl CrackModel {
                     .expect("groups were checked against the mesh");
                 g.entities.iter().map(|&facet| {
                     let v = mesh.facets.vertices(facet);
-                    let (a, b) = (mesh.coords[v[0]], mesh.coords[v[1]]);
-                    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+                    distance(&mesh.coords[v[0]], &mesh.coords[v[1]])
                 })
             })
             .fold(0.0, f64::max);
@@ -415,10 +419,7 @@ pub fn check_injection(
         }
     }
     let tol = 1e-9 * mesh.stats().max_edge.max(f64::MIN_POSITIVE);
-    let dist = |n: usize| {
-        let y = mesh.coords[n];
-        ((y[0] - x[0]).powi(2) + (y[1] - x[1]).powi(2) + (y[2] - x[2]).powi(2)).sqrt()
-    };
+    let dist = |n: usize| distance(&mesh.coords[n], x);
     let nearest = nodes
         .iter()
         .copied()
