@@ -4,10 +4,10 @@
 //! mesh and the time step are refined together, with the M vertex's power laws in time; both wings
 //! grow alike; and 1, 2 and 3 ranks give the same split sequence and crack lengths.
 //!
-//! Measured (cases/kgd-viscosity/README.md): at the case's own resolution the opening and the
-//! pressure are within 5 % from t = 2 s on (1.7 to 4.7 %), the open length 7.4 % long at 2 s and
-//! 5.0 % at 8 to 10 s. The coarse variants here are quicker and further off; the test asserts
-//! their errors, and that they fall under refinement.
+//! Measured (cases/kgd-viscosity/README.md): at the case's own resolution the open length, the
+//! opening and the pressure are within 5 % over the decade 4 to 40 s (length +4.9 to +2.8 %,
+//! opening -3.1 to -2.0 %, pressure -3.5 to -0.6 %). The coarse variants here are quicker and
+//! further off; the test asserts their errors, and that they fall under refinement.
 
 use porofrac::exact::kgd::Kgd;
 use porofrac_tests::*;
@@ -17,7 +17,8 @@ fn m_vertex() -> Kgd {
     Kgd::from_fracture_energy(10e9, 0.25, 0.1, 14.0, 1e-3)
 }
 
-/// cases/kgd-viscosity up to 4 s with elements h = max(h0, r/q) along the path and the step dt.
+/// cases/kgd-viscosity up to 4 s in a 80 m square (clamped 40 m away: about 17 crack lengths at
+/// 4 s) with elements h = max(h0, r/q) along a 6 m path and the step dt.
 fn variant(h0: f64, q: f64, dt: f64, ranks: usize) -> CaseRun {
     let mesh = format!(
         "parameters = {{ L = 40.0, L_path = 6.0, l0 = 0.2, h0 = {h0}, q = {q}, h_far = 8.0 }}"
@@ -27,10 +28,10 @@ fn variant(h0: f64, q: f64, dt: f64, ranks: usize) -> CaseRun {
         "kgd-viscosity",
         &[
             (
-                "parameters = { L = 40.0, L_path = 6.0, l0 = 0.2, h0 = 0.05, q = 20.0, h_far = 8.0 }",
+                "parameters = { L = 100.0, L_path = 13.0, l0 = 0.2, h0 = 0.05, q = 40.0, h_far = 15.0 }",
                 &mesh,
             ),
-            ("t_end = \"10 s\"", "t_end = \"4 s\""),
+            ("t_end = \"40 s\"", "t_end = \"4 s\""),
             ("dt = \"0.1 s\"", &step),
         ],
         ranks,
