@@ -2,7 +2,8 @@
 //! wellbore by a viscous fluid follows the M-vertex solution (../shared/VERIFICATION.md, "KGD"):
 //! its open half-length, wellbore opening and wellbore net pressure approach the M vertex as the
 //! mesh and the time step are refined together, with the M vertex's power laws in time; both wings
-//! grow alike; and 1, 2 and 3 ranks give the same split sequence and crack lengths.
+//! grow alike, straight along the symmetry line even when every edge may split; and 1, 2 and 3
+//! ranks give the same split sequence and crack lengths.
 //!
 //! Measured (cases/kgd-viscosity/README.md): at the case's own resolution the open length, the
 //! opening and the pressure are within 5 % over the decade 4 to 40 s (length +4.9 to +2.8 %,
@@ -135,6 +136,56 @@ fn kgd_viscosity_converges_to_the_m_vertex_under_refinement() {
         .as_f64()
         .unwrap();
     assert!(worst < 1e-6, "volume imbalance {worst}");
+}
+
+#[test]
+fn kgd_crack_grows_straight_along_the_symmetry_line_when_every_edge_may_split() {
+    // The coarsest variant with `paths` removed: the Rankine direction alone picks the facets.
+    let mesh = "parameters = { L = 40.0, L_path = 6.0, l0 = 0.2, h0 = 0.2, q = 5.0, h_far = 8.0 }";
+    let free = run_case(
+        "kgd-viscosity",
+        &[
+            (
+                "parameters = { L = 100.0, L_path = 13.0, l0 = 0.2, h0 = 0.05, q = 40.0, h_far = 15.0 }",
+                mesh,
+            ),
+            ("t_end = \"40 s\"", "t_end = \"4 s\""),
+            ("dt = \"0.1 s\"", "dt = \"0.4 s\""),
+            ("paths = [\"path\"]\n", ""),
+        ],
+        1,
+        &["--quiet"],
+    );
+    let h = History::read(&free.out);
+    let (total, left, right) = (
+        h.column("crack_length"),
+        h.column("crack_length_0"),
+        h.column("crack_length_1"),
+    );
+    assert!(
+        *left.last().unwrap() > 2.0,
+        "the crack hardly grew: {left:?}"
+    );
+    // Each wing a straight segment from the wellbore: the faces' lengths add up to the distances
+    // from the wellbore to the tips (the triangle inequality is strict for any kink).
+    for ((t, l), r) in total.iter().zip(&left).zip(&right) {
+        assert!(
+            (t - (l + r)).abs() <= 1e-9 * t,
+            "length {t} m, wings {l} + {r} m"
+        );
+    }
+    // ... on y = 0: every vertex of the crack grid at the last output
+    let h5 = free.out.join("kgd-viscosity.h5");
+    let code = "import h5py, sys; f = h5py.File(sys.argv[1], 'r'); \
+        last = max(f['crack'], key=lambda s: int(s.split('_')[1])); \
+        print(abs(f['crack'][last]['geometry'][:, 1]).max())";
+    let run = command(PYTHON, &["-c", code, h5.to_str().unwrap()], 60).ok();
+    let y: f64 = run.stdout.trim().parse().unwrap();
+    assert!(y < 1e-9, "a crack vertex at |y| = {y} m");
+    // and the same crack as when it is held to the path
+    let held = History::read(&coarser(1).out);
+    assert_eq!(held.column("splits"), h.column("splits"));
+    assert_eq!(held.column("crack_length_0"), left);
 }
 
 #[test]
