@@ -494,11 +494,7 @@ fn check_paraview(dir: &Path, failures: &mut Vec<String>) {
     for reader in ["S", "T", "xdmf2"] {
         let png = dir.join(format!("{NAME}-{reader}.png"));
         let mut args = vec![
-            "-a".to_string(),
-            "pvbatch".into(),
-            script("check_paraview.py").to_str().unwrap().into(),
-            xdmf.to_str().unwrap().into(),
-            "--reader".into(),
+            "--reader".to_string(),
             reader.into(),
             "--steps".into(),
             STEPS.len().to_string(),
@@ -529,19 +525,7 @@ fn check_paraview(dir: &Path, failures: &mut Vec<String>) {
             args.extend(["--png".into(), png.to_str().unwrap().into()]);
         }
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
-        let mut r = command("xvfb-run", &args, 300);
-        let failed_check = |r: &porofrac_tests::Run| {
-            r.stdout.contains("check_paraview: FAIL") || r.stderr.contains("check_paraview: FAIL")
-        };
-        if r.code != Some(0) && !failed_check(&r) {
-            // No check failed: Xvfb or the X connection did (concurrent `xvfb-run -a` can race
-            // for a display). Once more.
-            eprintln!(
-                "crack_output: pvbatch exited {:?} without a failed check; retrying\n{}",
-                r.code, r.stderr
-            );
-            r = command("xvfb-run", &args, 300);
-        }
+        let r = porofrac_tests::check_paraview(&xdmf, &args);
         print!("{}", r.stdout);
         check(r.code == Some(0), failures, || {
             format!(

@@ -189,6 +189,32 @@ pub fn script(name: &str) -> PathBuf {
     root().join("tests").join("python").join(name)
 }
 
+/// Runs tests/python/check_paraview.py on `xdmf` with `args` in ParaView's pvbatch under a
+/// virtual X display (300 s timeout). A run that exits non-zero without a failed check (no
+/// `check_paraview: FAIL`) lost its X display (concurrent `xvfb-run -a` can race for one) and
+/// is run once more.
+pub fn check_paraview(xdmf: &Path, args: &[&str]) -> Run {
+    let script = script("check_paraview.py");
+    let mut all = vec![
+        "-a",
+        "pvbatch",
+        script.to_str().unwrap(),
+        xdmf.to_str().unwrap(),
+    ];
+    all.extend_from_slice(args);
+    let r = command("xvfb-run", &all, 300);
+    let failed_check =
+        r.stdout.contains("check_paraview: FAIL") || r.stderr.contains("check_paraview: FAIL");
+    if r.code == Some(0) || failed_check {
+        return r;
+    }
+    eprintln!(
+        "check_paraview: pvbatch exited {:?} without a failed check; retrying\n{}",
+        r.code, r.stderr
+    );
+    command("xvfb-run", &all, 300)
+}
+
 /// Runs a command (no MPI) with a timeout.
 pub fn command(program: &str, args: &[&str], timeout_s: u64) -> Run {
     let mut cmd = Command::new(program);

@@ -93,13 +93,9 @@ fn grown_crack_opens_in_paraview_as_its_own_grid() {
     let xdmf = run.out.join("stepwise.xdmf");
     // the notch is 2 elements of 0.2 m at t = 0; at the end the crack grid has every face, and
     // its length (ParaView's integration of the line cells) is the history's total to 1e-9
-    let r = command(
-        "xvfb-run",
+    let r = check_paraview(
+        &xdmf,
         &[
-            "-a",
-            "pvbatch",
-            script("check_paraview.py").to_str().unwrap(),
-            xdmf.to_str().unwrap(),
             "--steps",
             "2",
             "--point-fields",
@@ -111,7 +107,6 @@ fn grown_crack_opens_in_paraview_as_its_own_grid() {
             "--crack-length",
             &format!("0.4,{length}"),
         ],
-        300,
     );
     eprintln!("{}{}", r.stdout, r.stderr);
     r.ok();

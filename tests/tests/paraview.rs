@@ -14,13 +14,9 @@ fn open_in_paraview(name: &str, measure: f64, rtol: f64) {
     let png = out.join(format!("{name}.png"));
     let points = s["mesh"]["nodes"].to_string();
     let cells = s["mesh"]["cells"].to_string();
-    let r = command(
-        "xvfb-run",
+    let r = check_paraview(
+        &xdmf,
         &[
-            "-a",
-            "pvbatch",
-            script("check_paraview.py").to_str().unwrap(),
-            xdmf.to_str().unwrap(),
             "--points",
             &points,
             "--cells",
@@ -38,7 +34,6 @@ fn open_in_paraview(name: &str, measure: f64, rtol: f64) {
             "--png",
             png.to_str().unwrap(),
         ],
-        300,
     );
     eprintln!("{}{}", r.stdout, r.stderr);
     r.ok();
