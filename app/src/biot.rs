@@ -1245,59 +1245,58 @@ fn crack_columns(
     for &tip in tips {
         out.push(crack::distance(&mesh.coords[tip], &origin));
     }
-    out.extend(open_lengths(world, model, sys, state, origin, tips)?);
-    if let Some(xi) = injection_at {
-        let mut local = 0.0f64;
-        visit_lips(sys, model.dim, state, |p| {
-            if near(p.x, xi) {
-                local = local.max(p.now.opening);
-            }
-        })?;
+    // One pass over the lip points: per face (distance from the origin, opening, nearest tip),
+    // and the opening at the injection point.
+    let mut faces: BTreeMap<usize, Vec<(f64, f64, usize)>> = BTreeMap::new();
+    let mut mouth = 0.0f64;
+    visit_lips(sys, model.dim, state, |p| {
+        let nearest = (0..tips.len())
+            .min_by(|&a, &b| {
+                let d = |k: usize| crack::distance(&p.x, &mesh.coords[tips[k]]);
+                d(a).total_cmp(&d(b))
+            })
+            .unwrap_or(0);
+        faces.entry(p.face).or_default().push((
+            crack::distance(&p.x, &origin),
+            p.now.opening,
+            nearest,
+        ));
+        if injection_at.is_some_and(|xi| near(p.x, xi)) {
+            mouth = mouth.max(p.now.opening);
+        }
+    })?;
+    let d_c = model
+        .cracks
+        .map_or(f64::INFINITY, |c| c.law.critical_opening());
+    let local = open_lengths(d_c, faces, tips.len());
+    let mut open = vec![0.0f64; tips.len()];
+    world.all_reduce_into(&local[..], &mut open[..], SystemOperation::max());
+    out.extend(open);
+    if injection_at.is_some() {
         let mut w = 0.0;
-        world.all_reduce_into(&local, &mut w, SystemOperation::max());
+        world.all_reduce_into(&mouth, &mut w, SystemOperation::max());
         out.push(w);
     }
     Ok(out)
 }
 
-/// The open length of each wing (m): the largest distance from `origin` of a lip point whose
-/// opening reaches the critical opening d_c of the cohesive law (the traction-free, fluid-loaded
-/// part of the crack; the cohesive zone ahead, and faces split but held shut, do not count),
-/// linearly interpolated between the quadrature points of a face, each point counted for the
-/// nearest of `tips`. This is the length that compares with LEFM solutions (KGD), whose crack
-/// carries no traction. 0 for a tip with no such point. Collective.
+/// The open length of each of `n_tips` wings (m) on this rank's lip points `faces` (per face:
+/// distance from the origin, opening, nearest tip): the largest distance of a point whose
+/// opening reaches the critical opening `d_c` of the cohesive law (the traction-free,
+/// fluid-loaded part of the crack; the cohesive zone ahead, and faces split but held shut, do
+/// not count), linearly interpolated between the points of a face. This is the length that
+/// compares with LEFM solutions (KGD), whose crack carries no traction. 0 for a tip with no such
+/// point.
 fn open_lengths(
-    world: &SimpleCommunicator,
-    model: &Model<'_>,
-    sys: &System,
-    state: &LocalValues,
-    origin: [f64; 3],
-    tips: &[usize],
-) -> Result<Vec<f64>, Fatal> {
-    let Some(cracks) = model.cracks else {
-        return Ok(vec![0.0; tips.len()]);
-    };
-    let d_c = cracks.law.critical_opening();
-    let mesh = &sys.disc.mesh;
-    let dist = |x: [f64; 3], y: [f64; 3]| crack::distance(&x, &y);
-    // (distance from the origin, opening, nearest tip) of the points of each face
-    let mut faces: BTreeMap<usize, Vec<(f64, f64, usize)>> = BTreeMap::new();
-    visit_lips(sys, model.dim, state, |p| {
-        let nearest = (0..tips.len())
-            .min_by(|&a, &b| {
-                dist(p.x, mesh.coords[tips[a]]).total_cmp(&dist(p.x, mesh.coords[tips[b]]))
-            })
-            .unwrap_or(0);
-        faces
-            .entry(p.face)
-            .or_default()
-            .push((dist(p.x, origin), p.now.opening, nearest));
-    })?;
-    let mut local = vec![0.0f64; tips.len()];
+    d_c: f64,
+    mut faces: BTreeMap<usize, Vec<(f64, f64, usize)>>,
+    n_tips: usize,
+) -> Vec<f64> {
+    let mut length = vec![0.0f64; n_tips];
     for points in faces.values_mut() {
         points.sort_by(|a, b| a.0.total_cmp(&b.0));
         for (i, &(r, w, k)) in points.iter().enumerate() {
-            if w < d_c {
+            if w < d_c || k >= n_tips {
                 continue;
             }
             // where the opening falls below d_c on the way to the next point, if it does
@@ -1305,14 +1304,10 @@ fn open_lengths(
                 Some(&(r1, w1, _)) if w1 < d_c => r + (r1 - r) * (w - d_c) / (w - w1),
                 _ => r,
             };
-            if k < local.len() {
-                local[k] = local[k].max(end);
-            }
+            length[k] = length[k].max(end);
         }
     }
-    let mut global = vec![0.0f64; tips.len()];
-    world.all_reduce_into(&local[..], &mut global[..], SystemOperation::max());
-    Ok(global)
+    length
 }
 
 /// Writes the output fields of `sys` at time `t` (s). Collective.
