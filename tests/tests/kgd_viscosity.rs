@@ -19,35 +19,32 @@ fn m_vertex() -> Kgd {
 }
 
 /// cases/kgd-viscosity up to 4 s in a 80 m square (clamped 40 m away: about 17 crack lengths at
-/// 4 s) with elements h = max(h0, r/q) along a 6 m path and the step dt.
-fn variant(h0: f64, q: f64, dt: f64, ranks: usize) -> CaseRun {
+/// 4 s) with elements h = max(h0, r/q) along a 6 m path and the step dt, and the `more` edits.
+fn variant(h0: f64, q: f64, dt: f64, ranks: usize, more: &[(&str, &str)]) -> CaseRun {
     let mesh = format!(
         "parameters = {{ L = 40.0, L_path = 6.0, l0 = 0.2, h0 = {h0}, q = {q}, h_far = 8.0 }}"
     );
     let step = format!("dt = \"{dt} s\"");
-    run_case(
-        "kgd-viscosity",
-        &[
-            (
-                "parameters = { L = 100.0, L_path = 13.0, l0 = 0.2, h0 = 0.05, q = 40.0, h_far = 15.0 }",
-                &mesh,
-            ),
-            ("t_end = \"40 s\"", "t_end = \"4 s\""),
-            ("dt = \"0.1 s\"", &step),
-        ],
-        ranks,
-        &["--quiet"],
-    )
+    let mut edits = vec![
+        (
+            "parameters = { L = 100.0, L_path = 13.0, l0 = 0.2, h0 = 0.05, q = 40.0, h_far = 15.0 }",
+            mesh.as_str(),
+        ),
+        ("t_end = \"40 s\"", "t_end = \"4 s\""),
+        ("dt = \"0.1 s\"", step.as_str()),
+    ];
+    edits.extend_from_slice(more);
+    run_case("kgd-viscosity", &edits, ranks, &["--quiet"])
 }
 
 /// The coarsest variant: 0.2 m elements at the wellbore, q = 5, dt = 0.4 s.
 fn coarser(ranks: usize) -> CaseRun {
-    variant(0.2, 5.0, 0.4, ranks)
+    variant(0.2, 5.0, 0.4, ranks, &[])
 }
 
 /// One refinement of [`coarser`]: h and dt halved (0.1 m, q = 10, dt = 0.2 s).
 fn coarse() -> CaseRun {
-    variant(0.1, 10.0, 0.2, 1)
+    variant(0.1, 10.0, 0.2, 1, &[])
 }
 
 /// Relative errors (open half-length, wellbore opening, wellbore net pressure) against the M
@@ -141,21 +138,7 @@ fn kgd_viscosity_converges_to_the_m_vertex_under_refinement() {
 #[test]
 fn kgd_crack_grows_straight_along_the_symmetry_line_when_every_edge_may_split() {
     // The coarsest variant with `paths` removed: the Rankine direction alone picks the facets.
-    let mesh = "parameters = { L = 40.0, L_path = 6.0, l0 = 0.2, h0 = 0.2, q = 5.0, h_far = 8.0 }";
-    let free = run_case(
-        "kgd-viscosity",
-        &[
-            (
-                "parameters = { L = 100.0, L_path = 13.0, l0 = 0.2, h0 = 0.05, q = 40.0, h_far = 15.0 }",
-                mesh,
-            ),
-            ("t_end = \"40 s\"", "t_end = \"4 s\""),
-            ("dt = \"0.1 s\"", "dt = \"0.4 s\""),
-            ("paths = [\"path\"]\n", ""),
-        ],
-        1,
-        &["--quiet"],
-    );
+    let free = variant(0.2, 5.0, 0.4, 1, &[("paths = [\"path\"]\n", "")]);
     let h = History::read(&free.out);
     let (total, left, right) = (
         h.column("crack_length"),
