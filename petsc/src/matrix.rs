@@ -217,6 +217,13 @@ impl Matrix {
         unsafe { chk!(MatDiagonalSet(self.raw, d.raw(), InsertMode::Add.raw())) }
     }
 
+    /// Writes the diagonal, `d[i] = A[i][i]` (MatGetDiagonal; collective, after assembly). `d` has
+    /// the row layout of the matrix.
+    pub fn diagonal(&self, d: &mut Vector) -> Result<()> {
+        // SAFETY: `self.raw` and `d.raw()` are valid; the matrix is only read, `d` only written.
+        unsafe { chk!(MatGetDiagonal(self.raw, d.raw())) }
+    }
+
     /// Scales row i by `l[i]`, `A[i][j] *= l[i]` (MatDiagonalScale with no right scaling;
     /// collective, after assembly). `l` has the row layout of the matrix.
     pub fn scale_rows(&mut self, l: &Vector) -> Result<()> {
