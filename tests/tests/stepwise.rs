@@ -60,7 +60,7 @@ fn crack_advances_in_events_with_quiet_steps_and_a_pressure_drop_at_each() {
         "no step with more than one split: {splits:?}"
     );
     assert!(
-        splits[first..].iter().any(|&s| s == 0.0),
+        splits[first..].contains(&0.0),
         "no quiet step once the crack grows: {splits:?}"
     );
     // summary.json: the steps by number of splits, as history.csv has them
