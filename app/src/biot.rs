@@ -228,6 +228,16 @@ struct Attempt {
     initial_norm: f64,
 }
 
+/// What the crack terms read of the interface elements.
+#[derive(Copy, Clone)]
+struct Faces<'a> {
+    /// Cohesive history of the last accepted station, per interface point.
+    history: &'a [CohesiveHistory],
+    /// The time each interface element was split (s): 0 for the starting cracks, t_n for those
+    /// split in the step [t_n, t_{n+1}].
+    exposed: &'a [f64],
+}
+
 /// One pseudo-time step of [`relax_station`]: `solve_step` then solves
 /// F(x) + c |diag J(x_0)| (x - x_ref) = 0, a damped Newton problem at the same time station.
 struct PseudoStep<'a> {
@@ -250,7 +260,7 @@ fn solve_step(
     prev: &LocalValues,
     level: TimeStep,
     t: f64,
-    history: &[CohesiveHistory],
+    faces: Faces<'_>,
     residual_scale: &mut f64,
     want_unconstrained: bool,
     pseudo: Option<PseudoStep<'_>>,
@@ -291,7 +301,9 @@ fn solve_step(
         u: fe_fields[U],
         p: Some(fe_fields[P]),
     };
-    let crack_terms = model.cracks.map(|c| c.terms(history));
+    let crack_terms = model
+        .cracks
+        .map(|c| c.terms(t, faces.history, faces.exposed));
     let interface_terms: Vec<&dyn InterfaceTerm> =
         crack_terms.as_ref().map(|t| t.list()).unwrap_or_default();
     let interface_terms = interface_terms.as_slice();
@@ -572,7 +584,7 @@ fn relax_station(
     prev: &LocalValues,
     level: TimeStep,
     t: f64,
-    history: &[CohesiveHistory],
+    faces: Faces<'_>,
     residual_scale: &mut f64,
     want_unconstrained: bool,
     start: &Vector,
@@ -608,7 +620,7 @@ fn relax_station(
             prev,
             level,
             t,
-            history,
+            faces,
             residual_scale,
             false,
             Some(step),
@@ -649,7 +661,7 @@ fn relax_station(
         prev,
         level,
         t,
-        history,
+        faces,
         residual_scale,
         want_unconstrained,
         None,
@@ -832,6 +844,8 @@ pub fn run(
         Some(c) => vec![crack::separated(&c.law); sys.disc.mesh.crack_faces().len() * npts],
         None => Vec::new(),
     };
+    // When each interface element was split (s): the starting cracks at t = 0.
+    let mut exposed = vec![0.0; history.len() / npts.max(1)];
     // The tips the case starts with name the crack_length_<k> columns (k = 0, 1, ...).
     let mut tips: Vec<usize> = sys
         .disc
@@ -907,6 +921,10 @@ pub fn run(
             let attempt = loop {
                 let prev = LocalValues::new(&prev_x, &sys.ghosts)?;
                 let want_unconstrained = need_residual || cracks.is_some();
+                let faces = Faces {
+                    history: &history,
+                    exposed: &exposed,
+                };
                 let mut start = sys.x.duplicate()?;
                 start.copy_from(&sys.x)?;
                 let mut attempt = solve_step(
@@ -916,7 +934,7 @@ pub fn run(
                     &prev,
                     level,
                     t,
-                    &history,
+                    faces,
                     &mut residual_scale,
                     want_unconstrained,
                     None,
@@ -936,7 +954,7 @@ pub fn run(
                         &prev,
                         level,
                         t,
-                        &history,
+                        faces,
                         &mut residual_scale,
                         want_unconstrained,
                         &start,
@@ -1017,10 +1035,9 @@ pub fn run(
                     )?;
                     *old = moved;
                 }
-                history.resize(
-                    new_sys.disc.mesh.crack_faces().len() * npts,
-                    cm.law.fresh_history(),
-                );
+                let n_faces = new_sys.disc.mesh.crack_faces().len();
+                history.resize(n_faces * npts, cm.law.fresh_history());
+                exposed.resize(n_faces, t_prev);
                 sys = new_sys;
                 prev_x = new_prev;
                 remeshed = true;
@@ -1060,6 +1077,7 @@ pub fn run(
                     &prev,
                     level,
                     t,
+                    &exposed,
                     attempt.unconstrained.as_deref(),
                 )?;
                 splits_per_step.push(splits);
@@ -1254,9 +1272,10 @@ impl porofrac_physics::assembly::VectorSink for Sum {
 
 /// The fluid volume balance of a run with cracks (m^3, per unit thickness in 2D), step by step:
 /// injected = stored in the crack + stored in the matrix + out through fluid_flux boundaries +
-/// out through drained (pore_pressure) boundaries. Each part is integrated on its own: the
-/// matrix storage and strain-rate terms, the channel storage term, the flux terms, and the
-/// unconstrained residual of the constrained pressure rows. Their sum matches the injection up
+/// out through drained (pore_pressure) boundaries + leaked off by the Carter term. Each part is
+/// integrated on its own: the matrix storage and strain-rate terms, the channel storage term, the
+/// flux terms, the unconstrained residual of the constrained pressure rows, and the leak-off
+/// term. Their sum matches the injection up
 /// to the residual the Newton solve leaves on the free pressure rows.
 #[derive(Default)]
 struct MassBalance {
@@ -1265,6 +1284,7 @@ struct MassBalance {
     matrix: f64,
     boundary_flux: f64,
     drained: f64,
+    leaked: f64,
     /// |imbalance| / injected after each step.
     per_step: Vec<f64>,
 }
@@ -1280,6 +1300,7 @@ impl MassBalance {
         prev: &LocalValues,
         level: TimeStep,
         t: f64,
+        exposed: &[f64],
         unconstrained: Option<&[f64]>,
     ) -> Result<(), Fatal> {
         let case = model.case;
@@ -1297,6 +1318,7 @@ impl MassBalance {
             .sum::<f64>();
         let tl = || Some(TimeLevel::new(prev, level));
         let (mut matrix, mut crack, mut flux) = (Sum(0.0), Sum(0.0), Sum(0.0));
+        let mut leaked = Sum(0.0);
         let mesh = &sys.disc.mesh;
         let facets = MeshEntities::facets(mesh);
         with_fields(sys, model.dim, |fields, set| -> Result<(), Fatal> {
@@ -1313,8 +1335,9 @@ impl MassBalance {
                     u: fields[U],
                     p: Some(fields[P]),
                 };
+                let lips = sys.lips.set(mesh);
                 assemble_interface_residual(
-                    &sys.lips.set(mesh),
+                    &lips,
                     lip_fields,
                     state,
                     tl(),
@@ -1322,6 +1345,17 @@ impl MassBalance {
                     &mut crack,
                 )
                 .map_err(Fatal::runtime)?;
+                if let Some(leakoff) = cm.leakoff_term(t, exposed) {
+                    assemble_interface_residual(
+                        &lips,
+                        lip_fields,
+                        state,
+                        tl(),
+                        &[&leakoff],
+                        &mut leaked,
+                    )
+                    .map_err(Fatal::runtime)?;
+                }
             }
             for bc in &case.fluid_bcs {
                 if let FluidBcKind::FluidFlux(q) = bc.kind {
@@ -1354,15 +1388,22 @@ impl MassBalance {
                 .map(|&d| r[d - start])
                 .sum::<f64>();
         }
-        let local = [matrix.0 * dt, crack.0 * dt, flux.0 * dt, drained * dt];
-        let mut sum = [0.0; 4];
+        let local = [
+            matrix.0 * dt,
+            crack.0 * dt,
+            flux.0 * dt,
+            drained * dt,
+            leaked.0 * dt,
+        ];
+        let mut sum = [0.0; 5];
         world.all_reduce_into(&local[..], &mut sum[..], SystemOperation::sum());
         self.injected += injected;
         self.matrix += sum[0];
         self.crack += sum[1];
         self.boundary_flux += sum[2];
         self.drained += sum[3];
-        let stored = self.crack + self.matrix + self.boundary_flux + self.drained;
+        self.leaked += sum[4];
+        let stored = self.crack + self.matrix + self.boundary_flux + self.drained + self.leaked;
         self.per_step.push(if self.injected != 0.0 {
             (self.injected - stored).abs() / self.injected.abs()
         } else {
@@ -1378,6 +1419,7 @@ impl MassBalance {
             "matrix": self.matrix,
             "boundary_flux": self.boundary_flux,
             "drained": self.drained,
+            "leaked": self.leaked,
             "imbalance_max_rel": self.per_step.iter().copied().fold(0.0, f64::max),
             "imbalance_rel_per_step": self.per_step,
         })

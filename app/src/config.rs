@@ -1999,6 +1999,13 @@ impl Doc<'_> {
                          lip_pressure is for model = \"elasticity\"",
                     ));
                 }
+                if model != Model::Biot && f.leakoff_coefficient != 0.0 {
+                    return Err(self.err(
+                        &span,
+                        "[fracture] leakoff_coefficient",
+                        "leak-off needs a fluid: leakoff_coefficient is for model = \"biot\"",
+                    ));
+                }
                 Some(f)
             }
             None => None,

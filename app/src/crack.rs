@@ -11,7 +11,9 @@ use porofrac_physics::assembly::{InterfaceQuadrature, InterfaceSet, InterfaceTer
 use porofrac_physics::kernels::cohesive::CohesiveHistory;
 use porofrac_physics::kernels::Tensor;
 use porofrac_physics::materials::{CohesiveLaw, CohesiveParameters, Poroelastic};
-use porofrac_physics::terms::{ChannelFlow, ChannelStorage, CohesiveTraction, FluidOnLips};
+use porofrac_physics::terms::{
+    CarterLeakOff, ChannelFlow, ChannelStorage, CohesiveTraction, FluidOnLips,
+};
 use std::collections::BTreeSet;
 
 /// Splits the facets of every group of `[fracture] cracks` (in file order, each group's facets in
@@ -125,6 +127,9 @@ pub struct CrackModel {
     pub viscosity: f64,
     /// Smallest conducting aperture (m).
     pub min_aperture: f64,
+    /// Carter leak-off coefficient C_L (m/s^(1/2)); 0: none. Faces leak once open by
+    /// `min_aperture`.
+    pub leakoff: f64,
     /// The facets cracks may grow into (sorted parent vertices); `None`: every interior facet.
     pub paths: Option<BTreeSet<Vec<usize>>>,
     /// Most re-solves of one time station; reaching it is reported, never silent.
@@ -138,12 +143,18 @@ pub struct CrackTerms<'a> {
     cohesive: CohesiveTraction<'a>,
     storage: ChannelStorage,
     flow: ChannelFlow,
+    leakoff: Option<CarterLeakOff<'a>>,
 }
 
 impl CrackTerms<'_> {
     /// The terms, for the interface assembly.
     pub fn list(&self) -> Vec<&dyn InterfaceTerm> {
-        vec![&self.cohesive, &FluidOnLips, &self.storage, &self.flow]
+        let mut terms: Vec<&dyn InterfaceTerm> =
+            vec![&self.cohesive, &FluidOnLips, &self.storage, &self.flow];
+        if let Some(l) = &self.leakoff {
+            terms.push(l);
+        }
+        terms
     }
 }
 
@@ -217,15 +228,23 @@ impl CrackModel {
             // a thousandth of the cohesive law's critical opening: closed and fresh elements
             // conduct, yet orders of magnitude below the open crack's w^3
             min_aperture: 1e-3 * law.critical_opening(),
+            leakoff: f.leakoff_coefficient,
             law,
             paths,
             max_resolves: 100,
         }))
     }
 
-    /// The terms with the cohesive history of the last accepted station.
-    pub fn terms<'a>(&'a self, history: &'a [CohesiveHistory]) -> CrackTerms<'a> {
+    /// The terms at the station `t` (s) with the cohesive history of the last accepted station
+    /// and the time each crack face was split, `exposed` (s, by face).
+    pub fn terms<'a>(
+        &'a self,
+        t: f64,
+        history: &'a [CohesiveHistory],
+        exposed: &'a [f64],
+    ) -> CrackTerms<'a> {
         CrackTerms {
+            leakoff: self.leakoff_term(t, exposed),
             cohesive: CohesiveTraction::new(&self.law, history),
             storage: ChannelStorage {
                 fluid_modulus: self.fluid_modulus,
@@ -235,6 +254,16 @@ impl CrackModel {
                 min_aperture: self.min_aperture,
             },
         }
+    }
+
+    /// The Carter leak-off at the station `t` (s), if the case has any.
+    pub fn leakoff_term<'a>(&self, t: f64, exposed: &'a [f64]) -> Option<CarterLeakOff<'a>> {
+        (self.leakoff > 0.0).then_some(CarterLeakOff {
+            coefficient: self.leakoff,
+            wet_opening: self.min_aperture,
+            t,
+            exposed,
+        })
     }
 }
 

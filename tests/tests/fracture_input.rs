@@ -1,6 +1,7 @@
 //! Requirement (issue 4, bad input): a crack group that does not exist, is not a facet group or
-//! is not interior, and a tensile strength <= 0, each give one clear message naming the file, line
-//! and key, exit code 2 and every rank exits.
+//! is not interior, a tensile strength <= 0, and a negative leak-off coefficient or one in a model
+//! without fluid, each give one clear message naming the file, line and key, exit code 2 and
+//! every rank exits.
 
 use porofrac_tests::*;
 
@@ -66,6 +67,43 @@ fn tensile_strength_not_positive() {
     assert_input_error(
         &f,
         &["case.toml:", "[fracture] tensile_strength", "positive"],
+    );
+}
+
+#[test]
+fn leakoff_coefficient_negative() {
+    let d = tempfile::tempdir().unwrap();
+    let f = case_variant(
+        "stepwise",
+        d.path(),
+        &[(
+            "fracture_energy = \"10 J/m^2\"",
+            "fracture_energy = \"10 J/m^2\"\nleakoff_coefficient = \"-1e-5 m/s^(1/2)\"",
+        )],
+    );
+    assert_input_error(
+        &f,
+        &["case.toml:", "[fracture] leakoff_coefficient", ">= 0"],
+    );
+}
+
+#[test]
+fn leakoff_without_fluid() {
+    let d = tempfile::tempdir().unwrap();
+    let f = sneddon(
+        d.path(),
+        &[(
+            "lip_pressure = \"1 MPa\"",
+            "lip_pressure = \"1 MPa\"\nleakoff_coefficient = \"1e-5 m/s^(1/2)\"",
+        )],
+    );
+    assert_input_error(
+        &f,
+        &[
+            "case.toml:",
+            "[fracture] leakoff_coefficient",
+            "model = \"biot\"",
+        ],
     );
 }
 

@@ -24,6 +24,8 @@ pub(super) struct RawFracture {
     friction: Option<Spanned<Quantity>>,
     /// A uniform fluid pressure prescribed on the lips of every crack, Pa (model elasticity).
     lip_pressure: Option<Spanned<Quantity>>,
+    /// Carter leak-off coefficient C_L, m/s^(1/2), >= 0 (default 0; model biot).
+    leakoff_coefficient: Option<Spanned<Quantity>>,
 }
 
 /// `[fracture]`, resolved (SI units).
@@ -46,6 +48,10 @@ pub struct Fracture {
     pub friction: f64,
     /// A uniform fluid pressure on the lips, Pa.
     pub lip_pressure: Option<f64>,
+    /// Carter leak-off coefficient C_L, m/s^(1/2): each crack face loses 2 C_L / sqrt(t - t0)
+    /// (m/s, both faces together) from the time t0 it was split (0 for the starting cracks); 0:
+    /// none. For impermeable-matrix models (DESIGN.md s.3).
+    pub leakoff_coefficient: f64,
     /// Location of the `[fracture]` header.
     pub loc: Loc,
 }
@@ -65,10 +71,10 @@ impl Doc<'_> {
             }
             Ok(out)
         };
-        let at_least = |q: &Option<Spanned<Quantity>>, key: &str, default: f64| match q {
+        let at_least = |q: &Option<Spanned<Quantity>>, dim, key: &str, default: f64| match q {
             None => Ok(default),
             Some(q) => {
-                let v = self.quantity(q, units::DIMENSIONLESS, key)?;
+                let v = self.quantity(q, dim, key)?;
                 if v >= 0.0 {
                     Ok(v)
                 } else {
@@ -93,18 +99,34 @@ impl Doc<'_> {
                 units::FRACTURE_ENERGY,
                 "[fracture] fracture_energy",
             )?,
-            mixed_mode_weight: at_least(&f.mixed_mode_weight, "[fracture] mixed_mode_weight", 1.0)?,
+            mixed_mode_weight: at_least(
+                &f.mixed_mode_weight,
+                units::DIMENSIONLESS,
+                "[fracture] mixed_mode_weight",
+                1.0,
+            )?,
             contact_stiffness: f
                 .contact_stiffness
                 .as_ref()
                 .map(|q| self.positive(q, units::FORCE_DENSITY, "[fracture] contact_stiffness"))
                 .transpose()?,
-            friction: at_least(&f.friction, "[fracture] friction", 0.6)?,
+            friction: at_least(
+                &f.friction,
+                units::DIMENSIONLESS,
+                "[fracture] friction",
+                0.6,
+            )?,
             lip_pressure: f
                 .lip_pressure
                 .as_ref()
                 .map(|q| self.quantity(q, units::PRESSURE, "[fracture] lip_pressure"))
                 .transpose()?,
+            leakoff_coefficient: at_least(
+                &f.leakoff_coefficient,
+                units::LEAKOFF_COEFFICIENT,
+                "[fracture] leakoff_coefficient",
+                0.0,
+            )?,
             loc,
         })
     }

@@ -109,6 +109,51 @@ impl InterfaceTerm for ChannelStorage {
     }
 }
 
+/// Carter leak-off from the wetted crack faces (m/s per unit crack area, both faces): the volume
+/// [`crack_flow::carter_volume`] lost over the step [t_n, t_{n+1}] = [`t - dt`, `t`] divided by
+/// dt, from the time `exposed[face]` (s) each interface element was split, times the wetted
+/// fraction min(max(w, 0)/w_wet, 1): a shut, dry face leaks nothing (were it to, the fluid it
+/// loses would have to be sucked in through a closed channel). Adds nothing in a stationary
+/// assembly.
+#[derive(Copy, Clone, Debug)]
+pub struct CarterLeakOff<'a> {
+    /// Leak-off coefficient C_L (m/s^(1/2)).
+    pub coefficient: f64,
+    /// The opening from which a face counts as wetted (m), > 0.
+    pub wet_opening: f64,
+    /// The station t_{n+1} (s).
+    pub t: f64,
+    /// The time each interface element was split (s), by element.
+    pub exposed: &'a [f64],
+}
+
+impl CarterLeakOff<'_> {
+    /// The leak-off rate of a fully wetted face at `p` (m/s) and the step, if transient.
+    fn rate(&self, p: &InterfacePoint) -> Option<f64> {
+        p.previous.map(|(_, step)| {
+            let dt = step.dt();
+            let t0 = self.exposed[p.face];
+            crack_flow::carter_volume(self.coefficient, self.t - dt, self.t, t0) / dt
+        })
+    }
+}
+
+impl InterfaceTerm for CarterLeakOff<'_> {
+    fn residual(&self, p: &InterfacePoint, r: &mut InterfaceResidual) {
+        if let Some(rate) = self.rate(p) {
+            r.f0 += rate * (p.now.opening / self.wet_opening).clamp(0.0, 1.0);
+        }
+    }
+    fn jacobian(&self, p: &InterfacePoint, j: &mut InterfaceJacobian) {
+        if let Some(rate) = self.rate(p) {
+            let w = p.now.opening;
+            if w > 0.0 && w < self.wet_opening {
+                j.f0_jump[0] += rate / self.wet_opening;
+            }
+        }
+    }
+}
+
 /// Flow along the crack channel by the cubic law (m^2/s): f1 = C(w) (theta dp/ds + (1 - theta)
 /// dp_n/ds), C = max(w, w_min)^3/(12 mu_w) at t_{n+1} ([`crate::kernels::crack_flow`]).
 #[derive(Copy, Clone, Debug)]
@@ -165,8 +210,8 @@ mod tests {
     }
 
     /// The crack terms together (cohesive softening, fluid on the lips, storage, cubic-law
-    /// flow) on one tilted line3 element: the assembled Jacobian is the derivative of the
-    /// assembled residual.
+    /// flow, Carter leak-off partly wetted) on one tilted line3 element: the assembled Jacobian
+    /// is the derivative of the assembled residual.
     #[test]
     fn crack_terms_jacobian_matches_finite_differences() {
         let (a, b, m) = ([0.1, 0.2, 0.0], [0.7, 0.5, 0.0], [0.4, 0.35, 0.0]);
@@ -189,7 +234,14 @@ mod tests {
             viscosity: 1e-3,
             min_aperture: 1e-6,
         };
-        let terms: [&dyn InterfaceTerm; 4] = [&cohesive, &FluidOnLips, &storage, &flow];
+        // wetted from 5e-5 m: the points at 2e-5 and 4e-5 m on the ramp, the one at 6e-5 m not
+        let leakoff = CarterLeakOff {
+            coefficient: 1e-5,
+            wet_opening: 5e-5,
+            t: 1.0,
+            exposed: &[0.5],
+        };
+        let terms: [&dyn InterfaceTerm; 5] = [&cohesive, &FluidOnLips, &storage, &flow, &leakoff];
         // openings of 2e-5 .. 6e-5 m (softening branch: d_c = 2e-4 m), along the normal
         let l = (0.45f64).sqrt();
         let n = [-0.3 / l, 0.6 / l];

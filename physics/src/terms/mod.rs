@@ -51,7 +51,9 @@ mod traction;
 
 pub use biot_coupling::BiotCoupling;
 pub use body_force::BodyForce;
-pub use crack::{ChannelFlow, ChannelStorage, CohesiveTraction, FluidOnLips, LipPressure};
+pub use crack::{
+    CarterLeakOff, ChannelFlow, ChannelStorage, CohesiveTraction, FluidOnLips, LipPressure,
+};
 pub use darcy::Darcy;
 pub use elasticity::{cell_stress, Elasticity};
 pub use fixed_stress::FixedStress;
