@@ -238,8 +238,23 @@ struct Faces<'a> {
     exposed: &'a [f64],
 }
 
+/// How [`solve_step`] solves: Newton as the options database says, Newton with the other line
+/// search, or one pseudo-time step.
+#[derive(Copy, Clone)]
+enum Solve<'a> {
+    Newton,
+    /// The line search of the two in [`solver::NONLINEAR_NEWTON`]'s fallback pair (critical
+    /// point `cp`, backtracking `bt`) that the database does not name: `cp` (the step length
+    /// that makes F along the Newton direction orthogonal to it) carries a fresh face past the
+    /// peak of its law, where backtracking on |F| stalls; `bt` gets a dry notch through its
+    /// breakdown, where `cp` overshoots.
+    OtherLineSearch,
+    Pseudo(PseudoStep<'a>),
+}
+
 /// One pseudo-time step of [`relax_station`]: `solve_step` then solves
 /// F(x) + c |diag J(x_0)| (x - x_ref) = 0, a damped Newton problem at the same time station.
+#[derive(Copy, Clone)]
 struct PseudoStep<'a> {
     /// The previous pseudo-time iterate (also the first guess).
     x_ref: &'a Vector,
@@ -249,22 +264,39 @@ struct PseudoStep<'a> {
     c: f64,
 }
 
+/// What every attempt at one time station shares.
+#[derive(Copy, Clone)]
+struct Station<'a, 'm> {
+    petsc: &'a Petsc,
+    model: &'a Model<'m>,
+    /// The state at t_n, in the numbering of the system being solved.
+    prev: &'a LocalValues,
+    level: TimeStep,
+    /// The station t_{n+1} (s).
+    t: f64,
+    faces: Faces<'a>,
+    /// Whether the attempt keeps the unconstrained residual at the solution.
+    want_unconstrained: bool,
+}
+
 /// Solves the step from `prev` (the state at t_n, in `sys`'s numbering) over `level` to time `t`
 /// (s) into `sys.x`. Collective. A SNES that does not converge is an [`Attempt`] with
 /// `converged = false`; a failing assembly or PETSc is an error.
-#[allow(clippy::too_many_arguments)]
 fn solve_step(
-    petsc: &Petsc,
-    model: &Model<'_>,
+    station: &Station<'_, '_>,
     sys: &mut System,
-    prev: &LocalValues,
-    level: TimeStep,
-    t: f64,
-    faces: Faces<'_>,
     residual_scale: &mut f64,
-    want_unconstrained: bool,
-    pseudo: Option<PseudoStep<'_>>,
+    how: Solve<'_>,
 ) -> Result<Attempt, Fatal> {
+    let Station {
+        petsc,
+        model,
+        prev,
+        level,
+        t,
+        faces,
+        want_unconstrained,
+    } = *station;
     let case = model.case;
     let dim = model.dim;
     let t_theta = t - (1.0 - level.theta()) * level.dt();
@@ -397,8 +429,8 @@ fn solve_step(
     let p_rows = dofs.field_owned_range(P, rank);
     let p_scale = model.p_scale;
     // The pseudo-time shift c |diag J| and its reference iterate, owned entries.
-    let shift = match &pseudo {
-        Some(ps) => {
+    let shift = match &how {
+        Solve::Pseudo(ps) => {
             let mut d = ps.diagonal.duplicate()?;
             d.copy_from(ps.diagonal)?;
             d.scale(ps.c)?;
@@ -408,7 +440,7 @@ fn solve_step(
                 d,
             ))
         }
-        None => None,
+        _ => None,
     };
     let residual = |xk: &Vector, f: &mut Vector| -> Result<(), String> {
         let e = |e: &dyn std::fmt::Display| e.to_string();
@@ -523,9 +555,18 @@ fn solve_step(
         })?,
     }
     snes.set_from_options()?;
-    if pseudo.is_some() {
+    match how {
+        Solve::Newton => {}
+        Solve::OtherLineSearch => {
+            let other = if snes.line_search_type()? == "cp" {
+                "bt"
+            } else {
+                "cp"
+            };
+            snes.set_line_search_type(other)?
+        }
         // A pseudo-time step is one damped Newton step (Kelley & Keyes 1998).
-        snes.set_tolerances(Some(atol), None, None, Some(1), None)?;
+        Solve::Pseudo(_) => snes.set_tolerances(Some(atol), None, None, Some(1), None)?,
     }
     {
         let mut ksp = snes.ksp()?;
@@ -572,21 +613,15 @@ fn solve_step(
 /// follows the residual |F(x_k)|: it falls with it (by at least half when |F| falls by more than
 /// 1 %, by the ratio when it falls faster, so the last steps are Newton's) and grows fourfold
 /// (up to 1) when |F| stagnates or rises; a pseudo-step whose Newton step fails is retried with
-/// c ten times larger. Measured on the stepwise case (a brittle law, G_f = 10 J/m^2, at dt =
-/// 0.05 s): 60 to 130 Newton iterations per station with splits, where halving dt needed four
-/// cuts and twice the iterations. Returns the final plain Newton attempt (converged or not) and
+/// c ten times larger. Measured on cases/stepwise (a brittle law, G_f = 10 J/m^2, dt = 0.05 s),
+/// where it is the last resort after both line searches ([`solve_station`]): 6 re-solves in
+/// 1 s need it, 100 to 300 Newton iterations for their station; before it, each advance cost
+/// about four halvings of dt. Returns the final plain Newton attempt (converged or not) and
 /// the Newton and Krylov iterations spent, that attempt's included. Collective.
-#[allow(clippy::too_many_arguments)]
 fn relax_station(
-    petsc: &Petsc,
-    model: &Model<'_>,
+    station: &Station<'_, '_>,
     sys: &mut System,
-    prev: &LocalValues,
-    level: TimeStep,
-    t: f64,
-    faces: Faces<'_>,
     residual_scale: &mut f64,
-    want_unconstrained: bool,
     start: &Vector,
 ) -> Result<(Attempt, usize, usize), Fatal> {
     const MAX_STEPS: usize = 200;
@@ -613,18 +648,11 @@ fn relax_station(
             diagonal: &diagonal,
             c,
         };
-        let attempt = solve_step(
-            petsc,
-            model,
-            sys,
-            prev,
-            level,
-            t,
-            faces,
-            residual_scale,
-            false,
-            Some(step),
-        )?;
+        let pseudo = Station {
+            want_unconstrained: false,
+            ..*station
+        };
+        let attempt = solve_step(&pseudo, sys, residual_scale, Solve::Pseudo(step))?;
         newton += attempt.newton;
         krylov += attempt.report.iterations;
         // |F(x_ref)|: the pseudo-time term vanishes there.
@@ -654,21 +682,42 @@ fn relax_station(
     }
     sys.x.copy_from(&x_ref)?;
     sys.x.ghost_update()?;
-    let attempt = solve_step(
-        petsc,
-        model,
-        sys,
-        prev,
-        level,
-        t,
-        faces,
-        residual_scale,
-        want_unconstrained,
-        None,
-    )?;
+    let attempt = solve_step(station, sys, residual_scale, Solve::Newton)?;
     newton += attempt.newton;
     krylov += attempt.report.iterations;
     Ok((attempt, newton, krylov))
+}
+
+/// Solves a station of a run with cracks: Newton; if it fails, Newton again from the same first
+/// guess with the other line search ([`Solve::OtherLineSearch`]); if that fails too, the station
+/// relaxed in pseudo-time ([`relax_station`]). Returns the last attempt and the Newton and Krylov
+/// iterations of all of them. Without cracks (a linear problem), Newton alone. Collective.
+fn solve_station(
+    station: &Station<'_, '_>,
+    sys: &mut System,
+    residual_scale: &mut f64,
+    say: impl Fn(&str),
+) -> Result<(Attempt, usize, usize), Fatal> {
+    let mut start = sys.x.duplicate()?;
+    start.copy_from(&sys.x)?;
+    let mut attempt = solve_step(station, sys, residual_scale, Solve::Newton)?;
+    let (mut newton, mut krylov) = (attempt.newton, attempt.report.iterations);
+    if attempt.converged || station.model.cracks.is_none() {
+        return Ok((attempt, newton, krylov));
+    }
+    sys.x.copy_from(&start)?;
+    sys.x.ghost_update()?;
+    attempt = solve_step(station, sys, residual_scale, Solve::OtherLineSearch)?;
+    (newton, krylov) = (newton + attempt.newton, krylov + attempt.report.iterations);
+    if attempt.converged {
+        return Ok((attempt, newton, krylov));
+    }
+    say(&format!(
+        "porofrac: t = {:.6e} s: Newton failed ({}, with either line search), relaxing the station in pseudo-time",
+        station.t, attempt.report.reason
+    ));
+    let (attempt, n, k) = relax_station(station, sys, residual_scale, &start)?;
+    Ok((attempt, newton + n, krylov + k))
 }
 
 /// Solves the case's Biot problem over `[time]` and writes the time series. Collective.
@@ -920,48 +969,24 @@ pub fn run(
             let (mut station_newton, mut station_krylov) = (0usize, 0usize);
             let attempt = loop {
                 let prev = LocalValues::new(&prev_x, &sys.ghosts)?;
-                let want_unconstrained = need_residual || cracks.is_some();
-                let faces = Faces {
-                    history: &history,
-                    exposed: &exposed,
-                };
-                let mut start = sys.x.duplicate()?;
-                start.copy_from(&sys.x)?;
-                let mut attempt = solve_step(
+                let station = Station {
                     petsc,
-                    &model,
-                    &mut sys,
-                    &prev,
+                    model: &model,
+                    prev: &prev,
                     level,
                     t,
-                    faces,
-                    &mut residual_scale,
-                    want_unconstrained,
-                    None,
-                )?;
-                let (mut newton, mut krylov) = (attempt.newton, attempt.report.iterations);
-                if !attempt.converged && cracks.is_some() {
-                    if rank == 0 && !quiet {
-                        println!(
-                            "porofrac: t = {t:.6e} s: Newton failed ({}), relaxing the station in pseudo-time",
-                            attempt.report.reason
-                        );
-                    }
-                    let (relaxed, n, k) = relax_station(
-                        petsc,
-                        &model,
-                        &mut sys,
-                        &prev,
-                        level,
-                        t,
-                        faces,
-                        &mut residual_scale,
-                        want_unconstrained,
-                        &start,
-                    )?;
-                    (newton, krylov) = (newton + n, krylov + k);
-                    attempt = relaxed;
-                }
+                    faces: Faces {
+                        history: &history,
+                        exposed: &exposed,
+                    },
+                    want_unconstrained: need_residual || cracks.is_some(),
+                };
+                let (attempt, newton, krylov) =
+                    solve_station(&station, &mut sys, &mut residual_scale, |line| {
+                        if rank == 0 && !quiet {
+                            println!("{line}");
+                        }
+                    })?;
                 newton_total += newton;
                 krylov_total += krylov;
                 station_newton += newton;

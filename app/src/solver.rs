@@ -80,11 +80,14 @@ pub const LINEAR_NEWTON: &[(&str, &str)] =
     &[("snes_type", "newtonls"), ("snes_linesearch_type", "basic")];
 
 /// SNES defaults of a nonlinear model (cohesive cracks with contact): Newton with a backtracking
-/// line search, no divergence test on the residual growth (the first iterate after a split or a
+/// line search (the Biot driver retries a failed station with the critical-point one, then in
+/// pseudo-time), no divergence test on the residual growth (the first iterate after a split or a
 /// fresh injection can raise |F| by many orders before Newton settles), and no cap on the step's
 /// 2-norm: the line search's default `maxstep` of 1e8 would shrink every step whose pressure part
-/// (Pa) is large, which a fresh injection's first steps always are (1e9 and more), and Newton would
-/// creep at lambda ~ 0.01.
+/// (Pa) is large, which a fresh injection's first steps always are (1e9 and more), and Newton
+/// would creep at lambda ~ 0.01. Not `cp` first: it is quicker after splits (cases/stepwise's
+/// first 0.3 s: 109 Newton iterations against 229), but from a dry notch it can overshoot into
+/// another equilibrium (the fixed notch of tests/tests/carter_leakoff.rs then splits 17 times).
 pub const NONLINEAR_NEWTON: &[(&str, &str)] = &[
     ("snes_type", "newtonls"),
     ("snes_linesearch_type", "bt"),

@@ -3,10 +3,11 @@
 //! which the crack splits; summary.json reports the distribution of splits per step, the same as
 //! history.csv's.
 //!
-//! cases/stepwise (the Schrefler 2006 material, a brittle law) up to 0.4 s: the pressure builds
+//! cases/stepwise (the Schrefler 2006 material, a brittle law) up to 0.7 s: the pressure builds
 //! up to 2.71 MPa, the crack breaks out at 0.2 s and then takes one element per tip per step
-//! (both tips in one step, two splits, at 0.25 and 0.3 s) with the pressure falling at each, and
-//! at 0.4 s a quiet step follows (cases/stepwise/README.md has the whole second).
+//! (both tips in one step, two splits, at 0.25, 0.3, 0.4 and 0.5 s) with the pressure falling at
+//! each, and at 0.7 s a quiet step follows, in which the pressure recovers a little
+//! (cases/stepwise/README.md has the whole second).
 
 use porofrac_tests::*;
 use std::collections::BTreeMap;
@@ -16,10 +17,10 @@ fn crack_advances_in_events_with_quiet_steps_and_a_pressure_drop_at_each() {
     let run = run_case(
         "stepwise",
         &[
-            ("t_end = \"1 s\"", "t_end = \"0.4 s\""),
+            ("t_end = \"1 s\"", "t_end = \"0.7 s\""),
             (
                 "output_times = [\"0.5 s\", \"1 s\"]",
-                "output_times = [\"0.4 s\"]",
+                "output_times = [\"0.7 s\"]",
             ),
         ],
         2,
