@@ -726,8 +726,8 @@ fn solve_station(
 /// Rankine criterion, violating tips are split and the same station is solved again from the
 /// state at t_n on the new mesh, until no tip violates it (DESIGN.md s.3): a crack may advance
 /// several elements within one step, and crack events never change the time step. A station
-/// whose Newton solve fails is relaxed in pseudo-time at the same t ([`relax_station`]); only if
-/// that fails too is dt cut in halves (at most 8 times).
+/// whose Newton solve fails is solved again at the same t with the other line search, then in
+/// pseudo-time ([`solve_station`]); only if that fails too is dt cut in halves (at most 8 times).
 pub fn run(
     world: &SimpleCommunicator,
     petsc: &Petsc,
