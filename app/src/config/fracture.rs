@@ -48,9 +48,9 @@ pub struct Fracture {
     pub friction: f64,
     /// A uniform fluid pressure on the lips, Pa.
     pub lip_pressure: Option<f64>,
-    /// Carter leak-off coefficient C_L, m/s^(1/2): each crack face loses 2 C_L / sqrt(t - t0)
-    /// (m/s, both faces together) from the time t0 it was split (0 for the starting cracks); 0:
-    /// none. For impermeable-matrix models (DESIGN.md s.3).
+    /// Carter leak-off coefficient C_L, m/s^(1/2): each crack face, while open (wetted), loses
+    /// 2 C_L / sqrt(t - t0) (m/s, both faces together) from the time t0 it was split (0 for the
+    /// starting cracks); 0: none. For impermeable-matrix models (DESIGN.md s.3).
     pub leakoff_coefficient: f64,
     /// Location of the `[fracture]` header.
     pub loc: Loc,
