@@ -894,7 +894,10 @@ pub fn run(
         None => Vec::new(),
     };
     // When each interface element was split (s): the starting cracks at t = 0.
-    let mut exposed = vec![0.0; history.len() / npts.max(1)];
+    let mut exposed: Vec<f64> = match &cracks {
+        Some(_) => vec![0.0; sys.disc.mesh.crack_faces().len()],
+        None => Vec::new(),
+    };
     // The tips the case starts with name the crack_length_<k> columns (k = 0, 1, ...).
     let mut tips: Vec<usize> = sys
         .disc
