@@ -272,6 +272,12 @@ pub fn run_case(name: &str, edits: &[(&str, &str)], ranks: usize, args: &[&str])
     }
 }
 
+/// [`assert_input_error`] on the variant of case `name` made by `edits` (see [`case_variant`]).
+pub fn assert_variant_input_error(name: &str, edits: &[(&str, &str)], expect: &[&str]) {
+    let d = tempfile::tempdir().unwrap();
+    assert_input_error(&case_variant(name, d.path(), edits), expect);
+}
+
 /// Runs `porofrac run CASE` on 2 ranks and checks the failure is a clean input error: exit code 2
 /// (not a hang: the timeout would show), exactly one `porofrac: error:` line (from one rank)
 /// containing every string of `expect`, and no panic, backtrace or MPI_ABORT.

@@ -5,16 +5,11 @@
 
 use porofrac_tests::*;
 
-fn sneddon(dir: &std::path::Path, edits: &[(&str, &str)]) -> std::path::PathBuf {
-    case_variant("sneddon", dir, edits)
-}
-
 #[test]
 fn crack_group_not_in_the_mesh() {
-    let d = tempfile::tempdir().unwrap();
-    let f = sneddon(d.path(), &[("cracks = [\"crack\"]", "cracks = [\"crak\"]")]);
-    assert_input_error(
-        &f,
+    assert_variant_input_error(
+        "sneddon",
+        &[("cracks = [\"crack\"]", "cracks = [\"crak\"]")],
         &[
             "case.toml:",
             "[fracture] cracks",
@@ -26,13 +21,9 @@ fn crack_group_not_in_the_mesh() {
 
 #[test]
 fn crack_group_of_cells() {
-    let d = tempfile::tempdir().unwrap();
-    let f = sneddon(
-        d.path(),
+    assert_variant_input_error(
+        "sneddon",
         &[("cracks = [\"crack\"]", "cracks = [\"plane\"]")],
-    );
-    assert_input_error(
-        &f,
         &[
             "case.toml:",
             "\"plane\" is 2D",
@@ -43,62 +34,45 @@ fn crack_group_of_cells() {
 
 #[test]
 fn crack_on_the_boundary() {
-    let d = tempfile::tempdir().unwrap();
-    let f = sneddon(
-        d.path(),
+    assert_variant_input_error(
+        "sneddon",
         &[("cracks = [\"crack\"]", "cracks = [\"outer\"]")],
-    );
-    assert_input_error(
-        &f,
         &["case.toml:", "\"outer\" cannot be split", "on the boundary"],
     );
 }
 
 #[test]
 fn tensile_strength_not_positive() {
-    let d = tempfile::tempdir().unwrap();
-    let f = sneddon(
-        d.path(),
+    assert_variant_input_error(
+        "sneddon",
         &[(
             "tensile_strength = \"1 MPa\"",
             "tensile_strength = \"-1 MPa\"",
         )],
-    );
-    assert_input_error(
-        &f,
         &["case.toml:", "[fracture] tensile_strength", "positive"],
     );
 }
 
 #[test]
 fn leakoff_coefficient_negative() {
-    let d = tempfile::tempdir().unwrap();
-    let f = case_variant(
+    assert_variant_input_error(
         "stepwise",
-        d.path(),
         &[(
             "fracture_energy = \"10 J/m^2\"",
             "fracture_energy = \"10 J/m^2\"\nleakoff_coefficient = \"-1e-5 m/s^(1/2)\"",
         )],
-    );
-    assert_input_error(
-        &f,
         &["case.toml:", "[fracture] leakoff_coefficient", ">= 0"],
     );
 }
 
 #[test]
 fn leakoff_without_fluid() {
-    let d = tempfile::tempdir().unwrap();
-    let f = sneddon(
-        d.path(),
+    assert_variant_input_error(
+        "sneddon",
         &[(
             "lip_pressure = \"1 MPa\"",
             "lip_pressure = \"1 MPa\"\nleakoff_coefficient = \"1e-5 m/s^(1/2)\"",
         )],
-    );
-    assert_input_error(
-        &f,
         &[
             "case.toml:",
             "[fracture] leakoff_coefficient",
@@ -109,14 +83,9 @@ fn leakoff_without_fluid() {
 
 #[test]
 fn injection_off_the_crack_path() {
-    let d = tempfile::tempdir().unwrap();
-    let f = case_variant(
+    assert_variant_input_error(
         "stepwise",
-        d.path(),
         &[("point = [0.0, 0.0]", "point = [0.0, 1.0]")],
-    );
-    assert_input_error(
-        &f,
         &[
             "case.toml:",
             "[[source]]",
@@ -128,16 +97,14 @@ fn injection_off_the_crack_path() {
 
 #[test]
 fn lip_pressure_in_model_biot() {
-    let d = tempfile::tempdir().unwrap();
-    let f = case_variant(
+    assert_variant_input_error(
         "stepwise",
-        d.path(),
         &[(
             "fracture_energy = \"10 J/m^2\"",
             "fracture_energy = \"10 J/m^2\"\nlip_pressure = \"1 MPa\"",
         )],
+        &["case.toml:", "lip_pressure", "pore pressure field"],
     );
-    assert_input_error(&f, &["case.toml:", "lip_pressure", "pore pressure field"]);
 }
 
 #[test]
