@@ -2006,6 +2006,13 @@ impl Doc<'_> {
                         "leak-off needs a fluid: leakoff_coefficient is for model = \"biot\"",
                     ));
                 }
+                if model != Model::Biot && f.residual_aperture.is_some() {
+                    return Err(self.err(
+                        &span,
+                        "[fracture] residual_aperture",
+                        "the crack channel carries fluid only in model = \"biot\": residual_aperture is for model = \"biot\"",
+                    ));
+                }
                 Some(f)
             }
             None => None,

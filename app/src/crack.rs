@@ -125,7 +125,8 @@ pub struct CrackModel {
     pub fluid_modulus: f64,
     /// Fluid viscosity in the channel (Pa s).
     pub viscosity: f64,
-    /// Smallest conducting aperture (m).
+    /// Residual hydraulic aperture w_r (m): the channel conducts as if open by at least w_r
+    /// (`[fracture] residual_aperture`, default 1e-3 d_c).
     pub min_aperture: f64,
     /// Carter leak-off coefficient C_L (m/s^(1/2)); 0: none. Faces leak once open by
     /// `min_aperture`.
@@ -220,14 +221,22 @@ impl CrackModel {
                 l_cz / longest
             )
         });
+        // By default a thousandth of the cohesive law's critical opening: closed and fresh faces
+        // conduct, yet orders of magnitude below the open crack's w^3.
+        let d_c = law.critical_opening();
+        let min_aperture = f.residual_aperture.unwrap_or(1e-3 * d_c);
+        if min_aperture >= d_c {
+            return Err(Fatal::input(case.error_at(
+                &f.loc,
+                format!("[fracture] residual_aperture = {min_aperture:.3e} m: expected less than the critical opening d_c = 2 G_f/sigma_t = {d_c:.3e} m of the cohesive law"),
+            )));
+        }
         Ok(Some(CrackModel {
             warning,
             strength: f.tensile_strength,
             fluid_modulus: material.fluid_modulus(),
             viscosity: material.viscosity(),
-            // a thousandth of the cohesive law's critical opening: closed and fresh elements
-            // conduct, yet orders of magnitude below the open crack's w^3
-            min_aperture: 1e-3 * law.critical_opening(),
+            min_aperture,
             leakoff: f.leakoff_coefficient,
             law,
             paths,

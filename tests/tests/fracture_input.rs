@@ -82,6 +82,52 @@ fn leakoff_without_fluid() {
 }
 
 #[test]
+fn residual_aperture_not_positive() {
+    assert_variant_input_error(
+        "stepwise",
+        &[(
+            "fracture_energy = \"10 J/m^2\"",
+            "fracture_energy = \"10 J/m^2\"\nresidual_aperture = \"0 m\"",
+        )],
+        &["case.toml:", "[fracture] residual_aperture", "positive"],
+    );
+}
+
+#[test]
+fn residual_aperture_without_fluid() {
+    assert_variant_input_error(
+        "sneddon",
+        &[(
+            "lip_pressure = \"1 MPa\"",
+            "lip_pressure = \"1 MPa\"\nresidual_aperture = \"1e-6 m\"",
+        )],
+        &[
+            "case.toml:",
+            "[fracture] residual_aperture",
+            "model = \"biot\"",
+        ],
+    );
+}
+
+/// A residual aperture at or above d_c = 2 G_f / sigma_t would keep a fully separated crack from
+/// conducting any better than a closed one.
+#[test]
+fn residual_aperture_above_critical_opening() {
+    assert_variant_input_error(
+        "stepwise",
+        &[(
+            "fracture_energy = \"10 J/m^2\"",
+            "fracture_energy = \"10 J/m^2\"\nresidual_aperture = \"1 mm\"",
+        )],
+        &[
+            "case.toml:",
+            "[fracture] residual_aperture = 1.000e-3 m",
+            "critical opening d_c",
+        ],
+    );
+}
+
+#[test]
 fn injection_off_the_crack_path() {
     assert_variant_input_error(
         "stepwise",

@@ -26,6 +26,9 @@ pub(super) struct RawFracture {
     lip_pressure: Option<Spanned<Quantity>>,
     /// Carter leak-off coefficient C_L, m/s^(1/2), >= 0 (default 0; model biot).
     leakoff_coefficient: Option<Spanned<Quantity>>,
+    /// Residual hydraulic aperture w_r of the crack channel, m, > 0 (default 1e-3 d_c; model
+    /// biot).
+    residual_aperture: Option<Spanned<Quantity>>,
 }
 
 /// `[fracture]`, resolved (SI units).
@@ -52,6 +55,11 @@ pub struct Fracture {
     /// 2 C_L / sqrt(t - t0) (m/s, both faces together) from the time t0 it was split (0 for the
     /// starting cracks); 0: none. For impermeable-matrix models (DESIGN.md s.3).
     pub leakoff_coefficient: f64,
+    /// Residual hydraulic aperture w_r, m: the cubic-law conductivity of the crack channel is
+    /// max(w, w_r)^3 / (12 mu_w), so closed and freshly split faces conduct; it is also the
+    /// opening at which a face counts as wetted for the leak-off. `None`: 1e-3 d_c, with the
+    /// cohesive law's critical opening d_c = 2 G_f / sigma_t.
+    pub residual_aperture: Option<f64>,
     /// Location of the `[fracture]` header.
     pub loc: Loc,
 }
@@ -127,6 +135,11 @@ impl Doc<'_> {
                 "[fracture] leakoff_coefficient",
                 0.0,
             )?,
+            residual_aperture: f
+                .residual_aperture
+                .as_ref()
+                .map(|q| self.positive(q, units::LENGTH, "[fracture] residual_aperture"))
+                .transpose()?,
             loc,
         })
     }
