@@ -898,6 +898,8 @@ pub fn run(
         Some(_) => vec![0.0; sys.disc.mesh.crack_faces().len()],
         None => Vec::new(),
     };
+    // Cracks nucleated away from the existing ones: time, place, normal stress (summary.json).
+    let mut nucleations: Vec<serde_json::Value> = Vec::new();
     // The tips the case starts with name the crack_length_<k> columns (k = 0, 1, ...).
     let mut tips: Vec<usize> = sys
         .disc
@@ -1003,7 +1005,13 @@ pub fn run(
                 let stresses = tip_stresses(world, &sys.disc, |cells| {
                     effective_stresses(&model, &sys, cells)
                 })?;
-                let split = crack::rankine_splits(&sys.disc.mesh, cm, &stresses);
+                let mut split = crack::rankine_splits(&sys.disc.mesh, cm, &stresses);
+                let nucleus = crack::nucleation_split(world, &sys.disc, cm, |cells| {
+                    effective_stresses(&model, &sys, cells)
+                })?;
+                if let Some(n) = &nucleus {
+                    split.push(n.facet.clone());
+                }
                 if split.is_empty() {
                     break attempt;
                 }
@@ -1016,6 +1024,24 @@ pub fn run(
                         );
                     }
                     break attempt;
+                }
+                if let Some(n) = &nucleus {
+                    let (a, b) = (
+                        sys.disc.mesh.coords[n.facet[0]],
+                        sys.disc.mesh.coords[n.facet[1]],
+                    );
+                    let at = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
+                    if rank == 0 && !quiet {
+                        println!(
+                            "porofrac: t = {t:.6e} s: a crack nucleates at ({:.4e}, {:.4e}) m, normal effective stress {:.4e} Pa",
+                            at[0], at[1], n.normal_stress
+                        );
+                    }
+                    nucleations.push(serde_json::json!({
+                        "time": t,
+                        "at": at,
+                        "normal_stress": n.normal_stress,
+                    }));
                 }
                 // Split, rebuild, and solve the station again from the state at t_n.
                 let mut mesh = sys.disc.mesh.clone();
@@ -1178,6 +1204,7 @@ pub fn run(
             "splits": splits_per_step.iter().sum::<usize>(),
             "steps_by_splits": distribution,
             "stations_at_resolve_cap": capped_stations,
+            "nucleations": nucleations,
             "mass_balance": balance.report(),
         })
     });
@@ -1489,7 +1516,8 @@ fn crack_columns(
             let n: Vec<usize> = mesh.lip_nodes(f, 0).collect();
             crack::distance(&mesh.coords[n[0]], &mesh.coords[n[1]])
         })
-        .sum();
+        // from +0: an empty f64 sum is -0
+        .fold(0.0, |a, b| a + b);
     out.push(length);
     let origin = injection_at.unwrap_or([0.0; 3]);
     for &tip in tips {

@@ -66,6 +66,20 @@
 //! stress_gradient = ["-12 kPa/m", "-24 kPa/m", "-12 kPa/m"]  # Pa/m, same layout (default 0):
 //!                            # sigma0 = stress + stress_gradient (y_ref - y); the gradients need
 //!                            # [physics] gravity along -y, if gravity is given
+//! [fracture]                 # optional: cohesive cracks (interface elements on facets)
+//! cracks = ["notch"]         # facet groups split at the start (default none)
+//! paths = ["path"]           # facet groups cracks may grow along (default: every interior facet)
+//! nucleation = ["weak"]      # facet groups where a crack nucleates away from the others when the
+//!                            # normal effective stress across a facet reaches sigma_t (default none)
+//! tensile_strength = "2 MPa" # sigma_t, Pa, > 0: the Rankine criterion and the cohesive peak
+//! fracture_energy = "10 J/m^2"  # G_f, J/m^2, > 0: critical opening d_c = 2 G_f / sigma_t
+//! mixed_mode_weight = 1.0    # beta, >= 0 (default 1)
+//! contact_stiffness = "1e14 Pa/m"  # closed lips, Pa/m, > 0 (default 100 E / h_min)
+//! friction = 0.6             # Coulomb coefficient of closed lips, >= 0 (default 0.6)
+//! lip_pressure = "1 MPa"     # model elasticity: a uniform pressure on the lips, Pa
+//! leakoff_coefficient = "1e-5 m/s^(1/2)"  # model biot: Carter C_L, >= 0 (default 0)
+//! residual_aperture = "10 um"  # model biot: hydraulic aperture floor w_r of the crack channel,
+//!                            # m, in (0, d_c) (default 1e-3 d_c): conductivity max(w, w_r)^3/(12 mu_w)
 //! [time]                     # required for model biot, an error for elasticity
 //! t_end = "2 h"              # s, > 0
 //! dt = "1 min"               # s, > 0
@@ -937,7 +951,7 @@ impl Case {
         for (group, loc) in self
             .fracture
             .iter()
-            .flat_map(|f| f.cracks.iter().chain(&f.paths))
+            .flat_map(|f| f.cracks.iter().chain(&f.paths).chain(&f.nucleation))
         {
             let dims = dims_of(group);
             if dims.is_empty() {
@@ -950,8 +964,8 @@ impl Case {
                 return Err(self.error_at(
                     loc,
                     format!(
-                        "group \"{group}\" is {}D, a crack or crack path needs a {facet}D group \
-                         of interior facets; {}",
+                        "group \"{group}\" is {}D, a crack, crack path or nucleation group needs \
+                         a {facet}D group of interior facets; {}",
                         dims[0],
                         listing()
                     ),

@@ -133,6 +133,8 @@ pub struct CrackModel {
     pub leakoff: f64,
     /// The facets cracks may grow into (sorted parent vertices); `None`: every interior facet.
     pub paths: Option<BTreeSet<Vec<usize>>>,
+    /// Where cracks may nucleate away from the existing ones (`[fracture] nucleation`).
+    pub nucleation: Vec<NucleationSite>,
     /// Most re-solves of one time station; reaching it is reported, never silent.
     pub max_resolves: usize,
     /// A warning for the run log when the cohesive process zone is under-resolved.
@@ -221,6 +223,31 @@ impl CrackModel {
                 l_cz / longest
             )
         });
+        let mut nucleation: Vec<NucleationSite> = Vec::new();
+        for (name, loc) in &f.nucleation {
+            let group = mesh
+                .group(name)
+                .expect("groups were checked against the mesh");
+            for &facet in &group.entities {
+                let vs = mesh.facets.vertices(facet);
+                let mut key: Vec<usize> = vs.iter().map(|&v| mesh.parent(v)).collect();
+                key.sort_unstable();
+                let cells = mesh.cells_of_facet(&key);
+                let [a, b] = cells[..] else {
+                    let x = mesh.coords[key[0]];
+                    return Err(Fatal::input(case.error_at(
+                        loc,
+                        format!("nucleation group \"{name}\" has a boundary facet (a vertex at ({}, {})): a crack nucleates only at interior facets", x[0], x[1]),
+                    )));
+                };
+                if !nucleation.iter().any(|s| s.facet == key) {
+                    nucleation.push(NucleationSite {
+                        facet: key,
+                        cells: [a, b],
+                    });
+                }
+            }
+        }
         // By default a thousandth of the cohesive law's critical opening: closed and fresh faces
         // conduct, yet orders of magnitude below the open crack's w^3.
         let d_c = law.critical_opening();
@@ -240,6 +267,7 @@ impl CrackModel {
             leakoff: f.leakoff_coefficient,
             law,
             paths,
+            nucleation,
             max_resolves: 100,
         }))
     }
@@ -287,6 +315,106 @@ pub struct TipStress {
     pub direction: [f64; 3],
 }
 
+/// A facet where a crack may nucleate: its vertices (sorted parent numbers) and the two cells
+/// across it (cell numbers do not change with splits).
+#[derive(Clone, Debug, PartialEq)]
+pub struct NucleationSite {
+    /// The facet's vertices.
+    pub facet: Vec<usize>,
+    /// The cells on either side.
+    pub cells: [usize; 2],
+}
+
+/// A crack nucleating at a site: the facet and the normal effective stress across it.
+#[derive(Clone, Debug)]
+pub struct Nucleus {
+    /// The facet's vertices (sorted parent numbers).
+    pub facet: Vec<usize>,
+    /// Normal effective stress n . sigma' . n across the facet (Pa, tension positive).
+    pub normal_stress: f64,
+}
+
+/// Area (m^2) and mean effective stress [xx, yy, xy] (Pa) of each of `cells` (the same list on
+/// every rank; each rank evaluates the ones it owns with `effective_stress`), gathered on every
+/// rank. Collective.
+fn cell_samples(
+    world: &SimpleCommunicator,
+    disc: &Discretization,
+    cells: &[usize],
+    effective_stress: impl Fn(&[usize]) -> Result<Vec<Tensor>, Fatal>,
+) -> Result<std::collections::BTreeMap<usize, [f64; 4]>, Fatal> {
+    let mesh = &disc.mesh;
+    let area = |c: usize| {
+        let v = mesh.cells.vertices(c);
+        let (a, b, e) = (mesh.coords[v[0]], mesh.coords[v[1]], mesh.coords[v[2]]);
+        0.5 * ((b[0] - a[0]) * (e[1] - a[1]) - (e[0] - a[0]) * (b[1] - a[1])).abs()
+    };
+    let mine: Vec<usize> = cells
+        .iter()
+        .copied()
+        .filter(|&c| disc.cell_part[c] == disc.rank)
+        .collect();
+    let stress = effective_stress(&mine)?;
+    let mut local = Vec::with_capacity(mine.len() * 5);
+    for (c, s) in mine.iter().zip(&stress) {
+        local.extend([*c as f64, area(*c), s[0][0], s[1][1], s[0][1]]);
+    }
+    let all = all_gather_f64(world, &local);
+    Ok(all
+        .chunks_exact(5)
+        .map(|r| (r[0] as usize, [r[1], r[2], r[3], r[4]]))
+        .collect())
+}
+
+/// The site where a crack nucleates at this station, if any (collective, the same on every
+/// rank): among the sites of `model` that are not split and have no vertex on a crack (growth
+/// there is the tips' business), the one with the largest normal effective stress
+/// sigma_n = n . sigma' . n, with sigma' the area-weighted mean of its two cells' mean effective
+/// stress, if that reaches the strength; ties go to the site listed first.
+pub fn nucleation_split(
+    world: &SimpleCommunicator,
+    disc: &Discretization,
+    model: &CrackModel,
+    effective_stress: impl Fn(&[usize]) -> Result<Vec<Tensor>, Fatal>,
+) -> Result<Option<Nucleus>, Fatal> {
+    let mesh = &disc.mesh;
+    let free: Vec<&NucleationSite> = model
+        .nucleation
+        .iter()
+        .filter(|s| !mesh.is_split(&s.facet) && !s.facet.iter().any(|&v| mesh.on_crack(v)))
+        .collect();
+    if free.is_empty() {
+        return Ok(None);
+    }
+    let mut cells: Vec<usize> = free.iter().flat_map(|s| s.cells).collect();
+    cells.sort_unstable();
+    cells.dedup();
+    let samples = cell_samples(world, disc, &cells, effective_stress)?;
+    let mut best: Option<Nucleus> = None;
+    for site in free {
+        let (mut w, mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0, 0.0);
+        for c in site.cells {
+            let [a, xx, yy, xy] = samples[&c];
+            w += a;
+            sxx += a * xx;
+            syy += a * yy;
+            sxy += a * xy;
+        }
+        let (p, q) = (mesh.coords[site.facet[0]], mesh.coords[site.facet[1]]);
+        let (tx, ty) = (q[0] - p[0], q[1] - p[1]);
+        let len = tx.hypot(ty);
+        let (nx, ny) = (-ty / len, tx / len);
+        let sigma_n = (nx * nx * sxx + ny * ny * syy + 2.0 * nx * ny * sxy) / w;
+        if sigma_n >= model.strength && best.as_ref().is_none_or(|b| sigma_n > b.normal_stress) {
+            best = Some(Nucleus {
+                facet: site.facet.clone(),
+                normal_stress: sigma_n,
+            });
+        }
+    }
+    Ok(best)
+}
+
 /// The stress at every crack tip (collective), sampled the same way whatever the partition: the
 /// area-weighted mean of the cells' mean effective stress over the cells around the tip vertex
 /// that lie ahead of it (centroid on the far side of the tip from the crack: (c - tip) . (tip -
@@ -312,11 +440,6 @@ pub fn tip_stresses(
         }
         x
     };
-    let area = |c: usize| {
-        let v = mesh.cells.vertices(c);
-        let (a, b, e) = (mesh.coords[v[0]], mesh.coords[v[1]], mesh.coords[v[2]]);
-        0.5 * ((b[0] - a[0]) * (e[1] - a[1]) - (e[0] - a[0]) * (b[1] - a[1])).abs()
-    };
     // (tip, cell) of every fan cell, ahead ones flagged
     let mut fan: Vec<(usize, usize, bool)> = Vec::new();
     for (k, tip) in tips.iter().enumerate() {
@@ -334,21 +457,8 @@ pub fn tip_stresses(
             }
         }
     }
-    let mine: Vec<usize> = fan
-        .iter()
-        .filter(|f| disc.cell_part[f.1] == disc.rank)
-        .map(|f| f.1)
-        .collect();
-    let stress = effective_stress(&mine)?;
-    let mut local = Vec::with_capacity(mine.len() * 5);
-    for (c, s) in mine.iter().zip(&stress) {
-        local.extend([*c as f64, area(*c), s[0][0], s[1][1], s[0][1]]);
-    }
-    let all = all_gather_f64(world, &local);
-    let mut by_cell: std::collections::BTreeMap<usize, [f64; 4]> = Default::default();
-    for r in all.chunks_exact(5) {
-        by_cell.insert(r[0] as usize, [r[1], r[2], r[3], r[4]]);
-    }
+    let fan_cells: Vec<usize> = fan.iter().map(|f| f.1).collect();
+    let by_cell = cell_samples(world, disc, &fan_cells, effective_stress)?;
     let mut out = Vec::with_capacity(tips.len());
     for (k, tip) in tips.iter().enumerate() {
         let cells: Vec<&(usize, usize, bool)> = fan.iter().filter(|f| f.0 == k).collect();

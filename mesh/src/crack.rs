@@ -97,6 +97,12 @@ impl Mesh {
         self.crack.split.contains(&self.facet_key(vertices))
     }
 
+    /// Whether the vertex `v` (a node or a copy) is a vertex of a split facet.
+    pub fn on_crack(&self, v: usize) -> bool {
+        let p = self.parent(v);
+        self.crack.split.iter().any(|k| k.contains(&p))
+    }
+
     /// The cells that have a facet with these vertices (nodes or copies of them), in increasing
     /// order: two for an interior facet, one on the boundary, none if it is not a facet.
     pub fn cells_of_facet(&self, vertices: &[usize]) -> Vec<usize> {

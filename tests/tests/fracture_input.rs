@@ -128,6 +128,38 @@ fn residual_aperture_above_critical_opening() {
 }
 
 #[test]
+fn nucleation_group_not_in_the_mesh() {
+    assert_variant_input_error(
+        "stepwise",
+        &[(
+            "fracture_energy = \"10 J/m^2\"",
+            "fracture_energy = \"10 J/m^2\"\nnucleation = [\"weak\"]",
+        )],
+        &[
+            "case.toml:",
+            "[fracture] nucleation",
+            "\"weak\" is not in the mesh",
+        ],
+    );
+}
+
+#[test]
+fn nucleation_group_with_a_boundary_facet() {
+    assert_variant_input_error(
+        "stepwise",
+        &[(
+            "fracture_energy = \"10 J/m^2\"",
+            "fracture_energy = \"10 J/m^2\"\nnucleation = [\"outer\"]",
+        )],
+        &[
+            "case.toml:",
+            "nucleation group \"outer\" has a boundary facet",
+            "interior facets",
+        ],
+    );
+}
+
+#[test]
 fn injection_off_the_crack_path() {
     assert_variant_input_error(
         "stepwise",

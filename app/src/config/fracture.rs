@@ -12,6 +12,8 @@ pub(super) struct RawFracture {
     cracks: Option<Spanned<Vec<Spanned<String>>>>,
     /// Facet groups a crack may grow along (default: every interior facet).
     paths: Option<Spanned<Vec<Spanned<String>>>>,
+    /// Facet groups where a new crack may nucleate away from the existing ones (default: none).
+    nucleation: Option<Spanned<Vec<Spanned<String>>>>,
     /// sigma_t, Pa, > 0.
     tensile_strength: Spanned<Quantity>,
     /// G_f, J/m^2, > 0.
@@ -38,6 +40,10 @@ pub struct Fracture {
     pub cracks: Vec<(String, Loc)>,
     /// Facet groups cracks may grow along; empty: every interior facet.
     pub paths: Vec<(String, Loc)>,
+    /// Facet groups of interior facets where a crack nucleates: an unsplit facet with no vertex
+    /// on a crack splits when the normal effective stress across it reaches sigma_t (the most
+    /// loaded one per re-solve). Empty: cracks only grow from their tips.
+    pub nucleation: Vec<(String, Loc)>,
     /// Tensile strength sigma_t, Pa.
     pub tensile_strength: f64,
     /// Fracture energy G_f, J/m^2.
@@ -97,6 +103,7 @@ impl Doc<'_> {
         Ok(Fracture {
             cracks: groups(&f.cracks, "[fracture] cracks")?,
             paths: groups(&f.paths, "[fracture] paths")?,
+            nucleation: groups(&f.nucleation, "[fracture] nucleation")?,
             tensile_strength: self.positive(
                 &f.tensile_strength,
                 units::STRESS,
