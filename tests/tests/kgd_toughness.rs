@@ -6,10 +6,9 @@
 //!
 //! The half-length is the split length (the tip of the cohesive zone, where the Rankine criterion
 //! moves the crack). Measured (cases/kgd-toughness/README.md): at the case's resolution (process
-//! zone E' G_f/sigma_t^2 = 0.30 m over 6 elements) it is within -5.3 to -0.2 % of the K vertex at
-//! every step from 1 to 10 s, the opening within +2.7 to +7.4 %. The variants here run to 3 s in
-//! a smaller square; the coarse one resolves the process zone by 3 elements only and is 8 to 18 %
-//! short.
+//! zone E' G_f/sigma_t^2 = 0.30 m over 12 elements) it is within -0.3 to +4.2 % of the K vertex at
+//! every step from 1 to 10 s, the opening within +0.7 to +2.5 %. The variants here run to 3 s in
+//! a smaller square with 3 and 6 elements in the process zone; the coarse one is 8 to 18 % short.
 
 use porofrac::exact::kgd::Kgd;
 use porofrac_tests::*;
