@@ -224,15 +224,26 @@ impl CrackModel {
             )
         });
         let mut nucleation: Vec<NucleationSite> = Vec::new();
+        let mut seen = BTreeSet::new();
         for (name, loc) in &f.nucleation {
             let group = mesh
                 .group(name)
                 .expect("groups were checked against the mesh");
-            for &facet in &group.entities {
-                let vs = mesh.facets.vertices(facet);
-                let mut key: Vec<usize> = vs.iter().map(|&v| mesh.parent(v)).collect();
-                key.sort_unstable();
-                let cells = mesh.cells_of_facet(&key);
+            let keys: Vec<Vec<usize>> = group
+                .entities
+                .iter()
+                .map(|&facet| {
+                    let mut key: Vec<usize> = mesh
+                        .facets
+                        .vertices(facet)
+                        .iter()
+                        .map(|&v| mesh.parent(v))
+                        .collect();
+                    key.sort_unstable();
+                    key
+                })
+                .collect();
+            for (key, cells) in keys.iter().zip(mesh.cells_of_facets(&keys)) {
                 let [a, b] = cells[..] else {
                     let x = mesh.coords[key[0]];
                     return Err(Fatal::input(case.error_at(
@@ -240,9 +251,9 @@ impl CrackModel {
                         format!("nucleation group \"{name}\" has a boundary facet (a vertex at ({}, {})): a crack nucleates only at interior facets", x[0], x[1]),
                     )));
                 };
-                if !nucleation.iter().any(|s| s.facet == key) {
+                if seen.insert(key.clone()) {
                     nucleation.push(NucleationSite {
-                        facet: key,
+                        facet: key.clone(),
                         cells: [a, b],
                     });
                 }

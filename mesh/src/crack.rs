@@ -106,15 +106,25 @@ impl Mesh {
     /// The cells that have a facet with these vertices (nodes or copies of them), in increasing
     /// order: two for an interior facet, one on the boundary, none if it is not a facet.
     pub fn cells_of_facet(&self, vertices: &[usize]) -> Vec<usize> {
-        let key = self.facet_key(vertices);
+        self.cells_of_facets(&[vertices.to_vec()]).remove(0)
+    }
+
+    /// [`Mesh::cells_of_facet`] of each of `facets`, with one pass over the mesh.
+    pub fn cells_of_facets(&self, facets: &[Vec<usize>]) -> Vec<Vec<usize>> {
         let nv = self.cells.kind.n_vertices();
         let (off, adj) = self.parent_cells();
-        adj[off[key[0]]..off[key[0] + 1]]
+        facets
             .iter()
-            .copied()
-            .filter(|&c| {
-                let cv = &self.cells.nodes(c)[..nv];
-                key.iter().all(|&k| cv.iter().any(|&n| self.parent(n) == k))
+            .map(|vertices| {
+                let key = self.facet_key(vertices);
+                adj[off[key[0]]..off[key[0] + 1]]
+                    .iter()
+                    .copied()
+                    .filter(|&c| {
+                        let cv = &self.cells.nodes(c)[..nv];
+                        key.iter().all(|&k| cv.iter().any(|&n| self.parent(n) == k))
+                    })
+                    .collect()
             })
             .collect()
     }
