@@ -1,8 +1,9 @@
 //! Requirement (issue 4, KGD toughness-dominated): a plane-strain hydraulic fracture driven from a
 //! wellbore by a nearly inviscid fluid follows the K-vertex solution (../shared/VERIFICATION.md,
 //! "KGD"): its half-length and wellbore opening approach the K vertex as the mesh and the time step
-//! are refined together, with the K vertex's power laws in time; both wings grow alike; and a tip
-//! advances several elements within one step, with quiet steps between.
+//! are refined together, with the K vertex's power laws in time; both wings grow alike, straight
+//! along the symmetry line even when every edge may split; and a tip advances several elements
+//! within one step, with quiet steps between.
 //!
 //! The half-length is the split length (the tip of the cohesive zone, where the Rankine criterion
 //! moves the crack). Measured (cases/kgd-toughness/README.md): at the case's resolution (process
@@ -21,6 +22,11 @@ fn k_vertex() -> Kgd {
 /// cases/kgd-toughness up to 3 s in a 50 m square (clamped 25 m away: 12 crack lengths at 3 s)
 /// with elements h0 along a 3.5 m path and the step dt.
 fn variant(h0: f64, dt: f64) -> CaseRun {
+    variant_with(h0, dt, &[])
+}
+
+/// [`variant`] with the `more` edits.
+fn variant_with(h0: f64, dt: f64, more: &[(&str, &str)]) -> CaseRun {
     let mesh =
         format!("parameters = {{ L = 25.0, L_path = 3.5, l0 = 0.2, h0 = {h0}, h_far = 5.0 }}");
     let step = format!("dt = \"{dt} s\"");
@@ -32,6 +38,7 @@ fn variant(h0: f64, dt: f64) -> CaseRun {
         ("t_end = \"10 s\"", "t_end = \"3 s\""),
         ("dt = \"0.05 s\"", step.as_str()),
     ];
+    let edits: Vec<(&str, &str)> = edits.iter().chain(more).copied().collect();
     run_case("kgd-toughness", &edits, 1, &["--quiet"])
 }
 
@@ -159,4 +166,40 @@ fn kgd_toughness_converges_to_the_k_vertex_under_refinement() {
             .unwrap();
         assert!(worst < 1e-6, "volume imbalance {worst}");
     }
+}
+
+#[test]
+fn kgd_toughness_crack_grows_straight_along_the_symmetry_line_when_every_edge_may_split() {
+    // The coarse variant with `paths` removed: the Rankine direction alone picks the facets.
+    let free = variant_with(0.1, 0.2, &[("paths = [\"path\"]\n", "")]);
+    let h = History::read(&free.out);
+    let (total, left, right) = (
+        h.column("crack_length"),
+        h.column("crack_length_0"),
+        h.column("crack_length_1"),
+    );
+    assert!(
+        *left.last().unwrap() > 1.5,
+        "the crack hardly grew: {left:?}"
+    );
+    // Each wing a straight segment from the wellbore: the faces' lengths add up to the distances
+    // from the wellbore to the tips (the triangle inequality is strict for any kink).
+    for ((t, l), r) in total.iter().zip(&left).zip(&right) {
+        assert!(
+            (t - (l + r)).abs() <= 1e-9 * t,
+            "length {t} m, wings {l} + {r} m"
+        );
+    }
+    // ... on y = 0: every vertex of the crack grid at the last output
+    let h5 = free.out.join("kgd-toughness.h5");
+    let code = "import h5py, sys; f = h5py.File(sys.argv[1], 'r'); \
+        last = max(f['crack'], key=lambda s: int(s.split('_')[1])); \
+        print(abs(f['crack'][last]['geometry'][:, 1]).max())";
+    let run = command(PYTHON, &["-c", code, h5.to_str().unwrap()], 60).ok();
+    let y: f64 = run.stdout.trim().parse().unwrap();
+    assert!(y < 1e-9, "a crack vertex at |y| = {y} m");
+    // and the same crack as when it is held to the path
+    let held = History::read(&variant(0.1, 0.2).out);
+    assert_eq!(held.column("splits"), h.column("splits"));
+    assert_eq!(held.column("crack_length_0"), left);
 }
