@@ -1060,6 +1060,15 @@ impl Case {
         if let (3, Some(loc)) = (dim, &self.physics.plane_loc) {
             return Err(self.error_at(loc, "plane applies to 2D meshes only; this mesh is 3D"));
         }
+        if let (3, Some((_, loc))) = (
+            dim,
+            self.fracture.as_ref().and_then(|f| f.nucleation.first()),
+        ) {
+            return Err(self.error_at(
+                loc,
+                "crack nucleation is available on 2D meshes only; this mesh is 3D",
+            ));
+        }
         let components = |n: usize, loc: &Loc| {
             if n == dim {
                 Ok(())

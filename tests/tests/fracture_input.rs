@@ -160,6 +160,18 @@ fn nucleation_group_with_a_boundary_facet() {
 }
 
 #[test]
+fn nucleation_on_a_3d_mesh() {
+    assert_variant_input_error(
+        "lame-3d",
+        &[(
+            "[exact]",
+            "[fracture]\nnucleation = [\"outer\"]\ntensile_strength = \"1 MPa\"\nfracture_energy = \"100 J/m^2\"\n\n[exact]",
+        )],
+        &["case.toml:", "[fracture] nucleation", "2D meshes only"],
+    );
+}
+
+#[test]
 fn injection_off_the_crack_path() {
     assert_variant_input_error(
         "stepwise",
