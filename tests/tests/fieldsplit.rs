@@ -8,6 +8,16 @@ use porofrac_tests::*;
 
 const FIELDSPLIT: (&str, &str) = ("preset = \"direct\"", "preset = \"fieldsplit\"");
 
+/// Terzaghi in 200 steps of 41.7 s instead of 2000 (the same span, T_v from 0.005 to 1): what the
+/// solver sees per step does not need the case's fine steps, which its accuracy test needs.
+const TERZAGHI_STEPS: [(&str, &str); 2] = [
+    ("dt = \"4.1735 s\"", "dt = \"41.735 s\""),
+    (
+        "output_times = [\"4.1735 s\", \"83.47 s\", \"834.7 s\", \"4173.5 s\", \"8347 s\"]",
+        "output_times = [\"834.7 s\", \"8347 s\"]",
+    ),
+];
+
 /// Krylov iterations per Newton step (= per linear solve) of every step.
 fn iterations_per_solve(h: &History) -> Vec<f64> {
     let newton = h.column("newton_its");
@@ -53,9 +63,10 @@ fn relative_difference(a: &History, b: &History, name: &str) -> f64 {
 
 #[test]
 fn terzaghi_fieldsplit_matches_direct_on_1_2_3_ranks_with_flat_iterations() {
-    let direct = History::read(&run_case("terzaghi", &[], 2, &[]).out);
+    let direct = History::read(&run_case("terzaghi", &TERZAGHI_STEPS, 2, &[]).out);
     for ranks in 1..=3 {
-        let run = run_case("terzaghi", &[FIELDSPLIT], ranks, &[]);
+        let edits = [TERZAGHI_STEPS[0], TERZAGHI_STEPS[1], FIELDSPLIT];
+        let run = run_case("terzaghi", &edits, ranks, &[]);
         let h = History::read(&run.out);
         // The run spans the undrained first step to the drained end (T_v > 1).
         assert_iterations_stay_flat(&format!("terzaghi, {ranks} rank(s)"), &h);
