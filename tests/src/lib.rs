@@ -430,3 +430,40 @@ pub fn run_checks<C>(
     }
     failed
 }
+
+/// Asserts that the crack of a KGD-type run `free` (case `name`, cracks grown from a wellbore at
+/// the origin with the tips' `crack_length_0` and `crack_length_1` columns) is two straight wings
+/// on y = 0 at least `min_wing` m long, and that it split exactly as the run `held` (the same
+/// case with the crack held to its path); panics naming what differs.
+pub fn assert_straight_wings_on_y0(free: &CaseRun, held: &CaseRun, name: &str, min_wing: f64) {
+    let h = History::read(&free.out);
+    let (total, left, right) = (
+        h.column("crack_length"),
+        h.column("crack_length_0"),
+        h.column("crack_length_1"),
+    );
+    assert!(
+        *left.last().unwrap() > min_wing,
+        "the crack hardly grew: {left:?}"
+    );
+    // Each wing a straight segment from the wellbore: the faces' lengths add up to the distances
+    // from the wellbore to the tips (the triangle inequality is strict for any kink).
+    for ((t, l), r) in total.iter().zip(&left).zip(&right) {
+        assert!(
+            (t - (l + r)).abs() <= 1e-9 * t,
+            "length {t} m, wings {l} + {r} m"
+        );
+    }
+    // ... on y = 0: every vertex of the crack grid at the last output
+    let h5 = free.out.join(format!("{name}.h5"));
+    let code = "import h5py, sys; f = h5py.File(sys.argv[1], 'r'); \
+        last = max(f['crack'], key=lambda s: int(s.split('_')[1])); \
+        print(abs(f['crack'][last]['geometry'][:, 1]).max())";
+    let run = command(PYTHON, &["-c", code, h5.to_str().unwrap()], 60).ok();
+    let y: f64 = run.stdout.trim().parse().unwrap();
+    assert!(y < 1e-9, "a crack vertex at |y| = {y} m");
+    // and the same crack as when it is held to the path
+    let held = History::read(&held.out);
+    assert_eq!(held.column("splits"), h.column("splits"));
+    assert_eq!(held.column("crack_length_0"), left);
+}

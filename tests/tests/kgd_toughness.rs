@@ -172,34 +172,5 @@ fn kgd_toughness_converges_to_the_k_vertex_under_refinement() {
 fn kgd_toughness_crack_grows_straight_along_the_symmetry_line_when_every_edge_may_split() {
     // The coarse variant with `paths` removed: the Rankine direction alone picks the facets.
     let free = variant_with(0.1, 0.2, &[("paths = [\"path\"]\n", "")]);
-    let h = History::read(&free.out);
-    let (total, left, right) = (
-        h.column("crack_length"),
-        h.column("crack_length_0"),
-        h.column("crack_length_1"),
-    );
-    assert!(
-        *left.last().unwrap() > 1.5,
-        "the crack hardly grew: {left:?}"
-    );
-    // Each wing a straight segment from the wellbore: the faces' lengths add up to the distances
-    // from the wellbore to the tips (the triangle inequality is strict for any kink).
-    for ((t, l), r) in total.iter().zip(&left).zip(&right) {
-        assert!(
-            (t - (l + r)).abs() <= 1e-9 * t,
-            "length {t} m, wings {l} + {r} m"
-        );
-    }
-    // ... on y = 0: every vertex of the crack grid at the last output
-    let h5 = free.out.join("kgd-toughness.h5");
-    let code = "import h5py, sys; f = h5py.File(sys.argv[1], 'r'); \
-        last = max(f['crack'], key=lambda s: int(s.split('_')[1])); \
-        print(abs(f['crack'][last]['geometry'][:, 1]).max())";
-    let run = command(PYTHON, &["-c", code, h5.to_str().unwrap()], 60).ok();
-    let y: f64 = run.stdout.trim().parse().unwrap();
-    assert!(y < 1e-9, "a crack vertex at |y| = {y} m");
-    // and the same crack as when it is held to the path
-    let held = History::read(&variant(0.1, 0.2).out);
-    assert_eq!(held.column("splits"), h.column("splits"));
-    assert_eq!(held.column("crack_length_0"), left);
+    assert_straight_wings_on_y0(&free, &variant(0.1, 0.2), "kgd-toughness", 1.5);
 }

@@ -139,36 +139,7 @@ fn kgd_viscosity_converges_to_the_m_vertex_under_refinement() {
 fn kgd_crack_grows_straight_along_the_symmetry_line_when_every_edge_may_split() {
     // The coarsest variant with `paths` removed: the Rankine direction alone picks the facets.
     let free = variant(0.2, 5.0, 0.4, 1, &[("paths = [\"path\"]\n", "")]);
-    let h = History::read(&free.out);
-    let (total, left, right) = (
-        h.column("crack_length"),
-        h.column("crack_length_0"),
-        h.column("crack_length_1"),
-    );
-    assert!(
-        *left.last().unwrap() > 2.0,
-        "the crack hardly grew: {left:?}"
-    );
-    // Each wing a straight segment from the wellbore: the faces' lengths add up to the distances
-    // from the wellbore to the tips (the triangle inequality is strict for any kink).
-    for ((t, l), r) in total.iter().zip(&left).zip(&right) {
-        assert!(
-            (t - (l + r)).abs() <= 1e-9 * t,
-            "length {t} m, wings {l} + {r} m"
-        );
-    }
-    // ... on y = 0: every vertex of the crack grid at the last output
-    let h5 = free.out.join("kgd-viscosity.h5");
-    let code = "import h5py, sys; f = h5py.File(sys.argv[1], 'r'); \
-        last = max(f['crack'], key=lambda s: int(s.split('_')[1])); \
-        print(abs(f['crack'][last]['geometry'][:, 1]).max())";
-    let run = command(PYTHON, &["-c", code, h5.to_str().unwrap()], 60).ok();
-    let y: f64 = run.stdout.trim().parse().unwrap();
-    assert!(y < 1e-9, "a crack vertex at |y| = {y} m");
-    // and the same crack as when it is held to the path
-    let held = History::read(&coarser(1).out);
-    assert_eq!(held.column("splits"), h.column("splits"));
-    assert_eq!(held.column("crack_length_0"), left);
+    assert_straight_wings_on_y0(&free, &coarser(1), "kgd-viscosity", 2.0);
 }
 
 #[test]
