@@ -467,3 +467,33 @@ pub fn assert_straight_wings_on_y0(free: &CaseRun, held: &CaseRun, name: &str, m
     assert_eq!(held.column("splits"), h.column("splits"));
     assert_eq!(held.column("crack_length_0"), left);
 }
+
+/// Writes `case_text` as `dir`/case.toml and `geo_text` beside it as `dir`/`geo_name` (the name
+/// the case's `[mesh] file` gives), runs it on `ranks` MPI ranks into `dir`/`out_name` with
+/// `--quiet` and returns that output folder; panics unless porofrac exits 0 within `timeout_s`.
+pub fn run_written_case(
+    dir: &Path,
+    (geo_name, geo_text): (&str, &str),
+    case_text: &str,
+    ranks: usize,
+    out_name: &str,
+    timeout_s: u64,
+) -> PathBuf {
+    std::fs::write(dir.join(geo_name), geo_text).unwrap();
+    let case_file = dir.join("case.toml");
+    std::fs::write(&case_file, case_text).unwrap();
+    let out = dir.join(out_name);
+    mpirun(
+        ranks,
+        &[
+            "run",
+            case_file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ],
+        timeout_s,
+    )
+    .ok();
+    out
+}

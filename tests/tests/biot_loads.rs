@@ -37,22 +37,7 @@ const MU_OVER_K: f64 = 1e-3 / 1e-12;
 /// returns the node coordinates and the pressure at the last output step.
 fn run_and_read_pressure(geo_text: &str, case_text: &str) -> (Vec<[f64; 3]>, Vec<f64>) {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("box.geo"), geo_text).unwrap();
-    let case_file = dir.path().join("case.toml");
-    std::fs::write(&case_file, case_text).unwrap();
-    let out = dir.path().join("out");
-    mpirun(
-        2,
-        &[
-            "run",
-            case_file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--quiet",
-        ],
-        600,
-    )
-    .ok();
+    let out = run_written_case(dir.path(), ("box.geo", geo_text), case_text, 2, "out", 600);
     read_last_pressure(&out.join("case.h5"))
 }
 

@@ -100,22 +100,14 @@ preset = "direct"
 "#;
 
 fn run(dir: &Path, ranks: usize) -> (History, serde_json::Value) {
-    std::fs::write(dir.join("block.geo"), GEO).unwrap();
-    let case = dir.join("case.toml");
-    std::fs::write(&case, CASE).unwrap();
-    let out = dir.join(format!("out{ranks}"));
-    mpirun(
+    let out = run_written_case(
+        dir,
+        ("block.geo", GEO),
+        CASE,
         ranks,
-        &[
-            "run",
-            case.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--quiet",
-        ],
+        &format!("out{ranks}"),
         300,
-    )
-    .ok();
+    );
     (History::read(&out), summary(&out))
 }
 
