@@ -12,6 +12,12 @@
 //! volume) has [`storage`], [`strain_rate`], [`darcy`], [`fluid_source`] and, on
 //! boundaries, [`fluid_flux`].
 //!
+//! Heat (T, with the couplings of DESIGN.md s.3): the energy balance (W/m^3) has
+//! [`heat_storage`], [`heat_conduction`], [`heat_advection`] (by the Darcy flux),
+//! [`heat_source`], the [`supg`] stabilisation and, on boundaries, [`heat_flux`]
+//! (prescribed and convective); the momentum balance gets [`thermal_strain`], the fluid
+//! mass balance [`thermal_pressurization`].
+//!
 //! Crack (zero-thickness interface elements): [`cohesive`] (cohesive law, contact and
 //! friction in the interface's local frame) and [`crack_flow`] (cubic-law channel flow,
 //! storage and Carter leak-off per unit crack area).
@@ -28,9 +34,17 @@ pub mod elasticity;
 pub mod fixed_stress;
 pub mod fluid_flux;
 pub mod fluid_source;
+pub mod heat_advection;
+pub mod heat_conduction;
+pub mod heat_flux;
+pub mod heat_source;
+pub mod heat_storage;
 pub mod initial_stress;
 pub mod storage;
 pub mod strain_rate;
+pub mod supg;
+pub mod thermal_pressurization;
+pub mod thermal_strain;
 pub mod traction;
 
 /// A 3-vector.

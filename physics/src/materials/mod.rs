@@ -3,10 +3,51 @@
 mod cohesive;
 mod elastic;
 mod poroelastic;
+mod thermal;
 
 pub use cohesive::{CohesiveLaw, CohesiveParameters, DEFAULT_INITIAL_OPENING_RATIO};
 pub use elastic::Elastic;
 pub use poroelastic::{Biot, Permeability, Poroelastic, PoroelasticParameters};
+pub use thermal::{isotropic_tensor, Thermal, ThermalParameters};
+
+use crate::kernels::Tensor;
+
+/// Checks that `t` is a finite symmetric positive definite tensor and returns its mean
+/// principal value (trace / 3; trace / 2 for a plane tensor, whose third row and column are
+/// zero and of which only the xy block must be positive definite). The error says why not.
+fn spd_mean(t: &Tensor) -> Result<f64, String> {
+    if t.iter().flatten().any(|v| !v.is_finite()) {
+        return Err(format!("non-finite entry in {t:?}"));
+    }
+    let max = t.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+    for i in 0..3 {
+        for j in 0..i {
+            if (t[i][j] - t[j][i]).abs() > 1e-12 * max {
+                return Err(format!(
+                    "k[{i}][{j}] = {} differs from k[{j}][{i}] = {}",
+                    t[i][j], t[j][i]
+                ));
+            }
+        }
+    }
+    let plane = (0..3).all(|i| t[2][i] == 0.0 && t[i][2] == 0.0);
+    // Sylvester: the leading principal minors are positive.
+    let m1 = t[0][0];
+    let m2 = t[0][0] * t[1][1] - t[0][1] * t[1][0];
+    let m3 = m1 * (t[1][1] * t[2][2] - t[1][2] * t[2][1])
+        - t[0][1] * (t[1][0] * t[2][2] - t[1][2] * t[2][0])
+        + t[0][2] * (t[1][0] * t[2][1] - t[1][1] * t[2][0]);
+    let minors: &[f64] = if plane { &[m1, m2] } else { &[m1, m2, m3] };
+    if let Some(i) = minors.iter().position(|&m| m <= 0.0) {
+        return Err(format!(
+            "leading principal minor {} is {:e} (not positive) in {t:?}",
+            i + 1,
+            minors[i]
+        ));
+    }
+    let n = if plane { 2.0 } else { 3.0 };
+    Ok((t[0][0] + t[1][1] + t[2][2]) / n)
+}
 
 /// Invalid material parameters; the message names the quantity and the value.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -108,6 +149,34 @@ pub enum MaterialError {
     /// Friction coefficient negative (or not finite).
     #[error("friction coefficient mu_f must be non-negative and finite, got mu_f = {0}")]
     FrictionCoefficient(f64),
+    /// Thermal conductivity not symmetric positive definite (or an isotropic value not
+    /// positive).
+    #[error(
+        "thermal conductivity lambda (W/(m K)) must be positive (symmetric positive definite): {0}"
+    )]
+    Conductivity(String),
+    /// A negative or non-finite specific heat.
+    #[error("{name} must be non-negative and finite, got {value} J/(kg K)")]
+    SpecificHeat {
+        /// Which (e.g. "solid specific heat c_s").
+        name: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// Effective heat capacity (1 - n) rho_s c_s + n rho_w c_w not positive.
+    #[error(
+        "the effective heat capacity (1 - n) rho_s c_s + n rho_w c_w must be positive, got {0} \
+         J/(m^3 K) (give the densities and specific heats)"
+    )]
+    HeatCapacity(f64),
+    /// A non-finite thermal expansion coefficient.
+    #[error("{name} must be finite, got {value} 1/K")]
+    ThermalExpansion {
+        /// Which (e.g. "solid thermal expansion alpha_s").
+        name: &'static str,
+        /// The value.
+        value: f64,
+    },
     /// Cohesion of closed lips negative (or not finite).
     #[error("cohesion c_f must be non-negative and finite, got c_f = {0} Pa")]
     Cohesion(f64),

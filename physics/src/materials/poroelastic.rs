@@ -79,38 +79,8 @@ fn permeability_tensor(p: Permeability) -> Result<(Tensor, f64), MaterialError> 
             Ok(([[k, 0.0, 0.0], [0.0, k, 0.0], [0.0, 0.0, k]], k))
         }
         Permeability::Tensor(t) => {
-            let bad = |why: String| Err(MaterialError::PermeabilityTensor(why));
-            if t.iter().flatten().any(|v| !v.is_finite()) {
-                return bad(format!("non-finite entry in {t:?}"));
-            }
-            let max = t.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
-            for i in 0..3 {
-                for j in 0..i {
-                    if (t[i][j] - t[j][i]).abs() > 1e-12 * max {
-                        return bad(format!(
-                            "k[{i}][{j}] = {} differs from k[{j}][{i}] = {}",
-                            t[i][j], t[j][i]
-                        ));
-                    }
-                }
-            }
-            let plane = (0..3).all(|i| t[2][i] == 0.0 && t[i][2] == 0.0);
-            // Sylvester: the leading principal minors are positive.
-            let m1 = t[0][0];
-            let m2 = t[0][0] * t[1][1] - t[0][1] * t[1][0];
-            let m3 = m1 * (t[1][1] * t[2][2] - t[1][2] * t[2][1])
-                - t[0][1] * (t[1][0] * t[2][2] - t[1][2] * t[2][0])
-                + t[0][2] * (t[1][0] * t[2][1] - t[1][1] * t[2][0]);
-            let minors: &[f64] = if plane { &[m1, m2] } else { &[m1, m2, m3] };
-            if let Some(i) = minors.iter().position(|&m| m <= 0.0) {
-                return bad(format!(
-                    "leading principal minor {} is {:e} (not positive) in {t:?}",
-                    i + 1,
-                    minors[i]
-                ));
-            }
-            let n = if plane { 2.0 } else { 3.0 };
-            Ok((t, (t[0][0] + t[1][1] + t[2][2]) / n))
+            let mean = super::spd_mean(&t).map_err(MaterialError::PermeabilityTensor)?;
+            Ok((t, mean))
         }
     }
 }

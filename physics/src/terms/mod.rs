@@ -24,6 +24,19 @@
 //!   vector: the lumped diagonal the driver adds to the p-p block), for the Schur-complement
 //!   preconditioner of the `fieldsplit` preset.
 //!
+//! # Heat (T P1 on the vertices, field 2 by default)
+//!
+//! With fields `[u, p, T]` and `thermal(cell) -> Thermal` (the heat terms default to
+//! u = 0, p = 1, T = 2; `on_fields(u, p, t)` changes that):
+//! - energy (test T, W): [`HeatStorage`] (C (T - T_n)/dt), [`HeatConduction`]
+//!   (theta-weighted lambda grad T), [`HeatAdvection`] (rho_w c_w q . grad T, coupling to p),
+//!   [`Supg`] (the streamline-upwind stabilisation), [`HeatSource`] (-s); boundary
+//!   [`HeatFlux`] (prescribed outward flux) and [`Convection`] (h (T - T_inf)); point
+//!   sources by [`point_source_residual`] with the power.
+//! - momentum: [`ThermalStrain`] (-K alpha_s (T - T0) I); fluid mass: [`ThermalPressurization`]
+//!   (-beta_T (T - T_n)/dt).
+//! - post-processing: [`cell_heat_flux`], [`cell_thermal_stress`].
+//!
 //! # Cracks (interface elements)
 //!
 //! [`CohesiveTraction`] (the cohesive law with its per-point history, contact and friction) and
@@ -43,10 +56,19 @@ mod elasticity;
 mod fixed_stress;
 mod fluid_flux;
 mod fluid_source;
+mod heat_advection;
+mod heat_conduction;
+mod heat_flux;
+mod heat_source;
+mod heat_storage;
 mod initial_stress;
 mod poroelastic_post;
 mod storage;
 mod strain_rate;
+mod supg;
+mod thermal_post;
+mod thermal_pressurization;
+mod thermal_strain;
 mod traction;
 
 pub use biot_coupling::BiotCoupling;
@@ -59,10 +81,19 @@ pub use elasticity::{cell_stress, Elasticity};
 pub use fixed_stress::FixedStress;
 pub use fluid_flux::FluidFlux;
 pub use fluid_source::{point_source_residual, FluidSource};
+pub use heat_advection::HeatAdvection;
+pub use heat_conduction::HeatConduction;
+pub use heat_flux::{Convection, HeatFlux};
+pub use heat_source::HeatSource;
+pub use heat_storage::HeatStorage;
 pub use initial_stress::InitialStress;
 pub use poroelastic_post::{cell_darcy_velocity, cell_poroelastic_stress, PoroelasticStress};
 pub use storage::Storage;
 pub use strain_rate::StrainRate;
+pub use supg::Supg;
+pub use thermal_post::{cell_heat_flux, cell_thermal_stress};
+pub use thermal_pressurization::ThermalPressurization;
+pub use thermal_strain::ThermalStrain;
 pub use traction::{Pressure, Traction};
 
 /// What every term is told besides its physics: the displacement field it tests (and, for
@@ -153,4 +184,61 @@ poro_builders!(
     FluidSource,
     Storage,
     StrainRate
+);
+
+/// The fields of a heat or thermal-coupling term, displacement `u`, pressure `p` and
+/// temperature `t` (default 0, 1 and 2), and an optional quadrature degree override.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+struct ThmSetup {
+    u: usize,
+    p: usize,
+    t: usize,
+    degree: Option<usize>,
+}
+
+impl Default for ThmSetup {
+    fn default() -> Self {
+        ThmSetup {
+            u: 0,
+            p: 1,
+            t: 2,
+            degree: None,
+        }
+    }
+}
+
+impl ThmSetup {
+    /// The quadrature degree: the override if any, else `default`.
+    fn degree(&self, default: usize) -> usize {
+        self.degree.unwrap_or(default)
+    }
+}
+
+/// The builder methods of the heat terms, each of which has `setup: ThmSetup`.
+macro_rules! thm_builders {
+    ($($term:ident<$($g:ident),+>),+) => {$(
+        impl<$($g),+> $term<$($g),+> {
+            /// Use fields `u`, `p` and `t` (temperature) of the assembly call.
+            pub fn on_fields(mut self, u: usize, p: usize, t: usize) -> Self {
+                self.setup = ThmSetup { u, p, t, ..self.setup };
+                self
+            }
+            /// Override the quadrature degree.
+            pub fn with_quadrature_degree(mut self, degree: usize) -> Self {
+                self.setup.degree = Some(degree);
+                self
+            }
+        }
+    )+};
+}
+
+thm_builders!(
+    HeatAdvection<M>,
+    HeatConduction<M>,
+    HeatFlux<F>,
+    HeatSource<F>,
+    HeatStorage<M>,
+    Supg<M, H, S>,
+    ThermalPressurization<M>,
+    ThermalStrain<M>
 );
