@@ -25,29 +25,32 @@ use mpi::traits::*;
 use petsc::{IndexSet, InsertMode, Matrix, Petsc, Snes, Vector};
 use porofrac_mesh::{Field as MeshField, Mesh, Support};
 use porofrac_physics::assembly::{
-    assemble_boundary_residual, assemble_interface_jacobian, assemble_interface_residual,
-    assemble_jacobian, assemble_residual, visit_interface_points, ByNode, CellSet, DofValues,
-    FacetSet, Field, InterfaceFields, InterfaceTerm, TimeLevel, TimeStep, VolumeTerm,
+    assemble_boundary_jacobian, assemble_boundary_residual, assemble_interface_jacobian,
+    assemble_interface_residual, assemble_jacobian, assemble_residual, visit_interface_points,
+    ByNode, CellSet, DofValues, FacetSet, Field, InterfaceFields, InterfaceTerm, TimeLevel,
+    TimeStep, VolumeTerm,
 };
 use porofrac_physics::fe::{FacetTabulation, Tabulation};
 use porofrac_physics::kernels::cohesive::{response, CohesiveHistory};
 use porofrac_physics::kernels::elasticity::von_mises;
 use porofrac_physics::kernels::Tensor;
 use porofrac_physics::materials::{
-    Biot, Elastic, Permeability, Poroelastic, PoroelasticParameters,
+    Biot, Elastic, Permeability, Poroelastic, PoroelasticParameters, Thermal,
 };
 use porofrac_physics::terms::{
-    cell_darcy_velocity, cell_poroelastic_stress, point_source_residual, BiotCoupling, BodyForce,
-    ChannelStorage, Darcy, Elasticity, FixedStress, FluidFlux, FluidSource, InitialStress, Storage,
-    StrainRate,
+    cell_darcy_velocity, cell_heat_flux, cell_poroelastic_stress, cell_thermal_stress,
+    point_source_residual, BiotCoupling, BodyForce, ChannelStorage, Darcy, Elasticity, FixedStress,
+    FluidFlux, FluidSource, HeatAdvection, HeatConduction, HeatFlux, HeatSource, HeatStorage,
+    InitialStress, Storage, StrainRate, Supg, ThermalPressurization, ThermalStrain,
 };
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::time::Instant;
 
-/// Field indices in the DOF map.
+/// Field indices in the DOF map (T only with `[physics] heat = true`).
 const U: usize = 0;
 const P: usize = 1;
+const T: usize = 2;
 
 /// The material of a `[[material]]` table (model biot).
 fn poroelastic(m: &crate::config::Material) -> Result<Poroelastic, String> {
@@ -75,13 +78,15 @@ fn poroelastic(m: &crate::config::Material) -> Result<Poroelastic, String> {
     .map_err(|e| e.to_string())
 }
 
-/// A point source located in its cell (the cell's vertex pressure DOFs carry it with the P1
-/// weights of `located`).
+/// A point source located in its cell (the cell's vertex pressure or temperature DOFs carry it
+/// with the P1 weights of `located`): of fluid (rate, m^3/s) or of heat (W).
 struct PointSource {
     cell: usize,
     located: porofrac_physics::fe::LocatedPoint,
     rate: f64,
     function: crate::config::TimeFunction,
+    /// The temperature of injected fluid (K), if given.
+    temperature: Option<f64>,
 }
 
 /// A source spread evenly over a physical group: its facets (an inflow) or its cells.
@@ -92,6 +97,63 @@ struct GroupSource {
     measure: f64,
     rate: f64,
     function: crate::config::TimeFunction,
+}
+
+/// A source placed on the mesh.
+enum Placed {
+    Point(PointSource),
+    Group(GroupSource),
+}
+
+/// Places a source at `at` (case location `loc`) of `(rate, function, temperature)` on `mesh`:
+/// in the cell holding its point, or over its group. The same on every rank (the mesh is
+/// replicated), so an input error here is raised on every rank alike.
+fn locate_source(
+    case: &Case,
+    mesh: &Mesh,
+    at: &SourceAt,
+    loc: &crate::config::Loc,
+    (rate, function, temperature): (f64, &crate::config::TimeFunction, Option<f64>),
+) -> Result<Placed, Fatal> {
+    match at {
+        SourceAt::Group(name) => {
+            let group = mesh
+                .group(name)
+                .expect("groups were checked against the mesh");
+            let measure = group_measure(mesh, group)?;
+            if measure.is_nan() || measure <= 0.0 || group.dim + 1 < mesh.dim {
+                return Err(Fatal::input(case.error_at(
+                    loc,
+                    format!("source group \"{name}\" needs facets or cells of positive size (it has dimension {})", group.dim),
+                )));
+            }
+            Ok(Placed::Group(GroupSource {
+                group: name.clone(),
+                on_cells: group.dim == mesh.dim,
+                measure,
+                rate,
+                function: function.clone(),
+            }))
+        }
+        SourceAt::Point(x) => {
+            let (cell, located) = find_cell(mesh, x).ok_or_else(|| {
+                Fatal::input(case.error_at(
+                    loc,
+                    format!(
+                        "source point ({}, {}, {}) is outside the mesh",
+                        x[0], x[1], x[2]
+                    ),
+                ))
+            })?;
+            Ok(Placed::Point(PointSource {
+                cell,
+                located,
+                rate,
+                function: function.clone(),
+                temperature,
+            }))
+        }
+    }
 }
 
 /// The total size of a group's facets or cells (computed alike on every rank: the mesh is
@@ -127,6 +189,8 @@ struct Model<'a> {
     fixed_stress: &'a dyn VolumeTerm,
     sources: &'a [PointSource],
     group_sources: &'a [GroupSource],
+    /// The heat model, with `[physics] heat = true`.
+    heat: Option<HeatModel<'a>>,
     cracks: Option<&'a crack::CrackModel>,
     /// Shortest cell edge (m), the scale of geometric tolerances.
     h_min: f64,
@@ -134,6 +198,20 @@ struct Model<'a> {
     /// cracks), so that Newton's norms weigh both equations alike: a volume rate per node (m^2/s
     /// in 2D) times E dt/h becomes a force per node (N/m) of the displacement error it reflects.
     p_scale: f64,
+}
+
+/// What the energy balance adds to a [`Model`].
+#[derive(Copy, Clone)]
+struct HeatModel<'a> {
+    /// The thermal material of each cell.
+    thermal: &'a [Thermal],
+    /// The initial and stress-free temperature T0 (K).
+    t0: f64,
+    /// The SUPG size of each cell (m); `None` with `[physics] supg = false`.
+    supg_sizes: Option<&'a [f64]>,
+    /// Point heat sources (power in `rate`, W) and heat spread over groups.
+    sources: &'a [PointSource],
+    group_sources: &'a [GroupSource],
 }
 
 /// Everything numbered by the DOF map: rebuilt when a crack grows.
@@ -147,15 +225,22 @@ struct System {
     x: Vector,
     is_u: IndexSet,
     is_p: IndexSet,
+    /// The temperature rows (heat).
+    is_t: Option<IndexSet>,
     lips: Lips,
     probes: Vec<ProbeDofs>,
     /// The pressure DOFs of each point source's cell.
     source_dofs: Vec<Vec<usize>>,
+    /// The temperature DOFs of each point source's cell (heat; empty lists without).
+    source_t_dofs: Vec<Vec<usize>>,
+    /// The temperature DOFs of each point heat source's cell.
+    heat_source_dofs: Vec<Vec<usize>>,
 }
 
 impl System {
-    /// The DOF map, PETSc objects, crack lips and probes of `mesh` on the partition `cell_part`.
-    /// Collective.
+    /// The DOF map, PETSc objects, crack lips and probes of `mesh` on the partition `cell_part`,
+    /// with the point sources of fluid `sources` and of heat `heat_sources`. Collective.
+    #[allow(clippy::too_many_arguments)]
     fn new(
         world: &SimpleCommunicator,
         petsc: &Petsc,
@@ -163,13 +248,18 @@ impl System {
         mesh: Mesh,
         cell_part: Vec<usize>,
         sources: &[PointSource],
+        heat_sources: &[PointSource],
         with_preconditioner: bool,
     ) -> Result<System, Fatal> {
         let dim = mesh.dim;
-        let fields = vec![
+        let heat = case.physics.heat;
+        let mut fields = vec![
             MeshField::new("displacement", dim, Support::AllNodes),
             MeshField::new("pressure", 1, Support::Vertices),
         ];
+        if heat {
+            fields.push(MeshField::new("temperature", 1, Support::Vertices));
+        }
         let disc = Discretization::with_partition(world, mesh, cell_part, fields);
         let (dofs, rank) = (&disc.dofs, disc.rank);
         let ghosts = disc.ghosts();
@@ -182,19 +272,35 @@ impl System {
         let x = disc.ghosted_vector(petsc, &ghosts)?;
         let mut is_u = IndexSet::new_general(petsc, &dofs.field_owned_dofs(U, rank))?;
         let is_p = IndexSet::new_general(petsc, &dofs.field_owned_dofs(P, rank))?;
+        let is_t = match heat {
+            true => Some(IndexSet::new_general(
+                petsc,
+                &dofs.field_owned_dofs(T, rank),
+            )?),
+            false => None,
+        };
         // The u split (nodes of `dim` interlaced rows) carries the rigid-body near-null space,
         // which PCFIELDSPLIT attaches to its sub-matrix for GAMG / BoomerAMG (DESIGN.md s.6).
         is_u.set_block_size(dim)?;
         is_u.compose_near_null_space(&disc.rigid_body_coordinates(petsc, U)?)?;
-        let probes = agree(world, probes::resolve(case, &disc, U, Some(P)))?;
-        let source_dofs = sources
-            .iter()
-            .map(|s| {
-                let mut pd = Vec::new();
-                dofs.cell_dofs(P, &disc.mesh, s.cell, &mut pd);
-                pd
-            })
-            .collect();
+        let probes = agree(
+            world,
+            probes::resolve(case, &disc, U, Some(P), heat.then_some(T)),
+        )?;
+        let cell_dofs = |field: usize, list: &[PointSource]| -> Vec<Vec<usize>> {
+            list.iter()
+                .map(|s| {
+                    let mut d = Vec::new();
+                    if field < dofs.fields().len() {
+                        dofs.cell_dofs(field, &disc.mesh, s.cell, &mut d);
+                    }
+                    d
+                })
+                .collect()
+        };
+        let source_dofs = cell_dofs(P, sources);
+        let source_t_dofs = cell_dofs(T, sources);
+        let heat_source_dofs = cell_dofs(T, heat_sources);
         let lips = Lips::new(&disc);
         Ok(System {
             disc,
@@ -204,9 +310,12 @@ impl System {
             x,
             is_u,
             is_p,
+            is_t,
             lips,
             probes,
             source_dofs,
+            source_t_dofs,
+            heat_source_dofs,
         })
     }
 
@@ -308,8 +417,11 @@ fn solve_step(
         x,
         is_u,
         is_p,
+        is_t,
         lips,
         source_dofs,
+        source_t_dofs,
+        heat_source_dofs,
         ..
     } = sys;
     let (mesh, dofs, rank) = (&disc.mesh, &disc.dofs, disc.rank);
@@ -322,7 +434,14 @@ fn solve_step(
             .expect("every node carries displacement")
     });
     let pdofs = ByNode(|node, _| dofs.dof(P, node, 0).expect("every vertex carries pressure"));
-    let fe_fields = [Field::vector(dim, &udofs), Field::vertex_scalar(&pdofs)];
+    let tdofs = ByNode(|node, _| {
+        dofs.dof(T, node, 0)
+            .expect("every vertex carries temperature")
+    });
+    let mut fe_fields = vec![Field::vector(dim, &udofs), Field::vertex_scalar(&pdofs)];
+    if model.heat.is_some() {
+        fe_fields.push(Field::vertex_scalar(&tdofs));
+    }
     let set = CellSet {
         coords: &mesh.coords,
         topology: &cells,
@@ -362,8 +481,76 @@ fn solve_step(
             ));
         }
     }
+    // Heat: flux and convection conditions, heat spread over groups (facets: an inflow; cells: a
+    // volume source, which the SUPG residual subtracts too).
+    let mut heat_density: Vec<(&[usize], f64)> = Vec::new();
+    if let Some(hm) = &model.heat {
+        loads.extend(crate::heat::thermal_loads(case, disc, t_theta, (U, P, T)));
+        for g in hm.group_sources {
+            let density = g.rate * g.function.eval(t_theta) / g.measure;
+            if g.on_cells {
+                let cells = &mesh.group(&g.group).expect("checked").entities;
+                heat_density.push((cells, density));
+            } else {
+                loads.push((
+                    owned_facets(disc, &g.group),
+                    Box::new(HeatFlux::new(move |_, _| -density)),
+                ));
+            }
+        }
+    }
+    let heat_density = &heat_density;
+    let heat_rate = move |c: usize, _: &[f64; 3]| -> f64 {
+        heat_density
+            .iter()
+            .filter(|(cells, _)| cells.binary_search(&c).is_ok())
+            .map(|(_, d)| d)
+            .sum()
+    };
+    let heat_source = HeatSource::new(heat_rate);
+    let supg = model.heat.and_then(|hm| {
+        let (thermal, sizes) = (hm.thermal, hm.supg_sizes?);
+        Some(Supg::new(
+            |c| thermal[c],
+            |c| sizes[c],
+            heat_rate,
+            gravity(case),
+        ))
+    });
     let mut step_terms = model.volume_terms.clone();
     step_terms.extend(cell_sources.iter().map(|s| s as &dyn VolumeTerm));
+    let mut jacobian_terms = model.volume_terms.clone();
+    if model.heat.is_some() {
+        step_terms.push(&heat_source);
+    }
+    if let Some(s) = &supg {
+        step_terms.push(s);
+        jacobian_terms.push(s);
+    }
+    let step_terms = step_terms;
+    // The heat injected fluid brings (sources with a temperature) and point heat sources.
+    let injected: Vec<(crate::heat::InjectedHeat<'_>, &[usize])> = match &model.heat {
+        Some(hm) => model
+            .sources
+            .iter()
+            .zip(source_t_dofs.iter())
+            .filter(|(s, _)| disc.cell_part[s.cell] == rank)
+            .filter_map(|(s, d)| {
+                let temperature = s.temperature?;
+                Some((
+                    crate::heat::InjectedHeat {
+                        at: &s.located,
+                        fluid_heat_capacity: hm.thermal[s.cell].fluid_heat_capacity(),
+                        rate: s.rate * s.function.eval(t_theta),
+                        temperature,
+                    },
+                    d.as_slice(),
+                ))
+            })
+            .collect(),
+        None => Vec::new(),
+    };
+    let heat_points = model.heat.map_or(&[][..], |hm| hm.sources);
     for bc in &case.fluid_bcs {
         if let FluidBcKind::FluidFlux(q) = bc.kind {
             let q = q * bc.function.eval(t_theta);
@@ -415,12 +602,21 @@ fn solve_step(
                 .map_err(|x| e(&x));
             }
         }
-        for (s, sd) in model.sources.iter().zip(source_dofs.iter()) {
+        for (s, sd) in model
+            .sources
+            .iter()
+            .zip(source_dofs.iter())
+            .chain(heat_points.iter().zip(heat_source_dofs.iter()))
+        {
             if disc.cell_part[s.cell] == rank {
                 let vals = point_source_residual(s.rate * s.function.eval(t_theta), &s.located);
                 f.set_values(sd, &vals, InsertMode::Add)
                     .map_err(|x| e(&x))?;
             }
+        }
+        for (heat, td) in &injected {
+            f.set_values(td, &heat.residual(td, &state), InsertMode::Add)
+                .map_err(|x| e(&x))?;
         }
         // Assembly is collective: every rank gets here, even after a local failure.
         f.assemble().map_err(|x| e(&x))?;
@@ -505,10 +701,32 @@ fn solve_step(
                 &fe_fields,
                 &state,
                 tl(),
-                &model.volume_terms,
+                &jacobian_terms,
                 &mut MatSink(a),
             )
             .map_err(|x| e(&x));
+            for (mine, term) in &loads {
+                let fset = FacetSet {
+                    coords: &mesh.coords,
+                    topology: &facets,
+                    facets: mine,
+                };
+                if result.is_ok() {
+                    result = assemble_boundary_jacobian(
+                        &fset,
+                        &fe_fields,
+                        &state,
+                        &[term.as_ref()],
+                        &mut MatSink(a),
+                    )
+                    .map_err(|x| e(&x));
+                }
+            }
+            for (heat, td) in &injected {
+                if result.is_ok() {
+                    result = a.add_values(td, td, &heat.jacobian()).map_err(|x| e(&x));
+                }
+            }
             if result.is_ok() && !interface_terms.is_empty() {
                 result = assemble_interface_jacobian(
                     &lip_set,
@@ -572,6 +790,9 @@ fn solve_step(
         let mut ksp = snes.ksp()?;
         ksp.set_fieldsplit_is("u", is_u)?;
         ksp.set_fieldsplit_is("p", is_p)?;
+        if let Some(is_t) = is_t {
+            ksp.set_fieldsplit_is("T", is_t)?;
+        }
     }
     snes.solve(x)
         .map_err(|e| Fatal::runtime(format!("t = {t:.6e} s: {e}")))?;
@@ -763,51 +984,30 @@ pub fn run(
     }
 
     // Point sources, located once (every rank finds the same cell; its owner adds the load), and
-    // sources spread evenly over a group of facets (as an inflow) or cells (as a volume source).
-    let mut sources = Vec::new();
-    let mut group_sources = Vec::new();
+    // sources spread evenly over a group of facets (as an inflow) or cells (as a volume source):
+    // of fluid, and of heat.
+    let (mut sources, mut group_sources) = (Vec::new(), Vec::new());
     for s in &case.sources {
-        let x = match &s.at {
-            SourceAt::Point(x) => x,
-            SourceAt::Group(name) => {
-                let group = mesh
-                    .group(name)
-                    .expect("groups were checked against the mesh");
-                let measure = agree(world, group_measure(&mesh, group))?;
-                if measure.is_nan() || measure <= 0.0 || group.dim + 1 < mesh.dim {
-                    return Err(Fatal::input(case.error_at(
-                        &s.loc,
-                        format!("source group \"{name}\" needs facets or cells of positive size (it has dimension {})", group.dim),
-                    )));
+        let source = (s.rate, &s.function, s.temperature);
+        match locate_source(case, &mesh, &s.at, &s.loc, source)? {
+            Placed::Point(p) => {
+                if cracks.is_some() {
+                    let SourceAt::Point(x) = &s.at else {
+                        unreachable!("a point source")
+                    };
+                    agree(world, crack::check_injection(case, &mesh, &s.loc, x))?;
                 }
-                group_sources.push(GroupSource {
-                    group: name.clone(),
-                    on_cells: group.dim == mesh.dim,
-                    measure,
-                    rate: s.rate,
-                    function: s.function.clone(),
-                });
-                continue;
+                sources.push(p);
             }
-        };
-        let (cell, located) = find_cell(&mesh, x).ok_or_else(|| {
-            Fatal::input(case.error_at(
-                &s.loc,
-                format!(
-                    "source point ({}, {}, {}) is outside the mesh",
-                    x[0], x[1], x[2]
-                ),
-            ))
-        })?;
-        if cracks.is_some() {
-            agree(world, crack::check_injection(case, &mesh, &s.loc, x))?;
+            Placed::Group(g) => group_sources.push(g),
         }
-        sources.push(PointSource {
-            cell,
-            located,
-            rate: s.rate,
-            function: s.function.clone(),
-        });
+    }
+    let (mut heat_sources, mut heat_group_sources) = (Vec::new(), Vec::new());
+    for s in &case.heat_sources {
+        match locate_source(case, &mesh, &s.at, &s.loc, (s.power, &s.function, None))? {
+            Placed::Point(p) => heat_sources.push(p),
+            Placed::Group(g) => heat_group_sources.push(g),
+        }
     }
 
     // The volume terms, numbered by cell (a split renumbers no cell).
@@ -833,6 +1033,35 @@ pub fn run(
     if initial.is_set() {
         volume_terms.push(&in_situ);
     }
+    // Heat: the energy balance and the thermal couplings (SUPG is built per step, with the step's
+    // heat sources in its strong residual).
+    let thermal = match case.physics.heat {
+        true => agree(
+            world,
+            per_cell(case, &mesh, |m| crate::heat::thermal(m, &poroelastic(m)?)),
+        )?,
+        false => Vec::new(),
+    };
+    if rank == 0 && !quiet && !thermal.is_empty() {
+        println!("porofrac: {}", thermal[0].describe());
+    }
+    let t0 = case.initial.temperature.unwrap_or(0.0);
+    let th = |c: usize| thermal[c];
+    let heat_storage = HeatStorage::new(th);
+    let conduction = HeatConduction::new(th);
+    let advection = HeatAdvection::new(th, g);
+    let thermal_strain = ThermalStrain::new(th, t0);
+    let pressurization = ThermalPressurization::new(th);
+    if case.physics.heat {
+        volume_terms.extend([
+            &heat_storage as &dyn VolumeTerm,
+            &conduction,
+            &advection,
+            &thermal_strain,
+            &pressurization,
+        ]);
+    }
+    let supg_sizes = crate::heat::cell_sizes(&mesh);
     let fixed_stress = FixedStress::new(mat);
     let model = Model {
         case,
@@ -842,6 +1071,13 @@ pub fn run(
         fixed_stress: &fixed_stress,
         sources: &sources,
         group_sources: &group_sources,
+        heat: case.physics.heat.then_some(HeatModel {
+            thermal: &thermal,
+            t0,
+            supg_sizes: case.physics.supg.then_some(&supg_sizes[..]),
+            sources: &heat_sources,
+            group_sources: &heat_group_sources,
+        }),
         cracks: cracks.as_ref(),
         h_min,
         p_scale: match &cracks {
@@ -856,7 +1092,7 @@ pub fn run(
         } else {
             solver::LINEAR_NEWTON
         },
-        case.solver.preset.as_str(),
+        &solver::preset_options_for(case.solver.preset.as_str(), case.physics.heat),
         &case.petsc_options(),
     )?;
     let with_preconditioner = solver::schur_from_preconditioning_matrix()?;
@@ -867,6 +1103,7 @@ pub fn run(
         mesh,
         cell_part,
         &sources,
+        &heat_sources,
         with_preconditioner,
     )?;
     let need_residual = probes::need_residual(&sys.probes);
@@ -884,6 +1121,16 @@ pub fn run(
             })
             .unzip();
         sys.x.set_values(&p_rows, &p_vals, InsertMode::Insert)?;
+        if case.physics.heat {
+            let t_rows: Vec<usize> = dofs
+                .owned_nodes(rank)
+                .iter()
+                .filter(|&&n| mesh.parent(n) == n)
+                .filter_map(|&n| dofs.dof(T, n, 0))
+                .collect();
+            sys.x
+                .set_values(&t_rows, &vec![t0; t_rows.len()], InsertMode::Insert)?;
+        }
         sys.x.assemble()?;
         sys.x.ghost_update()?;
     }
@@ -1058,6 +1305,7 @@ pub fn run(
                     mesh,
                     sys.disc.cell_part.clone(),
                     &sources,
+                    &heat_sources,
                     with_preconditioner,
                 )?;
                 let mut new_prev = new_sys.x.duplicate()?;
@@ -1227,19 +1475,22 @@ pub fn run(
     })
 }
 
-/// The u and p fields of `sys` for the physics crate.
-fn with_fields<R>(
-    sys: &System,
-    dim: usize,
-    f: impl FnOnce(&[Field<'_>; 2], &CellSet<'_>) -> R,
-) -> R {
+/// The u, p (and T, with heat) fields of `sys` for the physics crate.
+fn with_fields<R>(sys: &System, dim: usize, f: impl FnOnce(&[Field<'_>], &CellSet<'_>) -> R) -> R {
     let (mesh, dofs) = (&sys.disc.mesh, &sys.disc.dofs);
     let udofs = ByNode(|node, c| {
         dofs.dof(U, node, c)
             .expect("every node carries displacement")
     });
     let pdofs = ByNode(|node, _| dofs.dof(P, node, 0).expect("every vertex carries pressure"));
-    let fe_fields = [Field::vector(dim, &udofs), Field::vertex_scalar(&pdofs)];
+    let tdofs = ByNode(|node, _| {
+        dofs.dof(T, node, 0)
+            .expect("every vertex carries temperature")
+    });
+    let mut fe_fields = vec![Field::vector(dim, &udofs), Field::vertex_scalar(&pdofs)];
+    if dofs.fields().len() > T {
+        fe_fields.push(Field::vertex_scalar(&tdofs));
+    }
     let owned_cells = sys.disc.owned_cells();
     let cells = MeshEntities::cells(mesh);
     let set = CellSet {
@@ -1280,7 +1531,7 @@ fn effective_stresses(
     let in_situ = |_: usize, x: &[f64; 3]| (initial.stress_at(*x), initial.pore_pressure_at(*x));
     with_fields(sys, model.dim, |fields, set| {
         let subset = CellSet { cells, ..*set };
-        cell_poroelastic_stress(
+        let stress = cell_poroelastic_stress(
             &subset,
             fields,
             U,
@@ -1289,9 +1540,36 @@ fn effective_stresses(
             |c| model.materials[c],
             initial.is_set().then_some(in_situ),
         )
-        .map(|s| s.into_iter().map(|s| s.effective).collect())
-        .map_err(Fatal::runtime)
+        .map_err(Fatal::runtime)?;
+        let thermal = thermal_stresses(model, &subset, fields, &state)?;
+        Ok(stress
+            .into_iter()
+            .zip(thermal)
+            .map(|(s, st)| with_isotropic(s.effective, st))
+            .collect())
     })
+}
+
+/// The thermal stress -K alpha_s (T - T0) of each cell of `set` (Pa; zeros without heat).
+fn thermal_stresses(
+    model: &Model<'_>,
+    set: &CellSet<'_>,
+    fields: &[Field<'_>],
+    state: &LocalValues,
+) -> Result<Vec<f64>, Fatal> {
+    match &model.heat {
+        Some(hm) => cell_thermal_stress(set, fields, T, state, |c| hm.thermal[c], hm.t0)
+            .map_err(Fatal::runtime),
+        None => Ok(vec![0.0; set.cells.len()]),
+    }
+}
+
+/// `s` plus `v` on the diagonal (Pa).
+fn with_isotropic(mut s: Tensor, v: f64) -> Tensor {
+    for (i, row) in s.iter_mut().enumerate() {
+        row[i] += v;
+    }
+    s
 }
 
 /// Moves the cohesive history of this rank's interface points on to the accepted `state`.
@@ -1602,7 +1880,12 @@ fn write_fields(
     let in_situ = |_: usize, x: &[f64; 3]| (initial.stress_at(*x), initial.pore_pressure_at(*x));
     let g = gravity(model.case);
     let mat = |c: usize| model.materials[c];
-    let (stress, q) = with_fields(sys, model.dim, |fields, set| {
+    let (stress, q, heat) = with_fields(sys, model.dim, |fields, set| {
+        let heat = model.heat.map(|hm| {
+            let flux = cell_heat_flux(set, fields, T, &state, |c| hm.thermal[c]);
+            let stress = thermal_stresses(model, set, fields, &state);
+            (flux.map_err(Fatal::runtime), stress)
+        });
         (
             cell_poroelastic_stress(
                 set,
@@ -1614,10 +1897,27 @@ fn write_fields(
                 initial.is_set().then_some(in_situ),
             ),
             cell_darcy_velocity(set, fields, P, &state, mat, g),
+            heat,
         )
     });
-    let stress = agree(world, stress.map_err(Fatal::runtime))?;
+    let mut stress = agree(world, stress.map_err(Fatal::runtime))?;
     let q = agree(world, q.map_err(Fatal::runtime))?;
+    let heat_flux = match heat {
+        Some((flux, thermal)) => {
+            let thermal = agree(world, thermal)?;
+            for (s, st) in stress.iter_mut().zip(thermal) {
+                s.effective = with_isotropic(s.effective, st);
+                s.total = with_isotropic(s.total, st);
+            }
+            Some(
+                agree(world, flux)?
+                    .into_iter()
+                    .flatten()
+                    .collect::<Vec<f64>>(),
+            )
+        }
+        None => None,
+    };
     let flat = |f: &dyn Fn(&porofrac_physics::terms::PoroelasticStress) -> Tensor| -> Vec<f64> {
         stress
             .iter()
@@ -1676,15 +1976,22 @@ fn write_fields(
         nodes_per_cell: sys.disc.mesh.facets.kind.n_nodes(),
         cell_fields: &crack_fields,
     };
+    let mut point_fields: Vec<(&str, usize, &dyn DofValues)> =
+        vec![("displacement", U, &state), ("pressure", P, &state)];
+    let mut cell_fields: Vec<(&str, usize, &[f64])> = vec![
+        ("stress", 9, &total),
+        ("effective_stress", 9, &effective),
+        ("von_mises", 1, &vm),
+        ("darcy_velocity", 3, &q),
+    ];
+    if let Some(flux) = &heat_flux {
+        point_fields.push(("temperature", T, &state));
+        cell_fields.push(("heat_flux", 3, flux));
+    }
     results.write_step_with_crack(
         t,
-        &[("displacement", U, &state), ("pressure", P, &state)],
-        &[
-            ("stress", 9, &total),
-            ("effective_stress", 9, &effective),
-            ("von_mises", 1, &vm),
-            ("darcy_velocity", 3, &q),
-        ],
+        &point_fields,
+        &cell_fields,
         model.cracks.is_some().then_some(&grid),
     )
 }

@@ -123,7 +123,9 @@ use std::path::{Path, PathBuf};
 use toml::Spanned;
 
 mod fracture;
+mod heat;
 pub use fracture::Fracture;
+pub use heat::{HeatSource, ThermalBcKind, ThermalMaterial};
 
 // ------------------------------------------------------------------------------------------------
 // Errors and locations
@@ -222,6 +224,10 @@ pub struct Case {
     pub bcs: Vec<Bc>,
     /// `[[bc]]` on the pore pressure (pore_pressure, fluid_flux; model biot), in file order.
     pub fluid_bcs: Vec<FluidBc>,
+    /// `[[bc]]` on the temperature (`[physics] heat = true`).
+    pub thermal_bcs: Vec<ThermalBc>,
+    /// `[[heat_source]]` (`[physics] heat = true`).
+    pub heat_sources: Vec<HeatSource>,
     /// `[[source]]` in file order (model biot).
     pub sources: Vec<Source>,
     /// `[initial]` (model biot); zero pore pressure and stress when absent.
@@ -309,6 +315,10 @@ pub struct Physics {
     /// Gravity vector, m/s^2 (2 or 3 components), if given.
     pub gravity: Option<Vec<f64>>,
     pub gravity_loc: Option<Loc>,
+    /// `heat = true` (model biot): the temperature T, its energy balance and couplings.
+    pub heat: bool,
+    /// `supg` (heat only, default true): the streamline-upwind stabilisation of advected heat.
+    pub supg: bool,
     /// Location of `model`.
     pub loc: Loc,
 }
@@ -328,6 +338,8 @@ pub struct Material {
     pub density: f64,
     /// Pore and fluid properties: `Some` under model biot, `None` under elasticity.
     pub poro: Option<PoroMaterial>,
+    /// Thermal properties: `Some` with `[physics] heat = true`.
+    pub thermal: Option<ThermalMaterial>,
     /// Location of `group` (or of the `[[material]]` header when there is no group).
     pub loc: Loc,
 }
@@ -438,6 +450,12 @@ pub struct Bc<K = BcKind> {
 /// A `[[bc]]` on the pore pressure: `type = "pore_pressure"` or `"fluid_flux"`.
 pub type FluidBc = Bc<FluidBcKind>;
 
+/// A `[[bc]]` on the temperature: `type = "temperature"`, `"heat_flux"` or `"convection"`.
+pub type ThermalBc = Bc<ThermalBcKind>;
+
+/// The `[[bc]]` tables by the field they act on: displacement, pore pressure, temperature.
+type BcLists = (Vec<Bc>, Vec<FluidBc>, Vec<ThermalBc>);
+
 /// `function = { type = ... }` of a `[[bc]]` or `[[source]]`: a factor on its value in time.
 #[derive(Debug, Clone, PartialEq)]
 pub enum TimeFunction {
@@ -538,6 +556,9 @@ pub struct Source {
     pub rate: f64,
     /// Multiplies `rate` at time t; `Constant` unless given.
     pub function: TimeFunction,
+    /// heat: the temperature of the injected fluid, K; `None`: that of the rock where it enters
+    /// (no heat exchanged).
+    pub temperature: Option<f64>,
     /// Number of coordinates `point` gives (2 or 3); 0 for a group.
     pub components: usize,
     /// Location of `point` or `group`.
@@ -563,6 +584,9 @@ pub struct Initial {
     pub stress_gradient: [f64; 6],
     /// Location of `stress_gradient` when given.
     pub stress_gradient_loc: Option<Loc>,
+    /// heat: the uniform initial temperature T0, K, which is also the stress-free temperature
+    /// of the thermal strain (required with `[physics] heat = true`).
+    pub temperature: Option<f64>,
     /// Location of the `[initial]` header when the table is given.
     pub loc: Option<Loc>,
 }
@@ -577,6 +601,7 @@ impl Default for Initial {
             stress_loc: None,
             stress_gradient: [0.0; 6],
             stress_gradient_loc: None,
+            temperature: None,
             loc: None,
         }
     }
@@ -619,6 +644,8 @@ impl Initial {
 pub enum ProbeField {
     /// Pore pressure, Pa (model biot).
     Pressure,
+    /// Temperature, K (heat).
+    Temperature,
     /// Displacement component 0, 1 or 2 (x, y, z), m.
     Displacement(usize),
     /// Reaction force component 0, 1 or 2 (x, y, z) of the constraints on a facet group, N (N/m
@@ -631,6 +658,7 @@ impl ProbeField {
     pub fn as_str(&self) -> &'static str {
         match self {
             ProbeField::Pressure => "pressure",
+            ProbeField::Temperature => "temperature",
             ProbeField::Displacement(0) => "displacement_x",
             ProbeField::Displacement(1) => "displacement_y",
             ProbeField::Displacement(_) => "displacement_z",
@@ -640,10 +668,11 @@ impl ProbeField {
         }
     }
 
-    /// The vector component a displacement or reaction probe records (`None`: pressure).
+    /// The vector component a displacement or reaction probe records (`None`: pressure or
+    /// temperature).
     pub fn component(&self) -> Option<usize> {
         match self {
-            ProbeField::Pressure => None,
+            ProbeField::Pressure | ProbeField::Temperature => None,
             ProbeField::Displacement(c) | ProbeField::Reaction(c) => Some(*c),
         }
     }
@@ -937,13 +966,36 @@ impl Case {
                 ));
             }
         }
-        for s in &self.sources {
-            let SourceAt::Group(group) = &s.at else {
+        for b in &self.thermal_bcs {
+            let dims = dims_of(&b.group);
+            if dims.is_empty() {
+                return Err(self.error_at(
+                    &b.loc,
+                    format!("group \"{}\" is not in the mesh; {}", b.group, listing()),
+                ));
+            }
+            if !matches!(b.kind, ThermalBcKind::Temperature(_)) && !dims.contains(&facet) {
+                return Err(self.error_at(
+                    &b.loc,
+                    format!(
+                        "group \"{}\" is {}D, a {} condition needs a {facet}D boundary group; {}",
+                        b.group,
+                        dims[0],
+                        b.kind.type_name(),
+                        listing()
+                    ),
+                ));
+            }
+        }
+        let source_groups = self.sources.iter().map(|s| (&s.at, &s.loc));
+        let heat_groups = self.heat_sources.iter().map(|s| (&s.at, &s.loc));
+        for (at, loc) in source_groups.chain(heat_groups) {
+            let SourceAt::Group(group) = at else {
                 continue;
             };
             if dims_of(group).is_empty() {
                 return Err(self.error_at(
-                    &s.loc,
+                    loc,
                     format!("group \"{group}\" is not in the mesh; {}", listing()),
                 ));
             }
@@ -1182,6 +1234,9 @@ struct RawCase {
     /// `[[source]]` (model biot).
     #[serde(default)]
     source: Vec<Spanned<RawSource>>,
+    /// `[[heat_source]]` (heat).
+    #[serde(default)]
+    heat_source: Vec<Spanned<heat::RawHeatSource>>,
     /// `[initial]` (model biot), optional.
     initial: Option<Spanned<RawInitial>>,
     /// `[time]`: required for model biot, an error for elasticity.
@@ -1233,6 +1288,10 @@ struct RawPhysics {
     plane: Option<Spanned<String>>,
     /// Gravity vector, m/s^2, one component per mesh dimension.
     gravity: Option<Spanned<Vec<Spanned<Quantity>>>>,
+    /// Temperature field with the energy balance (model biot; default false).
+    heat: Option<Spanned<bool>>,
+    /// SUPG stabilisation of the advected heat (default true; heat only).
+    supg: Option<Spanned<bool>>,
 }
 
 /// `[[material]]`.
@@ -1265,6 +1324,16 @@ struct RawMaterial {
     solid_density: Option<Spanned<Quantity>>,
     /// biot: fluid density rho_w, kg/m^3, >= 0 (default 0).
     fluid_density: Option<Spanned<Quantity>>,
+    /// heat: conductivity lambda, W/(m K), > 0: one value or the diagonal (one per dimension).
+    thermal_conductivity: Option<Spanned<BcValue>>,
+    /// heat: grain specific heat c_s, J/(kg K), >= 0.
+    solid_specific_heat: Option<Spanned<Quantity>>,
+    /// heat: fluid specific heat c_w, J/(kg K), >= 0.
+    fluid_specific_heat: Option<Spanned<Quantity>>,
+    /// heat: volumetric thermal expansion of the skeleton alpha_s, 1/K (default 0).
+    solid_thermal_expansion: Option<Spanned<Quantity>>,
+    /// heat: volumetric thermal expansion of the fluid alpha_w, 1/K (default 0).
+    fluid_thermal_expansion: Option<Spanned<Quantity>>,
 }
 
 /// `[[bc]]`.
@@ -1287,6 +1356,8 @@ struct RawBc {
     value: Option<Spanned<BcValue>>,
     /// A factor on the value(s) in time (default constant).
     function: Option<Spanned<RawFunction>>,
+    /// convection: the ambient temperature T_inf, K.
+    ambient_temperature: Option<Spanned<Quantity>>,
 }
 
 /// `function = { type = ... }` (inline table).
@@ -1318,6 +1389,8 @@ struct RawSource {
     rate: Spanned<Quantity>,
     /// A factor on the rate in time (default constant).
     function: Option<Spanned<RawFunction>>,
+    /// heat: the temperature of the injected fluid, K (default: that of the rock there).
+    temperature: Option<Spanned<Quantity>>,
 }
 
 /// `[initial]`.
@@ -1335,6 +1408,8 @@ struct RawInitial {
     stress: Option<QuantityList>,
     /// Its gradient with depth y_ref - y, Pa/m, the same layout (default 0).
     stress_gradient: Option<QuantityList>,
+    /// heat: uniform initial (and stress-free) temperature, K.
+    temperature: Option<Spanned<Quantity>>,
 }
 
 /// `[time]`.
@@ -1769,18 +1844,22 @@ fn tidy_serde_message(m: &str) -> String {
 
 const MODELS: [&str; 2] = ["elasticity", "biot"];
 const PLANES: [&str; 1] = ["strain"];
-const BC_TYPES: [&str; 5] = [
+const BC_TYPES: [&str; 8] = [
     "displacement",
     "pressure",
     "traction",
     "pore_pressure",
     "fluid_flux",
+    "temperature",
+    "heat_flux",
+    "convection",
 ];
 const PRESETS: [&str; 3] = ["gamg", "direct", "fieldsplit"];
 const EXACT_KINDS: [&str; 3] = ["lame", "self_weight", "sneddon"];
 const FUNCTION_TYPES: [&str; 4] = ["constant", "ramp", "step", "table"];
-const PROBE_FIELDS: [&str; 7] = [
+const PROBE_FIELDS: [&str; 8] = [
     "pressure",
+    "temperature",
     "displacement_x",
     "displacement_y",
     "displacement_z",
@@ -1993,15 +2072,25 @@ impl Doc<'_> {
         let mesh = self.mesh(raw.mesh, &dir)?;
         let physics = self.physics(raw.physics)?;
         let model = physics.model;
-        let materials = self.materials(raw.material, model)?;
-        let (bcs, fluid_bcs) = self.bcs(raw.bc, model)?;
-        let sources = self.sources(raw.source, model)?;
+        let heat = physics.heat;
+        let materials = self.materials(raw.material, model, heat)?;
+        let (bcs, fluid_bcs, thermal_bcs) = self.bcs(raw.bc, model, heat)?;
+        let sources = self.sources(raw.source, model, heat)?;
+        let heat_sources = self.heat_sources(raw.heat_source, &physics)?;
         let initial = match raw.initial {
             Some(i) => self.initial(i, &physics)?,
             None => Initial::default(),
         };
+        if heat && initial.temperature.is_none() {
+            return Err(InputError::at(
+                self.path,
+                initial.loc.as_ref().unwrap_or(&physics.loc),
+                "[initial] temperature is required with [physics] heat = true (the initial and \
+                 stress-free temperature, e.g. temperature = \"20 degC\")",
+            ));
+        }
         let time = self.time(raw.time, &physics)?;
-        let probes = self.probes(raw.probe, model)?;
+        let probes = self.probes(raw.probe, model, heat)?;
         let solver = self.solver(raw.solver, model)?;
         let output = Output {
             dir: match raw.output.and_then(|o| o.dir) {
@@ -2050,6 +2139,8 @@ impl Doc<'_> {
             materials,
             bcs,
             fluid_bcs,
+            thermal_bcs,
+            heat_sources,
             sources,
             initial,
             time,
@@ -2202,12 +2293,29 @@ impl Doc<'_> {
             }
             None => (None, None),
         };
+        let heat = p.heat.as_ref().is_some_and(|h| *h.get_ref());
+        if let (true, Some(h)) = (heat && model != Model::Biot, &p.heat) {
+            return Err(self.err(
+                &h.span(),
+                "[physics] heat",
+                biot_only("heat = true (the temperature field) is a key", model),
+            ));
+        }
+        if let (false, Some(s)) = (heat, &p.supg) {
+            return Err(self.err(
+                &s.span(),
+                "[physics] supg",
+                heat::heat_only("supg (the stabilisation of advected heat) is a key"),
+            ));
+        }
         Ok(Physics {
             model,
             plane,
             plane_loc,
             gravity,
             gravity_loc,
+            heat,
+            supg: p.supg.as_ref().is_none_or(|s| *s.get_ref()),
             loc: self.loc(&p.model.span(), "[physics] model"),
         })
     }
@@ -2216,6 +2324,7 @@ impl Doc<'_> {
         &self,
         raw: Vec<Spanned<RawMaterial>>,
         model: Model,
+        heat: bool,
     ) -> Result<Vec<Material>, InputError> {
         if raw.is_empty() {
             return Err(self.err(
@@ -2347,12 +2456,14 @@ impl Doc<'_> {
                 }
                 (None, None) => 0.0,
             };
+            let thermal = self.thermal_material(&m, &header, heat)?;
             out.push(Material {
                 group,
                 youngs_modulus,
                 poisson_ratio: nu,
                 density,
                 poro,
+                thermal,
                 loc,
             });
         }
@@ -2511,14 +2622,17 @@ impl Doc<'_> {
         &self,
         raw: Vec<Spanned<RawBc>>,
         model: Model,
-    ) -> Result<(Vec<Bc>, Vec<FluidBc>), InputError> {
-        /// A resolved kind: on the displacement or on the pore pressure.
+        heat: bool,
+    ) -> Result<BcLists, InputError> {
+        /// A resolved kind: on the displacement, the pore pressure or the temperature.
         enum Kind {
             Solid(BcKind),
             Fluid(FluidBcKind),
+            Thermal(ThermalBcKind),
         }
         let mut out = Vec::new();
         let mut fluid = Vec::new();
+        let mut thermal = Vec::new();
         let mut seen: HashMap<(String, &'static str), usize> = HashMap::new();
         for sb in raw {
             let b = sb.into_inner();
@@ -2534,6 +2648,24 @@ impl Doc<'_> {
                     &b.kind.span(),
                     "[[bc]] type",
                     biot_only(&format!("type = \"{type_name}\" is a condition"), model),
+                ));
+            }
+            let is_thermal = matches!(type_name, "temperature" | "heat_flux" | "convection");
+            if is_thermal && !heat {
+                return Err(self.err(
+                    &b.kind.span(),
+                    "[[bc]] type",
+                    heat::heat_only(&format!("type = \"{type_name}\" is a condition")),
+                ));
+            }
+            if let (false, Some(a)) = (is_thermal, &b.ambient_temperature) {
+                return Err(self.err(
+                    &a.span(),
+                    "[[bc]] ambient_temperature",
+                    format!(
+                        "not a key of a {type_name} condition (ambient_temperature belongs to \
+                         type = \"convection\")"
+                    ),
                 ));
             }
             let components = [("ux", &b.ux), ("uy", &b.uy), ("uz", &b.uz)];
@@ -2585,6 +2717,10 @@ impl Doc<'_> {
                                 "pressure" => "value = \"10 MPa\"",
                                 "traction" => "value = [\"0 Pa\", \"-1 MPa\"]",
                                 "pore_pressure" => "value = \"1 MPa\"",
+                                "temperature" => "value = \"80 degC\"",
+                                "heat_flux" =>
+                                    "value = \"-50 W/m^2\", the outward normal heat flux",
+                                "convection" => "value = \"25 W/(m^2 K)\", the film coefficient h",
                                 _ => "value = \"1e-6 m/s\", the outward normal Darcy flux",
                             }
                         ),
@@ -2592,6 +2728,25 @@ impl Doc<'_> {
                 };
                 let vloc = Some(self.loc(&v.span(), VALUE));
                 let kind = match (type_name, v.get_ref()) {
+                    (_, BcValue::Scalar(q)) if is_thermal => {
+                        let q = Spanned::new(v.span(), q.clone());
+                        Kind::Thermal(self.thermal_bc(
+                            type_name,
+                            &b.kind.span(),
+                            &q,
+                            &b.ambient_temperature,
+                        )?)
+                    }
+                    (_, BcValue::Vector(_)) if is_thermal => {
+                        return Err(self.err(
+                            &v.span(),
+                            VALUE,
+                            format!(
+                                "expected one value for a {type_name} condition, got {}",
+                                self.lit(&v.span())
+                            ),
+                        ))
+                    }
                     ("pressure", BcValue::Scalar(q)) => {
                         let q = Spanned::new(v.span(), q.clone());
                         Kind::Solid(BcKind::Pressure(self.quantity(
@@ -2705,9 +2860,16 @@ impl Doc<'_> {
                     loc,
                     component_locs,
                 }),
+                Kind::Thermal(kind) => thermal.push(Bc {
+                    group,
+                    kind,
+                    function,
+                    loc,
+                    component_locs,
+                }),
             }
         }
-        Ok((out, fluid))
+        Ok((out, fluid, thermal))
     }
 
     /// `function = { type = ... }` of `table` (`[[bc]]`); `Constant` when absent.
@@ -2846,6 +3008,7 @@ impl Doc<'_> {
         &self,
         raw: Vec<Spanned<RawSource>>,
         model: Model,
+        heat: bool,
     ) -> Result<Vec<Source>, InputError> {
         let mut out = Vec::new();
         for ss in raw {
@@ -2865,10 +3028,23 @@ impl Doc<'_> {
                 Place::Point(x, n) => (SourceAt::Point(x), n),
                 Place::Group(g) => (SourceAt::Group(g), 0),
             };
+            const TEMPERATURE: &str = "[[source]] temperature";
+            let temperature = match &s.temperature {
+                Some(q) if heat => Some(self.positive(q, units::TEMPERATURE, TEMPERATURE)?),
+                Some(q) => {
+                    return Err(self.err(
+                        &q.span(),
+                        TEMPERATURE,
+                        heat::heat_only("temperature (of the injected fluid) is a key"),
+                    ))
+                }
+                None => None,
+            };
             out.push(Source {
                 at,
                 rate,
                 function,
+                temperature,
                 components,
                 loc,
             });
@@ -2910,6 +3086,19 @@ impl Doc<'_> {
             stress_loc,
             stress_gradient,
             stress_gradient_loc,
+            temperature: match &i.temperature {
+                Some(q) if physics.heat => {
+                    Some(self.positive(q, units::TEMPERATURE, "[initial] temperature")?)
+                }
+                Some(q) => {
+                    return Err(self.err(
+                        &q.span(),
+                        "[initial] temperature",
+                        heat::heat_only("temperature is a key"),
+                    ))
+                }
+                None => None,
+            },
             loc: Some(self.loc(&header, "[initial]")),
         };
         // The gradients are along the depth y_ref - y: with gravity along another axis they would
@@ -3101,7 +3290,12 @@ impl Doc<'_> {
         }))
     }
 
-    fn probes(&self, raw: Vec<Spanned<RawProbe>>, model: Model) -> Result<Vec<Probe>, InputError> {
+    fn probes(
+        &self,
+        raw: Vec<Spanned<RawProbe>>,
+        model: Model,
+        heat: bool,
+    ) -> Result<Vec<Probe>, InputError> {
         let mut out: Vec<Probe> = Vec::new();
         let mut lines: HashMap<String, usize> = HashMap::new();
         for sp in raw {
@@ -3143,9 +3337,17 @@ impl Doc<'_> {
             const FIELD: &str = "[[probe]] field";
             let field = match self.choice(&p.field, FIELD, "probe field", &PROBE_FIELDS)? {
                 0 => ProbeField::Pressure,
-                i @ 1..=3 => ProbeField::Displacement(i - 1),
-                i => ProbeField::Reaction(i - 4),
+                1 => ProbeField::Temperature,
+                i @ 2..=4 => ProbeField::Displacement(i - 2),
+                i => ProbeField::Reaction(i - 5),
             };
+            if field == ProbeField::Temperature && !heat {
+                return Err(self.err(
+                    &p.field.span(),
+                    FIELD,
+                    heat::heat_only("field \"temperature\" is a field"),
+                ));
+            }
             if field == ProbeField::Pressure && model != Model::Biot {
                 return Err(self.err(
                     &p.field.span(),

@@ -203,7 +203,11 @@ pub fn run(
     jac.set_near_null_space_rigid_body(&coords)?;
     timer.lap("assembly");
 
-    solver::apply_options(&[], case.solver.preset.as_str(), &case.petsc_options())?;
+    solver::apply_options(
+        &[],
+        solver::preset_options(case.solver.preset.as_str()),
+        &case.petsc_options(),
+    )?;
     let mut ksp = solver::LinearSolver::new(petsc, &jac)?;
     timer.lap("solver_setup");
     let (du, report) = ksp.solve(&rhs)?;
@@ -213,7 +217,7 @@ pub fn run(
     let state = LocalValues::new(&u, &ghosts)?;
 
     // The probes (summary.json): values at the solution and reactions from R(u).
-    let probes = agree(world, probes::resolve(case, &disc, 0, None))?;
+    let probes = agree(world, probes::resolve(case, &disc, 0, None, None))?;
     let reactions = if probes::need_residual(&probes) {
         let mut r = Vector::new_mpi(petsc, n_local, n_global)?;
         let assembled = assemble_r(&state, &mut r);

@@ -4,6 +4,7 @@ pub mod cryer;
 pub mod kgd;
 pub mod mandel;
 pub mod sneddon;
+pub mod thermal;
 
 use crate::config::{Case, Exact};
 use std::f64::consts::PI;

@@ -8,6 +8,7 @@ pub mod crack;
 pub mod discretization;
 pub mod elasticity;
 pub mod exact;
+pub mod heat;
 pub mod history;
 pub mod output;
 pub mod parallel;

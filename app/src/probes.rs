@@ -27,7 +27,7 @@ use porofrac_physics::fe::{locate_point, shape_values, LocatedPoint};
 /// What a probe's DOF entries are read from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Reads {
-    /// The solution (displacement, m; pore pressure, Pa).
+    /// The solution (displacement, m; pore pressure, Pa; temperature, K).
     Solution,
     /// The unconstrained momentum residual (nodal forces, N or N/m).
     Residual,
@@ -56,13 +56,15 @@ pub fn find_cell(mesh: &Mesh, x: &[f64; 3]) -> Option<(usize, LocatedPoint)> {
     })
 }
 
-/// Resolves the case's probes on `disc`, whose field `u` is the displacement and field `p`, if
-/// any, the pore pressure (on the vertices). The same on every rank (the mesh is replicated).
+/// Resolves the case's probes on `disc`, whose field `u` is the displacement and fields `p` and
+/// `t`, if any, the pore pressure and the temperature (on the vertices). The same on every rank
+/// (the mesh is replicated).
 pub fn resolve(
     case: &Case,
     disc: &Discretization,
     u: usize,
     p: Option<usize>,
+    t: Option<usize>,
 ) -> Result<Vec<ProbeDofs>, Fatal> {
     let mesh = &disc.mesh;
     let mut out = Vec::new();
@@ -70,6 +72,9 @@ pub fn resolve(
         let field = match probe.field {
             ProbeField::Pressure => p.ok_or_else(|| {
                 Fatal::input(case.error_at(&probe.loc, "this model has no pore pressure"))
+            })?,
+            ProbeField::Temperature => t.ok_or_else(|| {
+                Fatal::input(case.error_at(&probe.loc, "this model has no temperature"))
             })?,
             ProbeField::Displacement(_) | ProbeField::Reaction(_) => u,
         };
@@ -83,7 +88,7 @@ pub fn resolve(
                     )
                 })?;
                 let nodes = mesh.cells.nodes(cell);
-                let weights: Vec<f64> = if Some(field) == p {
+                let weights: Vec<f64> = if Some(field) == p || Some(field) == t {
                     located.vertex_values().to_vec()
                 } else {
                     let mut n = vec![0.0; nodes.len()];

@@ -1,7 +1,7 @@
 //! Per-cell data from the case's `[[material]]` tables and per-DOF data from its `[[bc]]` tables,
 //! shared by the drivers.
 
-use crate::config::{BcKind, Case, FluidBcKind, Material};
+use crate::config::{BcKind, Case, FluidBcKind, Material, ThermalBcKind};
 use crate::discretization::Discretization;
 use crate::parallel::Fatal;
 use porofrac_mesh::Mesh;
@@ -78,8 +78,10 @@ pub fn per_cell<T: Clone>(
 }
 
 /// The owned constrained DOFs and their values at time `t` (s): displacement components on
-/// field 0 and, when the DOF map has a second field, pore pressure on field 1 (its vertex nodes).
-/// A DOF named by several conditions keeps the value of the last one.
+/// field 0 and, when the DOF map has more fields, pore pressure on field 1 and temperature on
+/// field 2 (their vertex nodes). A temperature condition's time function f blends from the
+/// initial temperature T0: T = T0 + f(t) (value - T0). A DOF named by several conditions keeps
+/// the value of the last one.
 pub fn constraints(case: &Case, disc: &Discretization, t: f64) -> (Vec<usize>, Vec<f64>) {
     let owned = disc.dofs.owned_range(disc.rank);
     let mut fixed: Vec<(usize, f64)> = Vec::new();
@@ -108,6 +110,12 @@ pub fn constraints(case: &Case, disc: &Discretization, t: f64) -> (Vec<usize>, V
     for bc in &case.fluid_bcs {
         if let FluidBcKind::PorePressure(p) = bc.kind {
             fix(&bc.group, 1, 0, p * bc.function.eval(t));
+        }
+    }
+    let t0 = case.initial.temperature.unwrap_or(0.0);
+    for bc in &case.thermal_bcs {
+        if let ThermalBcKind::Temperature(v) = bc.kind {
+            fix(&bc.group, 2, 0, t0 + bc.function.eval(t) * (v - t0));
         }
     }
     fixed.reverse();

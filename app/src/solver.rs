@@ -5,6 +5,36 @@ use crate::parallel::Fatal;
 use crate::summary::SolverReport;
 use petsc::{options, Ksp, Matrix, Petsc, Vector};
 
+/// PETSc options of a preset, without the leading dash, for a system with the temperature field
+/// (`heat`) or without: with heat, the `fieldsplit` preset's Schur factorisation of (u, p) becomes
+/// a block Gauss-Seidel sweep over the three fields ([`THERMAL_FIELDSPLIT`]).
+pub fn preset_options_for(preset: &str, heat: bool) -> Vec<(&'static str, &'static str)> {
+    let mut options = preset_options(preset).to_vec();
+    if heat && preset == "fieldsplit" {
+        for &(k, v) in THERMAL_FIELDSPLIT {
+            match options.iter_mut().find(|(ok, _)| *ok == k) {
+                Some(entry) => entry.1 = v,
+                None => options.push((k, v)),
+            }
+        }
+        options.retain(|(k, _)| !k.starts_with("pc_fieldsplit_schur"));
+    }
+    options
+}
+
+/// The `fieldsplit` preset on the three fields (u, p, T) of a thermo-poroelastic system
+/// (DESIGN.md s.6): PCFIELDSPLIT's Schur factorisation takes two splits only, so the splits are
+/// swept multiplicatively, u then p then T (block Gauss-Seidel), each diagonal block taken from
+/// the preconditioning matrix: A_uu (CG + GAMG to a relative 1e-1, as for Biot), A_pp plus the
+/// lumped fixed-stress term (one GAMG V-cycle: this block-triangular sweep with the stabilised
+/// p block is the fixed-stress split used as a preconditioner), and A_TT (one GAMG V-cycle; the
+/// energy balance is a diffusion-advection operator, SUPG-stabilised).
+pub const THERMAL_FIELDSPLIT: &[(&str, &str)] = &[
+    ("pc_fieldsplit_type", "multiplicative"),
+    ("fieldsplit_T_ksp_type", "preonly"),
+    ("fieldsplit_T_pc_type", "gamg"),
+];
+
 /// PETSc options of a preset, without the leading dash.
 pub fn preset_options(preset: &str) -> &'static [(&'static str, &'static str)] {
     match preset {
@@ -60,18 +90,24 @@ pub fn preset_options(preset: &str) -> &'static [(&'static str, &'static str)] {
     }
 }
 
-/// Whether the options database asks for a Schur-complement field split whose Schur
-/// preconditioner is the p-p block of the preconditioning matrix
-/// (`-pc_fieldsplit_schur_precondition a11`, as the `fieldsplit` preset does): the Biot driver
-/// then assembles a preconditioning matrix apart from the Jacobian, with the fixed-stress term
-/// in that block ([`porofrac_physics::terms::FixedStress`]).
+/// Whether the options database asks for a field split that reads the p-p block of the
+/// preconditioning matrix: a Schur-complement split whose Schur preconditioner is that block
+/// (`-pc_fieldsplit_schur_precondition a11`, as the `fieldsplit` preset does), or a
+/// block-relaxation split (additive, multiplicative: [`THERMAL_FIELDSPLIT`]), whose diagonal
+/// blocks come from it. The Biot driver then assembles a preconditioning matrix apart from the
+/// Jacobian, with the fixed-stress term in that block
+/// ([`porofrac_physics::terms::FixedStress`]).
 pub fn schur_from_preconditioning_matrix() -> petsc::Result<bool> {
     let is = |name: &str, value: &str| -> petsc::Result<bool> {
         Ok(options::get_string(name)?.as_deref() == Some(value))
     };
+    let relaxation = is("-pc_fieldsplit_type", "multiplicative")?
+        || is("-pc_fieldsplit_type", "additive")?
+        || is("-pc_fieldsplit_type", "symmetric_multiplicative")?;
     Ok(is("-pc_type", "fieldsplit")?
-        && is("-pc_fieldsplit_type", "schur")?
-        && is("-pc_fieldsplit_schur_precondition", "a11")?)
+        && (relaxation
+            || is("-pc_fieldsplit_type", "schur")?
+                && is("-pc_fieldsplit_schur_precondition", "a11")?))
 }
 
 /// Newton for time-dependent problems that are linear (Biot without cracks): one full Newton step
@@ -101,12 +137,12 @@ pub const NONLINEAR_NEWTON: &[(&str, &str)] = &[
 /// command line (already in the database from PetscInitialize), which win.
 pub fn apply_options(
     model_defaults: &[(&str, &str)],
-    preset: &str,
+    preset: &[(&str, &str)],
     case_options: &[(String, Option<String>)],
 ) -> petsc::Result<()> {
     let defaults = model_defaults
         .iter()
-        .chain(preset_options(preset))
+        .chain(preset)
         .map(|(k, v)| (format!("-{k}"), Some(v.to_string())));
     let mut merged: Vec<(String, Option<String>)> = Vec::new();
     for (k, v) in defaults.chain(case_options.iter().cloned()) {
