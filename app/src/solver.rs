@@ -110,10 +110,19 @@ pub fn schur_from_preconditioning_matrix() -> petsc::Result<bool> {
                 && is("-pc_fieldsplit_schur_precondition", "a11")?))
 }
 
-/// Newton for time-dependent problems that are linear (Biot without cracks): one full Newton step
-/// solves them, so no line search.
-pub const LINEAR_NEWTON: &[(&str, &str)] =
-    &[("snes_type", "newtonls"), ("snes_linesearch_type", "basic")];
+/// Newton for time-dependent problems that are linear (Biot without cracks) or nearly so (the
+/// heat advected by the Darcy flux): one full Newton step solves them, so no line search; and
+/// always at least that one step. The absolute test on |F| (1e-12 of the largest initial
+/// residual, see the Biot driver) mixes the units of the rows: once a step change of temperature
+/// has set that scale (its energy rows are of order C dT h^2 / dt, W per node), the first residual
+/// of a later step, whose fluid-mass rows are volume rates of order 1e-8 m^3/s, may pass it, and
+/// SNES would keep the state of t_n: a heated bar's pore pressure then froze at 0.3 MPa instead of
+/// draining to 0.05 Pa (cases/thermoelastic-bar).
+pub const LINEAR_NEWTON: &[(&str, &str)] = &[
+    ("snes_type", "newtonls"),
+    ("snes_linesearch_type", "basic"),
+    ("snes_force_iteration", "true"),
+];
 
 /// SNES defaults of a nonlinear model (cohesive cracks with contact): Newton with a backtracking
 /// line search (the Biot driver retries a failed station with the critical-point one, then in

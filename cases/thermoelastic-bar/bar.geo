@@ -1,0 +1,23 @@
+// Bar 0 <= x <= L, 0 <= y <= w, 0 <= z <= w (m), unstructured tetrahedra of size h.
+DefineConstant[ L = 1.0 ];
+DefineConstant[ w = 0.1 ];
+DefineConstant[ h = 0.05 ];
+Point(1) = {0, 0, 0, h};
+Point(2) = {L, 0, 0, h};
+Point(3) = {L, w, 0, h};
+Point(4) = {0, w, 0, h};
+Line(1) = {1, 2};
+Line(2) = {2, 3};
+Line(3) = {3, 4};
+Line(4) = {4, 1};
+Curve Loop(1) = {1, 2, 3, 4};
+Plane Surface(1) = {1};
+out[] = Extrude {0, 0, w} { Surface{1}; };
+// out[0]: the face z = w, out[1]: the volume, out[2..5]: faces swept from lines 1..4.
+Physical Surface("z0") = {1};
+Physical Surface("z1") = {out[0]};
+Physical Surface("y0") = {out[2]};
+Physical Surface("x1") = {out[3]};
+Physical Surface("y1") = {out[4]};
+Physical Surface("x0") = {out[5]};
+Physical Volume("bar") = {out[1]};
