@@ -113,5 +113,8 @@ fn supg_removes_the_oscillations_of_advected_heat() {
     assert!(lo > -0.01 && hi < 1.01, "SUPG: [{lo}, {hi}]");
     let (lo, hi) = range(false);
     eprintln!("SUPG off: T in [{lo:.4}, {hi:.4}] of the range");
-    assert!(lo < -0.1 || hi > 1.1, "Galerkin did not oscillate: [{lo}, {hi}]");
+    assert!(
+        lo < -0.1 || hi > 1.1,
+        "Galerkin did not oscillate: [{lo}, {hi}]"
+    );
 }

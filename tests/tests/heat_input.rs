@@ -1,0 +1,115 @@
+//! Requirement (heat, issue 5): bad heat input (a negative conductivity or specific heat, a heat
+//! capacity of zero, a convection condition without its ambient temperature, heat keys without
+//! `[physics] heat = true`, heat without an initial temperature) is a clear message naming the
+//! file, line and key, and exit code 2, on every rank alike.
+
+use porofrac_tests::*;
+
+const CASE: &str = "heat-1d";
+
+#[test]
+fn negative_conductivity() {
+    assert_variant_input_error(
+        CASE,
+        &[(
+            "thermal_conductivity = \"2 W/(m K)\"",
+            "thermal_conductivity = \"-2 W/(m K)\"",
+        )],
+        &[
+            "case.toml:",
+            "[[material]] thermal_conductivity",
+            "expected a positive",
+        ],
+    );
+}
+
+#[test]
+fn negative_specific_heat() {
+    assert_variant_input_error(
+        CASE,
+        &[(
+            "solid_specific_heat = \"600 J/(kg K)\"",
+            "solid_specific_heat = \"-600 J/(kg K)\"",
+        )],
+        &[
+            "[[material]] solid_specific_heat",
+            "expected a non-negative",
+            "-600 J/(kg K)",
+        ],
+    );
+}
+
+#[test]
+fn zero_heat_capacity() {
+    assert_variant_input_error(
+        CASE,
+        &[
+            (
+                "solid_specific_heat = \"600 J/(kg K)\"",
+                "solid_specific_heat = 0.0",
+            ),
+            (
+                "fluid_specific_heat = \"4000 J/(kg K)\"",
+                "fluid_specific_heat = 0.0",
+            ),
+        ],
+        &["case.toml:", "effective heat capacity", "must be positive"],
+    );
+}
+
+#[test]
+fn missing_specific_heat() {
+    assert_variant_input_error(
+        CASE,
+        &[("fluid_specific_heat = \"4000 J/(kg K)\"", "")],
+        &[
+            "[[material]] fluid_specific_heat",
+            "required with [physics] heat = true",
+        ],
+    );
+}
+
+#[test]
+fn convection_without_ambient_temperature() {
+    assert_variant_input_error(
+        CASE,
+        &[(
+            "[[bc]]\ngroup = \"heated\"\ntype = \"temperature\"",
+            "[[bc]]\ngroup = \"top\"\ntype = \"convection\"\nvalue = \"25 W/(m^2 K)\"\n\n[[bc]]\ngroup = \"heated\"\ntype = \"temperature\"",
+        )],
+        &["[[bc]] ambient_temperature", "needs the ambient temperature T_inf"],
+    );
+}
+
+#[test]
+fn negative_film_coefficient() {
+    assert_variant_input_error(
+        CASE,
+        &[(
+            "[[bc]]\ngroup = \"heated\"\ntype = \"temperature\"",
+            "[[bc]]\ngroup = \"top\"\ntype = \"convection\"\nvalue = \"-25 W/(m^2 K)\"\nambient_temperature = \"10 degC\"\n\n[[bc]]\ngroup = \"heated\"\ntype = \"temperature\"",
+        )],
+        &["[[bc]] value", "expected a positive"],
+    );
+}
+
+#[test]
+fn heat_keys_need_the_heat_model() {
+    assert_variant_input_error(
+        CASE,
+        &[("heat = true", "")],
+        &[
+            "[[material]] thermal_conductivity",
+            "set [physics] heat = true",
+        ],
+    );
+}
+
+#[test]
+fn heat_needs_an_initial_temperature() {
+    assert_variant_input_error(
+        CASE,
+        &[("temperature = \"20 degC\"", "")],
+        &["[initial] temperature is required with [physics] heat = true"],
+    );
+}
