@@ -451,6 +451,7 @@ fn solve_step(
     let lip_fields = InterfaceFields {
         u: fe_fields[U],
         p: Some(fe_fields[P]),
+        t: fe_fields.get(T).copied(),
     };
     let crack_terms = model
         .cracks
@@ -1514,6 +1515,7 @@ fn visit_lips(
         let lip_fields = InterfaceFields {
             u: fields[U],
             p: Some(fields[P]),
+            t: fields.get(T).copied(),
         };
         visit_interface_points(&set, lip_fields, state, None, visit)
     })
@@ -1667,6 +1669,7 @@ impl MassBalance {
                 let lip_fields = InterfaceFields {
                     u: fields[U],
                     p: Some(fields[P]),
+                    t: fields.get(T).copied(),
                 };
                 let lips = sys.lips.set(mesh);
                 assemble_interface_residual(

@@ -124,6 +124,7 @@ pub fn run(
     let lip_fields = InterfaceFields {
         u: fields[0],
         p: None,
+        t: None,
     };
 
     // PETSc objects: matrix with exact preallocation, ghosted solution, residual.

@@ -14,6 +14,9 @@
 //!   apart);
 //! - the crack-channel mass balance `int N_p f0 + int dN_p/ds f1` on the pressure rows
 //!   (f0 in m/s, f1 in m^2/s: fluxes per unit crack area and along the crack),
+//! - with a temperature field (P1 on the same shared vertices), the channel's energy balance
+//!   `int N_T heat` on the temperature rows (W/m^2 per unit crack area): the heat stored in and
+//!   advected by the crack fluid, which exchanges with the lips through the shared nodes,
 //!
 //! with their derivatives for the Jacobian (see [`InterfaceJacobian`]).
 //!
@@ -102,6 +105,10 @@ pub struct InterfaceState {
     pub pressure: f64,
     /// dp/ds along t (Pa/m).
     pub dp_ds: f64,
+    /// Temperature (K); 0 without a temperature field.
+    pub temperature: f64,
+    /// dT/ds along t (K/m).
+    pub dt_ds: f64,
 }
 
 /// Everything an interface term sees at one quadrature point.
@@ -136,6 +143,8 @@ pub struct InterfaceResidual {
     pub f0: f64,
     /// Channel flux f1 along t (m^2/s), tested with the pressure derivative along t.
     pub f1: f64,
+    /// Channel energy balance (W/m^2), tested with the temperature basis.
+    pub heat: f64,
 }
 
 /// Derivatives of [`InterfaceResidual`] at a point with respect to the local jump
@@ -154,6 +163,16 @@ pub struct InterfaceJacobian {
     pub f1_jump: [f64; 2],
     /// d f1 / d(dp/ds) (m^3/(Pa s)).
     pub f1_grad: f64,
+    /// d f0 / dT (m/(K s)).
+    pub f0_t: f64,
+    /// d heat / d jump (W/m^3).
+    pub heat_jump: [f64; 2],
+    /// d heat / d(dp/ds) (W/(m Pa)).
+    pub heat_p_grad: f64,
+    /// d heat / dT (W/(m^2 K)).
+    pub heat_t: f64,
+    /// d heat / d(dT/ds) (W/(m K)).
+    pub heat_t_grad: f64,
 }
 
 /// One physical term on the interface (cohesive law, fluid pressure on the lips, channel
@@ -165,14 +184,16 @@ pub trait InterfaceTerm {
     fn jacobian(&self, p: &InterfacePoint, j: &mut InterfaceJacobian);
 }
 
-/// The fields of an interface assembly: the displacement and, if the model has one, the
-/// pressure (a [`Basis::Vertices`] scalar).
+/// The fields of an interface assembly: the displacement and, if the model has them, the
+/// pressure and the temperature ([`Basis::Vertices`] scalars).
 #[derive(Copy, Clone)]
 pub struct InterfaceFields<'a> {
     /// Displacement (vector, [`Basis::Geometry`]).
     pub u: Field<'a>,
     /// Pressure, if any.
     pub p: Option<Field<'a>>,
+    /// Temperature, if any.
+    pub t: Option<Field<'a>>,
 }
 
 /// Per-element evaluation: geometry, shape functions and the DOFs of both lips.
@@ -187,7 +208,7 @@ struct InterfaceEval<'a> {
     /// P1 values and reference derivatives at the points, nv per point.
     np: Vec<f64>,
     dnp: Vec<f64>,
-    /// element DOFs: u+ (nn * dim), u- (nn * dim), p (nv).
+    /// element DOFs: u+ (nn * dim), u- (nn * dim), p (nv), T (nv).
     dofs: Vec<usize>,
     values: Vec<f64>,
     previous: Vec<f64>,
@@ -243,6 +264,16 @@ impl<'a> InterfaceEval<'a> {
         self.set.kind.n_nodes() * self.dim()
     }
 
+    /// Where the temperature DOFs start in the element's DOF list.
+    fn t_offset(&self) -> usize {
+        let np = if self.fields.p.is_some() {
+            self.set.kind.n_vertices()
+        } else {
+            0
+        };
+        2 * self.n_u() + np
+    }
+
     /// Gathers the DOFs and values of element `face`.
     fn load<V: DofValues + ?Sized>(&mut self, face: usize, state: &V, tl: Option<&TimeLevel<'_>>) {
         let (nn, nv, dim) = (
@@ -252,8 +283,9 @@ impl<'a> InterfaceEval<'a> {
         );
         let nu = nn * dim;
         let np = if self.fields.p.is_some() { nv } else { 0 };
+        let nt = if self.fields.t.is_some() { nv } else { 0 };
         self.dofs.clear();
-        self.dofs.resize(2 * nu + np, 0);
+        self.dofs.resize(2 * nu + np + nt, 0);
         for side in 0..2 {
             let lip = self.set.lip(face, side);
             self.fields.u.dofs.cell_dofs(
@@ -266,7 +298,12 @@ impl<'a> InterfaceEval<'a> {
         if let Some(p) = self.fields.p {
             let lip = self.set.lip(face, 0);
             p.dofs
-                .cell_dofs(face, &lip[..nv], 1, &mut self.dofs[2 * nu..]);
+                .cell_dofs(face, &lip[..nv], 1, &mut self.dofs[2 * nu..2 * nu + np]);
+        }
+        if let Some(t) = self.fields.t {
+            let lip = self.set.lip(face, 0);
+            t.dofs
+                .cell_dofs(face, &lip[..nv], 1, &mut self.dofs[2 * nu + np..]);
         }
         self.values.resize(self.dofs.len(), 0.0);
         state.gather(&self.dofs, &mut self.values);
@@ -320,18 +357,30 @@ impl<'a> InterfaceEval<'a> {
                     jump[c] += n[a] * (v[a * dim + c] - v[nu + a * dim + c]);
                 }
             }
-            let (mut p, mut dp) = (0.0, 0.0);
-            if self.fields.p.is_some() {
+            // a vertex scalar's value and derivative along t, from offset `at`
+            let scalar = |at: usize| {
+                let (mut f, mut df) = (0.0, 0.0);
                 for b in 0..nv {
-                    p += self.np[q * nv + b] * v[2 * nu + b];
-                    dp += self.dnp[q * nv + b] * v[2 * nu + b] / len;
+                    f += self.np[q * nv + b] * v[at + b];
+                    df += self.dnp[q * nv + b] * v[at + b] / len;
                 }
-            }
+                (f, df)
+            };
+            let (p, dp) = match self.fields.p {
+                Some(_) => scalar(2 * nu),
+                None => (0.0, 0.0),
+            };
+            let (t, dt) = match self.fields.t {
+                Some(_) => scalar(self.t_offset()),
+                None => (0.0, 0.0),
+            };
             InterfaceState {
                 opening: dot(&jump, &normal),
                 slip: dot(&jump, &tangent),
                 pressure: p,
                 dp_ds: dp,
+                temperature: t,
+                dt_ds: dt,
             }
         };
         Ok(InterfacePoint {
@@ -355,7 +404,16 @@ fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
 fn check<E>(fields: &InterfaceFields<'_>) -> Result<(), AssemblyError<E>> {
     let mut all = vec![fields.u];
     all.extend(fields.p);
+    all.extend(fields.t);
     check_fields(&all)?;
+    if fields
+        .t
+        .is_some_and(|t| t.basis != Basis::Vertices || t.ncomp != 1)
+    {
+        return Err(AssemblyError::Setup(
+            "the interface temperature must be a scalar on the vertices".into(),
+        ));
+    }
     if fields.u.basis != Basis::Geometry || fields.u.ncomp != 2 {
         return Err(AssemblyError::Setup(
             "interface elements need a 2-component displacement on the geometry basis".into(),
@@ -436,6 +494,12 @@ where
                 for b in 0..nv {
                     re[2 * nu + b] +=
                         p.jxw * (ev.np[q * nv + b] * r.f0 + ev.dnp[q * nv + b] / len * r.f1);
+                }
+            }
+            if fields.t.is_some() {
+                let at = ev.t_offset();
+                for b in 0..nv {
+                    re[at + b] += p.jxw * ev.np[q * nv + b] * r.heat;
                 }
             }
         }
@@ -534,6 +598,35 @@ where
                         let (nb, db) = (ev.np[q * nv + b], ev.dnp[q * nv + b] / len);
                         ke[row * nd + col] += w * (na * j.f0_p * nb + da * j.f1_grad * db);
                     }
+                    if fields.t.is_some() {
+                        for b in 0..nv {
+                            let col = ev.t_offset() + b;
+                            ke[row * nd + col] += w * na * j.f0_t * ev.np[q * nv + b];
+                        }
+                    }
+                }
+            }
+            if fields.t.is_some() {
+                let at = ev.t_offset();
+                let hj = global(&p, j.heat_jump);
+                for a in 0..nv {
+                    let row = at + a;
+                    let na = ev.np[q * nv + a];
+                    for (sb, &ssb) in sign.iter().enumerate() {
+                        for b in 0..nn {
+                            for e in 0..dim {
+                                let col = sb * nu + b * dim + e;
+                                ke[row * nd + col] += ssb * w * na * hj[e] * n[b];
+                            }
+                        }
+                    }
+                    for b in 0..nv {
+                        let (nb, db) = (ev.np[q * nv + b], ev.dnp[q * nv + b] / len);
+                        if fields.p.is_some() {
+                            ke[row * nd + 2 * nu + b] += w * na * j.heat_p_grad * db;
+                        }
+                        ke[row * nd + at + b] += w * na * (j.heat_t * nb + j.heat_t_grad * db);
+                    }
                 }
             }
         }
@@ -623,6 +716,7 @@ mod tests {
             let fields = InterfaceFields {
                 u: Field::vector(2, &Interleaved),
                 p: Some(Field::vertex_scalar(&PDofs)),
+                t: None,
             };
             let r = |x: &Vec<f64>| {
                 let mut r = vec![0.0; 14];
@@ -681,6 +775,7 @@ mod tests {
             let fields = InterfaceFields {
                 u: Field::vector(2, &Interleaved),
                 p: None,
+                t: None,
             };
             let mut r = vec![0.0; 12];
             assemble_interface_residual(&set, fields, &Zero12, None, &[&Pressure], &mut r).unwrap();

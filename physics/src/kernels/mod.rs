@@ -19,8 +19,9 @@
 //! mass balance [`thermal_pressurization`].
 //!
 //! Crack (zero-thickness interface elements): [`cohesive`] (cohesive law, contact and
-//! friction in the interface's local frame) and [`crack_flow`] (cubic-law channel flow,
-//! storage and Carter leak-off per unit crack area).
+//! friction in the interface's local frame), [`crack_flow`] (cubic-law channel flow,
+//! storage and Carter leak-off per unit crack area) and [`crack_heat`] (heat stored in and
+//! advected by the channel's fluid, its thermal expansion).
 //!
 //! Index conventions (c, e: test and trial components; d, f: test and trial derivative
 //! directions): `f1[c][d]`, `g1[c][e][f]`, `g2[c][e][d]`, `g3[c][e][d][f]`.
@@ -29,6 +30,7 @@ pub mod biot_coupling;
 pub mod body_force;
 pub mod cohesive;
 pub mod crack_flow;
+pub mod crack_heat;
 pub mod darcy;
 pub mod elasticity;
 pub mod fixed_stress;

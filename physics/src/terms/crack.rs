@@ -5,7 +5,7 @@
 
 use crate::assembly::{InterfaceJacobian, InterfacePoint, InterfaceResidual, InterfaceTerm};
 use crate::kernels::cohesive::{response, CohesiveHistory};
-use crate::kernels::crack_flow;
+use crate::kernels::{crack_flow, crack_heat};
 use crate::materials::CohesiveLaw;
 
 /// The cohesive traction (and contact with friction when the lips close) of `law`, from the
@@ -190,6 +190,58 @@ impl InterfaceTerm for ChannelFlow {
     }
 }
 
+/// Heat stored in and advected by the channel's fluid (W/m^2 per unit crack area), with the
+/// channel flux of [`ChannelFlow`] ([`crate::kernels::crack_heat`]); and the fluid's thermal
+/// expansion in the channel mass balance. Needs the state at t_n (adds nothing in a stationary
+/// assembly) and a temperature field in the interface assembly.
+#[derive(Copy, Clone, Debug)]
+pub struct ChannelHeat {
+    /// Fluid heat capacity rho_w c_w (J/(m^3 K)).
+    pub fluid_heat_capacity: f64,
+    /// Volumetric thermal expansion of the fluid alpha_w (1/K).
+    pub fluid_expansion: f64,
+    /// The channel's flow law.
+    pub flow: ChannelFlow,
+}
+
+impl InterfaceTerm for ChannelHeat {
+    fn residual(&self, p: &InterfacePoint, r: &mut InterfaceResidual) {
+        let Some((prev, step)) = p.previous else {
+            return;
+        };
+        let (now, dt, theta) = (p.now, step.dt(), step.theta());
+        let rc = self.fluid_heat_capacity;
+        let c = crack_flow::conductivity(now.opening, self.flow.viscosity, self.flow.min_aperture);
+        let flux = -crack_flow::f1(c, theta, now.dp_ds, prev.dp_ds);
+        let dt_ds = theta * now.dt_ds + (1.0 - theta) * prev.dt_ds;
+        let (t, t_n, w) = (now.temperature, prev.temperature, now.opening);
+        r.heat +=
+            crack_heat::f0_storage(rc, w, t, t_n, dt) + crack_heat::f0_advection(rc, flux, dt_ds);
+        r.f0 += crack_heat::f0_expansion(self.fluid_expansion, w, t, t_n, dt);
+    }
+    fn jacobian(&self, p: &InterfacePoint, j: &mut InterfaceJacobian) {
+        let Some((prev, step)) = p.previous else {
+            return;
+        };
+        let (now, dt, theta) = (p.now, step.dt(), step.theta());
+        let (rc, aw) = (self.fluid_heat_capacity, self.fluid_expansion);
+        let (mu, w_min, w) = (self.flow.viscosity, self.flow.min_aperture, now.opening);
+        let c = crack_flow::conductivity(w, mu, w_min);
+        let dc = crack_flow::conductivity_dw(w, mu, w_min);
+        let flux = -crack_flow::f1(c, theta, now.dp_ds, prev.dp_ds);
+        let dflux_dw = -crack_flow::f1(dc, theta, now.dp_ds, prev.dp_ds);
+        let dt_ds = theta * now.dt_ds + (1.0 - theta) * prev.dt_ds;
+        let rate = (now.temperature - prev.temperature) / dt;
+        let wet = if w > 0.0 { 1.0 } else { 0.0 };
+        j.heat_jump[0] += rc * wet * rate + rc * dflux_dw * dt_ds;
+        j.heat_t += rc * w.max(0.0) / dt;
+        j.heat_t_grad += rc * flux * theta;
+        j.heat_p_grad += -rc * crack_flow::f1_dgrad(c, theta) * dt_ds;
+        j.f0_jump[0] += -aw * wet * rate;
+        j.f0_t += -aw * w.max(0.0) / dt;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -200,18 +252,19 @@ mod tests {
     use crate::fe::CellKind;
     use crate::materials::{CohesiveLaw, CohesiveParameters};
 
-    struct PDofs;
-    impl CellDofs for PDofs {
+    /// The vertex scalar of lip vertex n at DOF `first + n` (p: 12, T: 14).
+    struct VDofs(usize);
+    impl CellDofs for VDofs {
         fn cell_dofs(&self, _e: usize, nodes: &[usize], _nc: usize, dofs: &mut [usize]) {
             for (d, &n) in dofs.iter_mut().zip(nodes) {
-                *d = 12 + n;
+                *d = self.0 + n;
             }
         }
     }
 
     /// The crack terms together (cohesive softening, fluid on the lips, storage, cubic-law
-    /// flow, Carter leak-off partly wetted) on one tilted line3 element: the assembled Jacobian
-    /// is the derivative of the assembled residual.
+    /// flow, Carter leak-off partly wetted, the channel's heat) on one tilted line3 element, with
+    /// u, p and T: the assembled Jacobian is the derivative of the assembled residual.
     #[test]
     fn crack_terms_jacobian_matches_finite_differences() {
         let (a, b, m) = ([0.1, 0.2, 0.0], [0.7, 0.5, 0.0], [0.4, 0.35, 0.0]);
@@ -241,20 +294,31 @@ mod tests {
             t: 1.0,
             exposed: &[0.5],
         };
-        let terms: [&dyn InterfaceTerm; 5] = [&cohesive, &FluidOnLips, &storage, &flow, &leakoff];
+        let heat = ChannelHeat {
+            fluid_heat_capacity: 4.2e6,
+            fluid_expansion: 2.1e-4,
+            flow,
+        };
+        let terms: [&dyn InterfaceTerm; 6] =
+            [&cohesive, &FluidOnLips, &storage, &flow, &leakoff, &heat];
         // openings of 2e-5 .. 6e-5 m (softening branch: d_c = 2e-4 m), along the normal
         let l = (0.45f64).sqrt();
         let n = [-0.3 / l, 0.6 / l];
-        let mut state = vec![0.0; 14];
+        const N: usize = 16;
+        let mut state = vec![0.0; N];
         for (k, w) in [2e-5, 6e-5, 4e-5].iter().enumerate() {
             state[2 * k] = w * n[0] + 1e-6;
             state[2 * k + 1] = w * n[1];
         }
         state[12] = 2e6;
         state[13] = 1.5e6;
-        let mut prev = vec![0.0; 14];
+        state[14] = 330.0;
+        state[15] = 310.0;
+        let mut prev = vec![0.0; N];
         prev[12] = 1e6;
         prev[13] = 1e6;
+        prev[14] = 335.0;
+        prev[15] = 320.0;
         let tl = || {
             Some(TimeLevel::new(
                 &prev,
@@ -269,29 +333,36 @@ mod tests {
             faces: &[0],
             quadrature: InterfaceQuadrature::NewtonCotes,
         };
+        let (pdofs, tdofs) = (VDofs(12), VDofs(14));
         let fields = InterfaceFields {
             u: Field::vector(2, &Interleaved),
-            p: Some(Field::vertex_scalar(&PDofs)),
+            p: Some(Field::vertex_scalar(&pdofs)),
+            t: Some(Field::vertex_scalar(&tdofs)),
         };
         let r = |x: &Vec<f64>| {
-            let mut r = vec![0.0; 14];
+            let mut r = vec![0.0; N];
             assemble_interface_residual(&set, fields, x, tl(), &terms, &mut r).unwrap();
             r
         };
-        let mut k = DenseMatrix::zeros(14, 14);
+        let mut k = DenseMatrix::zeros(N, N);
         assemble_interface_jacobian(&set, fields, &state, tl(), &terms, &mut k).unwrap();
-        for col in 0..14 {
-            // steps small against the openings (1e-10 m of >= 2e-5 m: no branch change) and
-            // the pressures (1 Pa of 1e6 Pa); central differences of smooth branches leave
-            // truncation ~ h^2 |R'''| far below 1e-6 of each row's largest entry
-            let h = if col < 12 { 1e-10 } else { 1.0 };
+        for col in 0..N {
+            // steps small against the openings (1e-10 m of >= 2e-5 m: no branch change), the
+            // pressures (1 Pa of 1e6 Pa) and temperatures (1e-3 K); central differences of
+            // smooth branches leave truncation ~ h^2 |R'''| far below 1e-6 of each row's
+            // largest entry
+            let h = match col {
+                0..12 => 1e-10,
+                12 | 13 => 1.0,
+                _ => 1e-3,
+            };
             let (mut xp, mut xm) = (state.clone(), state.clone());
             xp[col] += h;
             xm[col] -= h;
             let (rp, rm) = (r(&xp), r(&xm));
-            for row in 0..14 {
+            for row in 0..N {
                 let fd = (rp[row] - rm[row]) / (2.0 * h);
-                let scale = (0..14).map(|c| k.get(row, c).abs()).fold(0.0, f64::max);
+                let scale = (0..N).map(|c| k.get(row, c).abs()).fold(0.0, f64::max);
                 assert!(
                     (fd - k.get(row, col)).abs() <= 1e-6 * scale,
                     "row {row} col {col}: fd {fd:e} analytic {:e}",

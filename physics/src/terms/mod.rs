@@ -74,7 +74,8 @@ mod traction;
 pub use biot_coupling::BiotCoupling;
 pub use body_force::BodyForce;
 pub use crack::{
-    CarterLeakOff, ChannelFlow, ChannelStorage, CohesiveTraction, FluidOnLips, LipPressure,
+    CarterLeakOff, ChannelFlow, ChannelHeat, ChannelStorage, CohesiveTraction, FluidOnLips,
+    LipPressure,
 };
 pub use darcy::Darcy;
 pub use elasticity::{cell_stress, Elasticity};

@@ -1,0 +1,41 @@
+//! Heat carried by the fluid in the crack channel (DESIGN.md section 3), per unit crack area,
+//! in the advective form of the energy balance: the channel's fluid (aperture w, heat capacity
+//! rho_w c_w) stores heat, rho_w c_w w_+ (T - T_n)/dt, and carries it along the crack with the
+//! channel's volumetric flux Q = -C (theta dp/ds + (1 - theta) dp_n/ds) (m^2/s, the cubic-law
+//! flux of [`super::crack_flow`]): rho_w c_w Q dT_theta/ds (W/m^2). The channel fluid is at the
+//! temperature of the lips (the crack shares the temperature nodes), so the exchange with the
+//! lips is the rock's own conduction. The fluid's thermal expansion adds -alpha_w w_+ (T - T_n)/dt
+//! (m/s) to the channel mass balance. w_+ = max(w, 0): interpenetrating lips hold no fluid.
+
+/// Heat stored per unit crack area (W/m^2): rho_c_w max(w, 0) (T - T_n)/dt for the fluid heat
+/// capacity `rho_c_w` (J/(m^3 K)), opening `w` (m), temperatures `t`, `t_n` (K), step `dt` (s).
+pub fn f0_storage(rho_c_w: f64, w: f64, t: f64, t_n: f64, dt: f64) -> f64 {
+    rho_c_w * w.max(0.0) * (t - t_n) / dt
+}
+
+/// Heat advected per unit crack area (W/m^2): rho_c_w Q dT/ds for the flux `flux` = Q (m^2/s)
+/// and the along-crack temperature gradient `dt_ds` (K/m, theta-weighted).
+pub fn f0_advection(rho_c_w: f64, flux: f64, dt_ds: f64) -> f64 {
+    rho_c_w * flux * dt_ds
+}
+
+/// The fluid's thermal expansion in the channel mass balance (m/s):
+/// -alpha_w max(w, 0) (T - T_n)/dt for the volumetric expansion `alpha_w` (1/K).
+pub fn f0_expansion(alpha_w: f64, w: f64, t: f64, t_n: f64, dt: f64) -> f64 {
+    -alpha_w * w.max(0.0) * (t - t_n) / dt
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cold_fluid_flowing_down_a_warming_crack_takes_heat() {
+        // Flow along +s (Q > 0) with T rising along +s: the fluid arriving is colder, the point
+        // loses heat to it (a positive residual, like a storage rate of cooling).
+        assert!(f0_advection(4.2e6, 1e-4, 50.0) > 0.0);
+        assert_eq!(f0_storage(4e6, -1e-4, 300.0, 290.0, 1.0), 0.0);
+        assert!((f0_storage(4e6, 1e-3, 300.0, 290.0, 2.0) - 2e4).abs() < 1e-9);
+        assert!((f0_expansion(2e-4, 1e-3, 300.0, 290.0, 2.0) + 1e-6).abs() < 1e-18);
+    }
+}
