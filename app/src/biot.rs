@@ -530,27 +530,7 @@ fn solve_step(
     }
     let step_terms = step_terms;
     // The heat injected fluid brings (sources with a temperature) and point heat sources.
-    let injected: Vec<(crate::heat::InjectedHeat<'_>, &[usize])> = match &model.heat {
-        Some(hm) => model
-            .sources
-            .iter()
-            .zip(source_t_dofs.iter())
-            .filter(|(s, _)| disc.cell_part[s.cell] == rank)
-            .filter_map(|(s, d)| {
-                let temperature = s.temperature?;
-                Some((
-                    crate::heat::InjectedHeat {
-                        at: &s.located,
-                        fluid_heat_capacity: hm.thermal[s.cell].fluid_heat_capacity(),
-                        rate: s.rate * s.function.eval(t_theta),
-                        temperature,
-                    },
-                    d.as_slice(),
-                ))
-            })
-            .collect(),
-        None => Vec::new(),
-    };
+    let injected = injected_heat(model, disc, source_t_dofs, t_theta);
     let heat_points = model.heat.map_or(&[][..], |hm| hm.sources);
     for bc in &case.fluid_bcs {
         if let FluidBcKind::FluidFlux(q) = bc.kind {
@@ -825,6 +805,37 @@ fn solve_step(
     })
 }
 
+/// The heat brought by each of this rank's point injections of fluid with a temperature, at
+/// t_{n+theta} = `t_theta` (s), with the temperature DOFs of its cell (empty without heat).
+fn injected_heat<'a>(
+    model: &'a Model<'_>,
+    disc: &Discretization,
+    source_t_dofs: &'a [Vec<usize>],
+    t_theta: f64,
+) -> Vec<(crate::heat::InjectedHeat<'a>, &'a [usize])> {
+    let Some(hm) = &model.heat else {
+        return Vec::new();
+    };
+    model
+        .sources
+        .iter()
+        .zip(source_t_dofs)
+        .filter(|(s, _)| disc.cell_part[s.cell] == disc.rank)
+        .filter_map(|(s, d)| {
+            let temperature = s.temperature?;
+            Some((
+                crate::heat::InjectedHeat {
+                    at: &s.located,
+                    fluid_heat_capacity: hm.thermal[s.cell].fluid_heat_capacity(),
+                    rate: s.rate * s.function.eval(t_theta),
+                    temperature,
+                },
+                d.as_slice(),
+            ))
+        })
+        .collect()
+}
+
 /// Pseudo-transient continuation (Kelley & Keyes 1998, "Psi-tc") of a station whose Newton
 /// solve failed, at the same t and dt: from `start`, pseudo-time steps solve
 /// F(x) + c |diag J| (x - x_k) = 0 by one damped Newton step each. The damped dynamics carries a
@@ -977,7 +988,7 @@ pub fn run(
             materials[0].describe().replace('\n', "\n  ")
         );
     }
-    let cracks = agree(world, CrackModel::new(case, &mesh, &materials[0], h_min))?;
+    let mut cracks = agree(world, CrackModel::new(case, &mesh, &materials[0], h_min))?;
     if let Some(w) = cracks.as_ref().and_then(|c| c.warning.as_ref()) {
         if rank == 0 {
             eprintln!("porofrac: warning: {w}");
@@ -1047,6 +1058,9 @@ pub fn run(
         println!("porofrac: {}", thermal[0].describe());
     }
     let t0 = case.initial.temperature.unwrap_or(0.0);
+    if let (Some(cm), Some(first)) = (cracks.as_mut(), thermal.first()) {
+        cm.heat = Some((first.fluid_heat_capacity(), first.fluid_expansion()));
+    }
     let th = |c: usize| thermal[c];
     let heat_storage = HeatStorage::new(th);
     let conduction = HeatConduction::new(th);
@@ -1185,6 +1199,7 @@ pub fn run(
     let mut last = SolverReport::default();
     let mut residual_scale = 0.0f64;
     let mut balance = MassBalance::default();
+    let mut energy = EnergyBalance::default();
     let mut splits_per_step: Vec<usize> = Vec::new();
     let mut capped_stations = 0usize;
     let mut t_prev = 0.0;
@@ -1232,7 +1247,7 @@ pub fn run(
                         history: &history,
                         exposed: &exposed,
                     },
-                    want_unconstrained: need_residual || cracks.is_some(),
+                    want_unconstrained: need_residual || cracks.is_some() || case.physics.heat,
                 };
                 let (attempt, newton, krylov) =
                     solve_station(&station, &mut sys, &mut residual_scale, |line| {
@@ -1367,8 +1382,25 @@ pub fn run(
                 }
                 continue;
             }
-            // The station is accepted: the cohesive history moves on.
+            // The station is accepted: the energy balance and the cohesive history move on.
             let state = sys.state()?;
+            if model.heat.is_some() {
+                let prev = LocalValues::new(&prev_x, &sys.ghosts)?;
+                energy.step(
+                    world,
+                    &model,
+                    &sys,
+                    &state,
+                    &prev,
+                    level,
+                    t,
+                    Faces {
+                        history: &history,
+                        exposed: &exposed,
+                    },
+                    attempt.unconstrained.as_deref(),
+                )?;
+            }
             if let Some(cm) = &cracks {
                 let prev = LocalValues::new(&prev_x, &sys.ghosts)?;
                 update_history(&sys, cm, &state, &mut history)?;
@@ -1472,6 +1504,10 @@ pub fn run(
         errors: None,
         crack: None,
         fracture,
+        heat: model
+            .heat
+            .is_some()
+            .then(|| serde_json::json!({ "energy_balance": energy.report() })),
         timings: vec![("time_loop".to_string(), start.elapsed().as_secs_f64())],
     })
 }
@@ -1758,6 +1794,259 @@ impl MassBalance {
             "leaked": self.leaked,
             "imbalance_max_rel": self.per_step.iter().copied().fold(0.0, f64::max),
             "imbalance_rel_per_step": self.per_step,
+        })
+    }
+}
+
+/// A vector sink summing only the rows `rows` marks (by global DOF).
+struct RowSum<'a> {
+    rows: &'a [bool],
+    total: f64,
+}
+
+impl porofrac_physics::assembly::VectorSink for RowSum<'_> {
+    type Error = std::convert::Infallible;
+    fn add(&mut self, rows: &[usize], vals: &[f64]) -> Result<(), Self::Error> {
+        for (&r, v) in rows.iter().zip(vals) {
+            if self.rows[r] {
+                self.total += v;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The energy balance of a run with heat (J, per unit thickness in 2D), step by step, in the
+/// advective form of the energy balance that porofrac solves (DESIGN.md s.3): the heat brought
+/// in (injected fluid, rho_w c_w Q (T_in - T) at the injection point, and heat sources) equals
+/// the heat stored in the rock (C (T - T_n)), the heat given up by the fluid flowing through the
+/// rock (rho_w c_w q . grad T) and along the crack (with the heat stored in the crack fluid),
+/// and the heat leaving through the boundaries: conducted out through the fixed-temperature ones
+/// (the unconstrained residual of their rows) and through the heat_flux and convection ones.
+/// Conduction and SUPG move heat between nodes and add nothing to the total (the gradients of
+/// the P1 basis sum to zero). Each part is integrated on its own; their sum matches the heat
+/// brought in up to the residual the Newton solve leaves on the free rows.
+///
+/// It also keeps the enthalpy balance relative to the initial temperature T0, the conservation
+/// law the advective form comes from: the enthalpy injected, rho_w c_w Q (T_in - T0) dt summed
+/// with the heat sources, equals the heat content of the rock, int C (T - T0), plus that of the
+/// crack fluid, int rho_w c_w w (T - T0) over the crack, plus what left through the boundaries.
+/// The discrete advective form conserves it up to the discretisation error (the fluid stored in
+/// the matrix, with its enthalpy, is left out: it is negligible in an impermeable rock).
+#[derive(Default)]
+struct EnergyBalance {
+    injected: f64,
+    stored: f64,
+    advected: f64,
+    crack: f64,
+    boundary_flux: f64,
+    conducted_out: f64,
+    /// |imbalance| / |heat brought in| after each step.
+    per_step: Vec<f64>,
+    /// Enthalpy injected relative to T0 (J).
+    enthalpy_in: f64,
+    /// The latest heat contents relative to T0 of the rock and of the crack fluid (J).
+    content: [f64; 2],
+    /// |enthalpy imbalance| / |enthalpy injected| after each step.
+    enthalpy_per_step: Vec<f64>,
+}
+
+/// A state with its temperature DOFs replaced by T0 (the reference of the heat contents).
+struct AtT0<'a> {
+    state: &'a LocalValues,
+    t_rows: &'a [bool],
+    t0: f64,
+}
+
+impl DofValues for AtT0<'_> {
+    fn value(&self, dof: usize) -> f64 {
+        if self.t_rows[dof] {
+            self.t0
+        } else {
+            self.state.value(dof)
+        }
+    }
+}
+
+impl EnergyBalance {
+    #[allow(clippy::too_many_arguments)]
+    fn step(
+        &mut self,
+        world: &SimpleCommunicator,
+        model: &Model<'_>,
+        sys: &System,
+        state: &LocalValues,
+        prev: &LocalValues,
+        level: TimeStep,
+        t: f64,
+        faces: Faces<'_>,
+        unconstrained: Option<&[f64]>,
+    ) -> Result<(), Fatal> {
+        let Some(hm) = &model.heat else {
+            return Ok(());
+        };
+        let (case, disc) = (model.case, &sys.disc);
+        let (mesh, dofs, rank) = (&disc.mesh, &disc.dofs, disc.rank);
+        let dt = level.dt();
+        let t_theta = t - (1.0 - level.theta()) * dt;
+        let mut t_rows = vec![false; dofs.n_global()];
+        for n in 0..mesh.coords.len() {
+            if let Some(d) = dofs.dof(T, n, 0) {
+                t_rows[d] = true;
+            }
+        }
+        let sum = || RowSum {
+            rows: &t_rows,
+            total: 0.0,
+        };
+        // Heat brought in: the injections (on the rank owning the source's cell) and sources;
+        // and the enthalpy injected relative to T0.
+        let injections = injected_heat(model, disc, &sys.source_t_dofs, t_theta);
+        let mut injected: f64 = injections
+            .iter()
+            .map(|(h, td)| -h.residual(td, state).iter().sum::<f64>())
+            .sum();
+        let mut enthalpy: f64 = injections
+            .iter()
+            .map(|(h, _)| h.fluid_heat_capacity * h.rate.max(0.0) * (h.temperature - hm.t0))
+            .sum();
+        let mut sources = 0.0;
+        for (s, _) in hm.sources.iter().zip(&sys.heat_source_dofs) {
+            if disc.cell_part[s.cell] == rank {
+                sources += s.rate * s.function.eval(t_theta);
+            }
+        }
+        if rank == 0 {
+            sources += hm
+                .group_sources
+                .iter()
+                .map(|g| g.rate * g.function.eval(t_theta))
+                .sum::<f64>();
+        }
+        injected += sources;
+        enthalpy += sources;
+        // The heat contents relative to T0: int C (T - T0) as the storage term over a unit
+        // step from the state at T0, and the crack fluid's at the lip points.
+        let reference = AtT0 {
+            state,
+            t_rows: &t_rows,
+            t0: hm.t0,
+        };
+        let unit = TimeStep::backward_euler(1.0).map_err(Fatal::runtime)?;
+        let mut rock = sum();
+        let mut fluid = 0.0;
+        with_fields(sys, model.dim, |fields, set| {
+            let storage = HeatStorage::new(|c| hm.thermal[c]);
+            let at_t0 = Some(TimeLevel::new(&reference, unit));
+            assemble_residual(set, fields, state, at_t0, &[&storage], &mut rock)
+                .map_err(Fatal::runtime)
+        })?;
+        if let Some((rc, _)) = model.cracks.and_then(|c| c.heat) {
+            visit_lips(sys, model.dim, state, |p| {
+                fluid += p.jxw * rc * p.now.opening.max(0.0) * (p.now.temperature - hm.t0);
+            })?;
+        }
+        let tl = || Some(TimeLevel::new(prev, level));
+        let (mut stored, mut advected, mut crack, mut flux) = (sum(), sum(), sum(), sum());
+        let facets = MeshEntities::facets(mesh);
+        with_fields(sys, model.dim, |fields, set| -> Result<(), Fatal> {
+            let storage = HeatStorage::new(|c| hm.thermal[c]);
+            assemble_residual(set, fields, state, tl(), &[&storage], &mut stored)
+                .map_err(Fatal::runtime)?;
+            let advection = HeatAdvection::new(|c| hm.thermal[c], gravity(case));
+            assemble_residual(set, fields, state, tl(), &[&advection], &mut advected)
+                .map_err(Fatal::runtime)?;
+            if let Some(cm) = model.cracks {
+                let terms = cm.terms(t, faces.history, faces.exposed);
+                let lip_fields = InterfaceFields {
+                    u: fields[U],
+                    p: Some(fields[P]),
+                    t: fields.get(T).copied(),
+                };
+                let lips = sys.lips.set(mesh);
+                let heat: Vec<&dyn InterfaceTerm> = terms.heat_terms();
+                assemble_interface_residual(&lips, lip_fields, state, tl(), &heat, &mut crack)
+                    .map_err(Fatal::runtime)?;
+            }
+            // (heat spread over facet groups is counted as brought in, not as a flux)
+            let loads = crate::heat::thermal_loads(case, disc, t_theta, (U, P, T));
+            for (mine, term) in &loads {
+                let fset = FacetSet {
+                    coords: &mesh.coords,
+                    topology: &facets,
+                    facets: mine,
+                };
+                assemble_boundary_residual(&fset, fields, state, &[term.as_ref()], &mut flux)
+                    .map_err(Fatal::runtime)?;
+            }
+            Ok(())
+        })?;
+        // Conducted out through the fixed-temperature boundaries: minus what their rows would
+        // need to balance.
+        let mut conducted = 0.0;
+        if let Some(r) = unconstrained {
+            let start = dofs.owned_range(rank).start;
+            let t_owned = dofs.field_owned_range(T, rank);
+            let (fixed, _) = constraints(case, disc, t);
+            conducted = fixed
+                .iter()
+                .filter(|d| t_owned.contains(d))
+                .map(|&d| -r[d - start])
+                .sum::<f64>();
+        }
+        let local = [
+            injected * dt,
+            stored.total * dt,
+            advected.total * dt,
+            crack.total * dt,
+            flux.total * dt,
+            conducted * dt,
+            enthalpy * dt,
+            rock.total,
+            fluid,
+        ];
+        let mut total = [0.0; 9];
+        world.all_reduce_into(&local[..], &mut total[..], SystemOperation::sum());
+        self.enthalpy_in += total[6];
+        self.content = [total[7], total[8]];
+        self.injected += total[0];
+        self.stored += total[1];
+        self.advected += total[2];
+        self.crack += total[3];
+        self.boundary_flux += total[4];
+        self.conducted_out += total[5];
+        let out =
+            self.stored + self.advected + self.crack + self.boundary_flux + self.conducted_out;
+        self.per_step.push(if self.injected != 0.0 {
+            (self.injected - out).abs() / self.injected.abs()
+        } else {
+            (self.injected - out).abs()
+        });
+        let held = self.content[0] + self.content[1] + self.boundary_flux + self.conducted_out;
+        self.enthalpy_per_step.push(if self.enthalpy_in != 0.0 {
+            (self.enthalpy_in - held).abs() / self.enthalpy_in.abs()
+        } else {
+            (self.enthalpy_in - held).abs()
+        });
+        Ok(())
+    }
+
+    fn report(&self) -> serde_json::Value {
+        serde_json::json!({
+            "injected": self.injected,
+            "stored": self.stored,
+            "advected": self.advected,
+            "crack": self.crack,
+            "boundary_flux": self.boundary_flux,
+            "conducted_out": self.conducted_out,
+            "imbalance_max_rel": self.per_step.iter().copied().fold(0.0, f64::max),
+            "imbalance_rel_per_step": self.per_step,
+            "enthalpy": {
+                "injected": self.enthalpy_in,
+                "rock": self.content[0],
+                "crack_fluid": self.content[1],
+                "imbalance_rel_per_step": self.enthalpy_per_step,
+            },
         })
     }
 }

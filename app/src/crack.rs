@@ -12,7 +12,7 @@ use porofrac_physics::kernels::cohesive::CohesiveHistory;
 use porofrac_physics::kernels::Tensor;
 use porofrac_physics::materials::{CohesiveLaw, CohesiveParameters, Poroelastic};
 use porofrac_physics::terms::{
-    CarterLeakOff, ChannelFlow, ChannelStorage, CohesiveTraction, FluidOnLips,
+    CarterLeakOff, ChannelFlow, ChannelHeat, ChannelStorage, CohesiveTraction, FluidOnLips,
 };
 use std::collections::BTreeSet;
 
@@ -139,6 +139,9 @@ pub struct CrackModel {
     pub max_resolves: usize,
     /// A warning for the run log when the cohesive process zone is under-resolved.
     pub warning: Option<String>,
+    /// With heat: the fluid's heat capacity rho_w c_w (J/(m^3 K)) and volumetric thermal
+    /// expansion alpha_w (1/K) in the channel.
+    pub heat: Option<(f64, f64)>,
 }
 
 /// The interface terms of a [`CrackModel`] at one time station.
@@ -147,15 +150,24 @@ pub struct CrackTerms<'a> {
     storage: ChannelStorage,
     flow: ChannelFlow,
     leakoff: Option<CarterLeakOff<'a>>,
+    heat: Option<ChannelHeat>,
 }
 
 impl CrackTerms<'_> {
+    /// The channel's heat term alone (none without heat), for the energy balance.
+    pub fn heat_terms(&self) -> Vec<&dyn InterfaceTerm> {
+        self.heat.iter().map(|h| h as &dyn InterfaceTerm).collect()
+    }
+
     /// The terms, for the interface assembly.
     pub fn list(&self) -> Vec<&dyn InterfaceTerm> {
         let mut terms: Vec<&dyn InterfaceTerm> =
             vec![&self.cohesive, &FluidOnLips, &self.storage, &self.flow];
         if let Some(l) = &self.leakoff {
             terms.push(l);
+        }
+        if let Some(h) = &self.heat {
+            terms.push(h);
         }
         terms
     }
@@ -271,6 +283,7 @@ impl CrackModel {
         }
         Ok(Some(CrackModel {
             warning,
+            heat: None,
             strength: f.tensile_strength,
             fluid_modulus: material.fluid_modulus(),
             viscosity: material.viscosity(),
@@ -291,16 +304,22 @@ impl CrackModel {
         history: &'a [CohesiveHistory],
         exposed: &'a [f64],
     ) -> CrackTerms<'a> {
+        let flow = ChannelFlow {
+            viscosity: self.viscosity,
+            min_aperture: self.min_aperture,
+        };
         CrackTerms {
             leakoff: self.leakoff_term(t, exposed),
             cohesive: CohesiveTraction::new(&self.law, history),
             storage: ChannelStorage {
                 fluid_modulus: self.fluid_modulus,
             },
-            flow: ChannelFlow {
-                viscosity: self.viscosity,
-                min_aperture: self.min_aperture,
-            },
+            flow,
+            heat: self.heat.map(|(rc, aw)| ChannelHeat {
+                fluid_heat_capacity: rc,
+                fluid_expansion: aw,
+                flow,
+            }),
         }
     }
 

@@ -321,6 +321,7 @@ pub fn run(
         errors,
         crack,
         fracture: None,
+        heat: None,
         timings: timer.0,
     })
 }

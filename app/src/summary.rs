@@ -99,6 +99,8 @@ pub struct Report {
     pub crack: Option<CrackReport>,
     /// Crack growth of a poroelastic run: splits per step, the fluid volume balance.
     pub fracture: Option<serde_json::Value>,
+    /// The energy balance of a run with heat.
+    pub heat: Option<serde_json::Value>,
     /// Wall time per phase on this rank, s.
     pub timings: Vec<(String, f64)>,
 }
@@ -119,6 +121,8 @@ struct Summary<'a> {
     crack: &'a Option<CrackReport>,
     #[serde(skip_serializing_if = "Option::is_none")]
     fracture: &'a Option<serde_json::Value>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    heat: &'a Option<serde_json::Value>,
     /// Wall time per phase, the maximum over ranks, s.
     wall_time_s: serde_json::Map<String, serde_json::Value>,
 }
@@ -152,6 +156,7 @@ pub fn write(
             errors: &report.errors,
             crack: &report.crack,
             fracture: &report.fracture,
+            heat: &report.heat,
             wall_time_s,
         };
         let path = out_dir.join("summary.json");
