@@ -200,7 +200,7 @@ struct Model<'a> {
     p_scale: f64,
 }
 
-/// What the energy balance adds to a [`Model`].
+/// What `[physics] heat = true` adds to a [`Model`].
 #[derive(Copy, Clone)]
 struct HeatModel<'a> {
     /// The thermal material of each cell.
@@ -528,7 +528,6 @@ fn solve_step(
         step_terms.push(s);
         jacobian_terms.push(s);
     }
-    let step_terms = step_terms;
     // The heat injected fluid brings (sources with a temperature) and point heat sources.
     let injected = injected_heat(model, disc, source_t_dofs, t_theta);
     let heat_points = model.heat.map_or(&[][..], |hm| hm.sources);
@@ -1076,7 +1075,10 @@ pub fn run(
             &pressurization,
         ]);
     }
-    let supg_sizes = crate::heat::cell_sizes(&mesh);
+    let supg_sizes = match case.physics.heat && case.physics.supg {
+        true => crate::heat::cell_sizes(&mesh),
+        false => Vec::new(),
+    };
     let fixed_stress = FixedStress::new(mat);
     let model = Model {
         case,

@@ -14,6 +14,10 @@
 //! model = "elasticity"       # "elasticity" (one static solve) or "biot" (u-p, stepped in time)
 //! plane = "strain"           # 2D only: "strain" (the default and, for now, the only choice)
 //! gravity = [0.0, -9.81]     # optional, m/s^2
+//! heat = true                # model biot: the temperature T with its energy balance, the thermal
+//!                            # strain and pressurization (default false)
+//! supg = true                # heat: SUPG stabilisation of heat advected by the Darcy flux
+//!                            # (default true)
 //! [[material]]
 //! group = "solid"            # physical group of the region ("*" or omitted: all cells)
 //! youngs_modulus = "24 GPa"  # E, Pa; or shear_modulus = "10 GPa" (G, Pa; E = 2 G (1 + nu))
@@ -28,6 +32,13 @@
 //! fluid_viscosity = "1 mPa s"     # mu_w, Pa s, > 0
 //! solid_density = "2650 kg/m^3"   # rho_s, kg/m^3, default 0
 //! fluid_density = "1000 kg/m^3"   # rho_w, kg/m^3, default 0
+//! # heat = true only, and required there but for the expansions:
+//! thermal_conductivity = "2 W/(m K)"  # lambda of the saturated rock, W/(m K), > 0: one value or
+//!                            # one per mesh dimension (tensor diagonal)
+//! solid_specific_heat = "800 J/(kg K)"    # c_s, >= 0
+//! fluid_specific_heat = "4186 J/(kg K)"   # c_w, >= 0; (1 - n) rho_s c_s + n rho_w c_w > 0
+//! solid_thermal_expansion = "3e-5 1/K"    # alpha_s, volumetric, 1/K (default 0)
+//! fluid_thermal_expansion = "2.1e-4 1/K"  # alpha_w, volumetric, 1/K (default 0)
 //! [[bc]]
 //! group = "x0"
 //! type = "displacement"      # ux, uy, uz (m), at least one
@@ -53,10 +64,29 @@
 //! group = "left"
 //! type = "fluid_flux"        # value: outward normal Darcy flux, m/s
 //! value = "1e-7 m/s"
+//! [[bc]]                     # heat only:
+//! group = "top"
+//! type = "temperature"       # value: temperature, K or degC; a function f blends from the
+//! value = "80 degC"          # initial temperature: T = T0 + f(t) (value - T0). Any group.
+//! [[bc]]
+//! group = "left"
+//! type = "heat_flux"         # value: outward normal heat flux, W/m^2 (< 0 heats)
+//! value = "-50 W/m^2"
+//! [[bc]]
+//! group = "right"
+//! type = "convection"        # value: film coefficient h, W/(m^2 K), > 0 (a function multiplies
+//! value = "25 W/(m^2 K)"     # it): outward flux h (T - T_inf)
+//! ambient_temperature = "10 degC"  # T_inf, required
+//! [[heat_source]]            # heat only: heat production
+//! point = [0.0, 0.0]         # m; or group = "heater" (the power is the total over the group)
+//! power = "100 W"            # W (in 2D per unit thickness, W/m); < 0 extracts
+//! function = { type = "step", at = 0 }  # optional, as for [[bc]]
 //! [[source]]                 # model biot: fluid injection
 //! point = [0.0, 0.0]         # m; or group = "well" (the rate is the total over the group)
 //! rate = "1e-4 m^3/s"        # < 0 extracts; in 2D per unit thickness (m^3/s per m out of plane)
 //! function = { type = "step", at = 0 }  # optional, as for [[bc]]
+//! temperature = "20 degC"    # heat only: the injected fluid's temperature (default: the rock's
+//!                            # where it enters); it brings rho_w c_w Q (T_in - T) (W)
 //! [initial]                  # model biot, optional
 //! pore_pressure = "1 MPa"    # p0, Pa (default 0)
 //! pore_pressure_gradient = "10 kPa/m"  # Pa/m along -y (default 0): p = p0 + gradient (y_ref - y)
@@ -66,6 +96,7 @@
 //! stress_gradient = ["-12 kPa/m", "-24 kPa/m", "-12 kPa/m"]  # Pa/m, same layout (default 0):
 //!                            # sigma0 = stress + stress_gradient (y_ref - y); the gradients need
 //!                            # [physics] gravity along -y, if gravity is given
+//! temperature = "120 degC"   # heat: uniform initial and stress-free temperature, required
 //! [fracture]                 # optional: cohesive cracks (interface elements on facets)
 //! cracks = ["notch"]         # facet groups split at the start (default none)
 //! paths = ["path"]           # facet groups cracks may grow along (default: every interior facet)
@@ -88,7 +119,8 @@
 //! output_times = ["1 h", "2 h"]  # also write at these times, in (0, t_end], increasing
 //! [[probe]]                  # optional, any model: a history.csv column
 //! name = "p_centre"          # unique; letters, digits, '_', '-'
-//! field = "pressure"         # "pressure" (biot only), "displacement_x", "displacement_y",
+//! field = "pressure"         # "pressure" (biot only), "temperature" (heat only),
+//!                            # "displacement_x", "displacement_y",
 //!                            # "displacement_z", or "reaction_x", "reaction_y", "reaction_z"
 //! point = [0.5, 0.5]         # m: the value there; or group = "top" with kind = "average" (the
 //!                            # average over the group's facets or cells; "average" is the default)
@@ -1859,13 +1891,13 @@ const EXACT_KINDS: [&str; 3] = ["lame", "self_weight", "sneddon"];
 const FUNCTION_TYPES: [&str; 4] = ["constant", "ramp", "step", "table"];
 const PROBE_FIELDS: [&str; 8] = [
     "pressure",
-    "temperature",
     "displacement_x",
     "displacement_y",
     "displacement_z",
     "reaction_x",
     "reaction_y",
     "reaction_z",
+    "temperature",
 ];
 const PROBE_KINDS: [&str; 1] = ["average"];
 /// history.csv columns a probe must not shadow (DESIGN.md s.7); `crack_length_*` too.
@@ -3337,9 +3369,9 @@ impl Doc<'_> {
             const FIELD: &str = "[[probe]] field";
             let field = match self.choice(&p.field, FIELD, "probe field", &PROBE_FIELDS)? {
                 0 => ProbeField::Pressure,
-                1 => ProbeField::Temperature,
-                i @ 2..=4 => ProbeField::Displacement(i - 2),
-                i => ProbeField::Reaction(i - 5),
+                i @ 1..=3 => ProbeField::Displacement(i - 1),
+                i @ 4..=6 => ProbeField::Reaction(i - 4),
+                _ => ProbeField::Temperature,
             };
             if field == ProbeField::Temperature && !heat {
                 return Err(self.err(

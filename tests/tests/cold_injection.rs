@@ -1,0 +1,93 @@
+//! Requirement (heat, issue 5): cold water injected into a hydraulic fracture in hot rock
+//! (cases/cold-injection-2d) opens the crack further than the same injection at the rock's
+//! temperature (the cooled, contracting rock around the crack), its splits following the same
+//! course within one element (the crack is not longer here: see the case's README), and the
+//! energy balance of the
+//! run closes: per step, the heat brought in equals the heat stored in the rock plus that taken up
+//! by the fluid flowing along the crack plus what the fixed-temperature boundary conducts out, to
+//! the Newton tolerance; the enthalpy balance relative to T0 (the conservation law of the
+//! advective form) to its discretisation error.
+
+use porofrac_tests::*;
+
+/// The case over its first 40 s, with the injected water at `temperature`.
+fn run(temperature: &str) -> CaseRun {
+    let source = format!("temperature = \"{temperature}\"\n\n# Process");
+    run_case(
+        "cold-injection-2d",
+        &[
+            ("t_end = \"100 s\"", "t_end = \"40 s\""),
+            ("temperature = \"20 degC\"\n\n# Process", source.as_str()),
+        ],
+        2,
+        &["--quiet"],
+    )
+}
+
+#[test]
+fn cold_injection_opens_the_crack_further() {
+    let (cold, warm) = (run("20 degC"), run("120 degC"));
+    let (hc, hw) = (History::read(&cold.out), History::read(&warm.out));
+    let (wc, ww) = (hc.column("mouth_opening"), hw.column("mouth_opening"));
+    let (lc, lw) = (hc.column("crack_length"), hw.column("crack_length"));
+    let (oc, ow) = (hc.column("open_length_0"), hw.column("open_length_0"));
+    let tm = hc.column("T_mouth");
+    for (k, t) in hc.column("time").iter().enumerate() {
+        eprintln!(
+            "t = {t} s: mouth opening {:.4e} / {:.4e} m (+{:.1} %), split length {:.4} / {:.4} m, open length {:.4} / {:.4} m, T at the mouth {:.1} K",
+            wc[k],
+            ww[k],
+            100.0 * (wc[k] / ww[k] - 1.0),
+            lc[k],
+            lw[k],
+            oc[k],
+            ow[k],
+            tm[k]
+        );
+        // The cooled rock opens the crack at the mouth at every step.
+        assert!(
+            wc[k] > ww[k],
+            "t = {t}: mouth opening {} vs {}",
+            wc[k],
+            ww[k]
+        );
+        // The splits follow the same course within one element per wing (2 cm): the cold front
+        // stays near the wellbore here, and the crack is not longer (see the case's README).
+        assert!(
+            (lc[k] - lw[k]).abs() <= 2.0 * 0.02 + 1e-6,
+            "t = {t}: split length {} vs {}",
+            lc[k],
+            lw[k]
+        );
+    }
+    // By 40 s more than 5 % wider (measured +1.9 % at 2 s, +8.9 % at 40 s).
+    let gain = wc.last().unwrap() / ww.last().unwrap() - 1.0;
+    assert!(gain > 0.05, "mouth opening {gain} wider at the end");
+    // The mouth is cooled by tens of kelvin, the reference stays at 120 degC.
+    assert!(*tm.last().unwrap() < 393.15 - 20.0);
+    for (name, run) in [("cold", &cold), ("warm", &warm)] {
+        let e = &run.summary["heat"]["energy_balance"];
+        let per_step = e["imbalance_max_rel"].as_f64().unwrap();
+        let enthalpy: Vec<f64> = e["enthalpy"]["imbalance_rel_per_step"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        eprintln!(
+            "{name}: energy imbalance {per_step:.2e}, enthalpy imbalance {:.2e} (first step) to {:.2e} (last)",
+            enthalpy[0],
+            enthalpy.last().unwrap()
+        );
+        if name == "cold" {
+            // Newton stops at 1e-12 of the load scale: the per-step sum is exact to about 1e-9.
+            assert!(per_step < 1e-6, "energy balance {per_step}");
+            // The advective form conserves enthalpy to its discretisation error, 0.6 % after the
+            // first step and falling (0.1 % at 40 s).
+            assert!(
+                *enthalpy.last().unwrap() < 3e-3,
+                "enthalpy balance {enthalpy:?}"
+            );
+        }
+    }
+}
