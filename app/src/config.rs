@@ -901,10 +901,17 @@ impl Case {
                 .map(|m| &m.loc)
                 .chain(self.bcs.iter().map(|b| &b.loc))
                 .chain(self.fluid_bcs.iter().map(|b| &b.loc))
-                .chain(self.sources.iter().filter_map(|s| match &s.at {
-                    SourceAt::Group(_) => Some(&s.loc),
-                    SourceAt::Point(_) => None,
-                }))
+                .chain(self.thermal_bcs.iter().map(|b| &b.loc))
+                .chain(
+                    self.sources
+                        .iter()
+                        .map(|s| (&s.at, &s.loc))
+                        .chain(self.heat_sources.iter().map(|s| (&s.at, &s.loc)))
+                        .filter_map(|(at, loc)| match at {
+                            SourceAt::Group(_) => Some(loc),
+                            SourceAt::Point(_) => None,
+                        }),
+                )
                 .chain(
                     self.probes
                         .iter()
