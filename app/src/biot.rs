@@ -566,14 +566,9 @@ fn solve_step(
             .map_err(|x| e(&x));
         }
         for (mine, term) in &loads {
-            let fset = FacetSet {
-                coords: &mesh.coords,
-                topology: &facets,
-                facets: mine,
-            };
             if result.is_ok() {
                 result = assemble_boundary_residual(
-                    &fset,
+                    &facet_set(mesh, &facets, mine),
                     &fe_fields,
                     &state,
                     &[term.as_ref()],
@@ -686,14 +681,9 @@ fn solve_step(
             )
             .map_err(|x| e(&x));
             for (mine, term) in &loads {
-                let fset = FacetSet {
-                    coords: &mesh.coords,
-                    topology: &facets,
-                    facets: mine,
-                };
                 if result.is_ok() {
                     result = assemble_boundary_jacobian(
-                        &fset,
+                        &facet_set(mesh, &facets, mine),
                         &fe_fields,
                         &state,
                         &[term.as_ref()],
@@ -833,6 +823,19 @@ fn injected_heat<'a>(
             ))
         })
         .collect()
+}
+
+/// The facets `mine` of `mesh` (seen through `topology`) for a boundary assembly.
+fn facet_set<'a>(
+    mesh: &'a Mesh,
+    topology: &'a MeshEntities<'a>,
+    mine: &'a [usize],
+) -> FacetSet<'a> {
+    FacetSet {
+        coords: &mesh.coords,
+        topology,
+        facets: mine,
+    }
 }
 
 /// Pseudo-transient continuation (Kelley & Keyes 1998, "Psi-tc") of a station whose Newton
@@ -1736,11 +1739,7 @@ impl MassBalance {
                     let q = q * bc.function.eval(t_theta);
                     let term = FluidFlux::new(move |_, _| q);
                     let mine = owned_facets(&sys.disc, &bc.group);
-                    let fset = FacetSet {
-                        coords: &mesh.coords,
-                        topology: &facets,
-                        facets: &mine,
-                    };
+                    let fset = facet_set(mesh, &facets, &mine);
                     assemble_boundary_residual(&fset, fields, state, &[&term], &mut flux)
                         .map_err(Fatal::runtime)?;
                 }
@@ -1973,11 +1972,7 @@ impl EnergyBalance {
             // (heat spread over facet groups is counted as brought in, not as a flux)
             let loads = crate::heat::thermal_loads(case, disc, t_theta, (U, P, T));
             for (mine, term) in &loads {
-                let fset = FacetSet {
-                    coords: &mesh.coords,
-                    topology: &facets,
-                    facets: mine,
-                };
+                let fset = facet_set(mesh, &facets, mine);
                 assemble_boundary_residual(&fset, fields, state, &[term.as_ref()], &mut flux)
                     .map_err(Fatal::runtime)?;
             }

@@ -2094,6 +2094,41 @@ impl Doc<'_> {
         }
     }
 
+    /// A tensor diagonal given as one value (isotropic) or one per mesh dimension: each value
+    /// read by `value`, the missing ones copied from the first; and how many were given. `what`
+    /// names the quantity and its unit for the message on a wrong count.
+    fn diagonal(
+        &self,
+        k: &Spanned<BcValue>,
+        key: &str,
+        what: &str,
+        value: impl Fn(&Spanned<Quantity>) -> Result<f64, InputError>,
+    ) -> Result<([f64; 3], usize), InputError> {
+        let values: Vec<Spanned<Quantity>> = match k.get_ref() {
+            BcValue::Scalar(q) => vec![Spanned::new(k.span(), q.clone())],
+            BcValue::Vector(qs) => qs.clone(),
+        };
+        if values.is_empty() || values.len() > 3 {
+            return Err(self.err(
+                &k.span(),
+                key,
+                format!(
+                    "expected one {what} or one per mesh dimension (the diagonal of the tensor), \
+                     got {} values",
+                    values.len()
+                ),
+            ));
+        }
+        let mut out = [0.0; 3];
+        for (i, q) in values.iter().enumerate() {
+            out[i] = value(q)?;
+        }
+        for i in values.len()..3 {
+            out[i] = out[0];
+        }
+        Ok((out, values.len()))
+    }
+
     fn non_empty(&self, s: &Spanned<String>, key: &str) -> Result<String, InputError> {
         if s.get_ref().trim().is_empty() {
             Err(self.err(&s.span(), key, "expected a non-empty string"))
@@ -2601,23 +2636,7 @@ impl Doc<'_> {
                  with one value per mesh dimension)",
             ));
         };
-        let values: Vec<Spanned<Quantity>> = match k.get_ref() {
-            BcValue::Scalar(q) => vec![Spanned::new(k.span(), q.clone())],
-            BcValue::Vector(qs) => qs.clone(),
-        };
-        if values.is_empty() || values.len() > 3 {
-            return Err(self.err(
-                &k.span(),
-                PERM,
-                format!(
-                    "expected one permeability (m^2) or one per mesh dimension (the diagonal of \
-                     the tensor), got {} values",
-                    values.len()
-                ),
-            ));
-        }
-        let mut permeability = [0.0; 3];
-        for (i, q) in values.iter().enumerate() {
+        let (permeability, components) = self.diagonal(k, PERM, "permeability (m^2)", |q| {
             let v = self.quantity(q, units::PERMEABILITY, PERM)?;
             if v <= 0.0 {
                 return Err(self.err(
@@ -2629,11 +2648,8 @@ impl Doc<'_> {
                     ),
                 ));
             }
-            permeability[i] = v;
-        }
-        for i in values.len()..3 {
-            permeability[i] = permeability[0];
-        }
+            Ok(v)
+        })?;
 
         let mu_q = required(&m.fluid_viscosity, "fluid_viscosity", "mu_w, Pa s")?;
         let fluid_viscosity =
@@ -2647,7 +2663,7 @@ impl Doc<'_> {
             fluid_bulk_modulus,
             porosity: n,
             permeability,
-            permeability_components: values.len(),
+            permeability_components: components,
             fluid_viscosity,
             solid_density: density(&m.solid_density, "[[material]] solid_density")?,
             fluid_density: density(&m.fluid_density, "[[material]] fluid_density")?,

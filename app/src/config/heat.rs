@@ -4,8 +4,8 @@
 //! `[[source]] temperature` and the `temperature` probe where their tables are.
 
 use super::{
-    units, BcValue, Doc, InputError, Loc, Place, Quantity, QuantityList, RawFunction, RawMaterial,
-    SourceAt, Spanned, TimeFunction,
+    units, Doc, InputError, Loc, Place, Quantity, QuantityList, RawFunction, RawMaterial, SourceAt,
+    Spanned, TimeFunction,
 };
 use crate::config::Physics;
 use serde::Deserialize;
@@ -133,27 +133,10 @@ impl Doc<'_> {
                  tensor with one value per mesh dimension)",
             ));
         };
-        let values: Vec<Spanned<Quantity>> = match k.get_ref() {
-            BcValue::Scalar(q) => vec![Spanned::new(k.span(), q.clone())],
-            BcValue::Vector(qs) => qs.clone(),
-        };
-        if values.is_empty() || values.len() > 3 {
-            return Err(self.err(
-                &k.span(),
-                LAMBDA,
-                format!(
-                    "expected one conductivity (W/(m K)) or one per mesh dimension, got {} values",
-                    values.len()
-                ),
-            ));
-        }
-        let mut conductivity = [0.0; 3];
-        for (i, q) in values.iter().enumerate() {
-            conductivity[i] = self.positive(q, units::THERMAL_CONDUCTIVITY, LAMBDA)?;
-        }
-        for i in values.len()..3 {
-            conductivity[i] = conductivity[0];
-        }
+        let (conductivity, components) =
+            self.diagonal(k, LAMBDA, "conductivity (W/(m K))", |q| {
+                self.positive(q, units::THERMAL_CONDUCTIVITY, LAMBDA)
+            })?;
         let specific_heat = |q: &Option<Spanned<Quantity>>, key: &str| {
             let key = format!("[[material]] {key}");
             match q {
@@ -171,7 +154,7 @@ impl Doc<'_> {
         };
         Ok(Some(ThermalMaterial {
             conductivity,
-            conductivity_components: values.len(),
+            conductivity_components: components,
             solid_specific_heat: specific_heat(&m.solid_specific_heat, "solid_specific_heat")?,
             fluid_specific_heat: specific_heat(&m.fluid_specific_heat, "fluid_specific_heat")?,
             solid_expansion: expansion(&m.solid_thermal_expansion, "solid_thermal_expansion")?,
