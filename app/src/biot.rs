@@ -1646,6 +1646,40 @@ impl porofrac_physics::assembly::VectorSink for Sum {
     }
 }
 
+/// |input - accounted| relative to |input| (absolute when nothing came in).
+fn imbalance(input: f64, accounted: f64) -> f64 {
+    let gap = (input - accounted).abs();
+    if input != 0.0 {
+        gap / input.abs()
+    } else {
+        gap
+    }
+}
+
+/// What the constraints on field `field` take out of the body at `t` (s): minus the sum of the
+/// unconstrained residual `r` (this rank's owned entries) over this rank's constrained rows of
+/// that field (a drained boundary's outflow on the pressure rows, the heat conducted out through
+/// a fixed-temperature boundary on the temperature rows).
+fn taken_by_constraints(
+    case: &Case,
+    disc: &Discretization,
+    field: usize,
+    t: f64,
+    r: &[f64],
+) -> f64 {
+    let (dofs, rank) = (&disc.dofs, disc.rank);
+    let (start, rows) = (
+        dofs.owned_range(rank).start,
+        dofs.field_owned_range(field, rank),
+    );
+    let (fixed, _) = constraints(case, disc, t);
+    -fixed
+        .iter()
+        .filter(|d| rows.contains(d))
+        .map(|&d| r[d - start])
+        .sum::<f64>()
+}
+
 /// The fluid volume balance of a run with cracks (m^3, per unit thickness in 2D), step by step:
 /// injected = stored in the crack + stored in the matrix + out through fluid_flux boundaries +
 /// out through drained (pore_pressure) boundaries + leaked off by the Carter term. Each part is
@@ -1747,20 +1781,7 @@ impl MassBalance {
             Ok(())
         })?;
         // The drained boundaries: what the constrained pressure rows would need to balance.
-        let mut drained = 0.0;
-        if let Some(r) = unconstrained {
-            let (dofs, rank) = (&sys.disc.dofs, sys.disc.rank);
-            let (start, p_rows) = (
-                dofs.owned_range(rank).start,
-                dofs.field_owned_range(P, rank),
-            );
-            let (fixed, _) = constraints(case, &sys.disc, t);
-            drained = -fixed
-                .iter()
-                .filter(|d| p_rows.contains(d))
-                .map(|&d| r[d - start])
-                .sum::<f64>();
-        }
+        let drained = unconstrained.map_or(0.0, |r| taken_by_constraints(case, &sys.disc, P, t, r));
         let local = [
             matrix.0 * dt,
             crack.0 * dt,
@@ -1777,11 +1798,7 @@ impl MassBalance {
         self.drained += sum[3];
         self.leaked += sum[4];
         let stored = self.crack + self.matrix + self.boundary_flux + self.drained + self.leaked;
-        self.per_step.push(if self.injected != 0.0 {
-            (self.injected - stored).abs() / self.injected.abs()
-        } else {
-            (self.injected - stored).abs()
-        });
+        self.per_step.push(imbalance(self.injected, stored));
         Ok(())
     }
 
@@ -1980,17 +1997,7 @@ impl EnergyBalance {
         })?;
         // Conducted out through the fixed-temperature boundaries: minus what their rows would
         // need to balance.
-        let mut conducted = 0.0;
-        if let Some(r) = unconstrained {
-            let start = dofs.owned_range(rank).start;
-            let t_owned = dofs.field_owned_range(T, rank);
-            let (fixed, _) = constraints(case, disc, t);
-            conducted = fixed
-                .iter()
-                .filter(|d| t_owned.contains(d))
-                .map(|&d| -r[d - start])
-                .sum::<f64>();
-        }
+        let conducted = unconstrained.map_or(0.0, |r| taken_by_constraints(case, disc, T, t, r));
         let local = [
             injected * dt,
             stored.total * dt,
@@ -2014,17 +2021,10 @@ impl EnergyBalance {
         self.conducted_out += total[5];
         let out =
             self.stored + self.advected + self.crack + self.boundary_flux + self.conducted_out;
-        self.per_step.push(if self.injected != 0.0 {
-            (self.injected - out).abs() / self.injected.abs()
-        } else {
-            (self.injected - out).abs()
-        });
+        self.per_step.push(imbalance(self.injected, out));
         let held = self.content[0] + self.content[1] + self.boundary_flux + self.conducted_out;
-        self.enthalpy_per_step.push(if self.enthalpy_in != 0.0 {
-            (self.enthalpy_in - held).abs() / self.enthalpy_in.abs()
-        } else {
-            (self.enthalpy_in - held).abs()
-        });
+        self.enthalpy_per_step
+            .push(imbalance(self.enthalpy_in, held));
         Ok(())
     }
 
