@@ -14,8 +14,8 @@ use porofrac_physics::assembly::{
 };
 use porofrac_physics::fe::CellKind;
 use porofrac_physics::materials::{
-    isotropic_tensor, Biot, Elastic, Permeability, Poroelastic, PoroelasticParameters, Thermal,
-    ThermalParameters,
+    isotropic_tensor, Biot, Elastic, FluidLaw, Permeability, Poroelastic, PoroelasticParameters,
+    Table, Thermal, ThermalParameters,
 };
 use porofrac_physics::terms::{
     cell_heat_flux, cell_thermal_stress, BiotCoupling, Convection, Darcy, Elasticity,
@@ -110,7 +110,11 @@ impl Layout {
 /// (h / scale)^2 = (1e2 Pa / 1e6 Pa)^2 = 1e-8 relative (measured: 2e-8 to 4e-8 on the (T, p)
 /// block, 1e-12 on (T, T)): 1e-6 leaves a margin of 25, while a missing or wrong coupling is
 /// an O(1) error.
-fn check_thm_jacobian(mesh: &Mesh, theta: f64) {
+///
+/// With a fluid law (`fluid`: mu_w(T), rho_w(T)) the p rows depend on T through
+/// mu_ref / mu_w(T), which is not polynomial: the truncation error is of order
+/// (h / (mu / mu'))^2 = (1e-2 K / 40 K)^2 ~ 1e-7 relative, so the p rows get 1e-6 too.
+fn check_thm_jacobian(mesh: &Mesh, theta: f64, fluid: Option<&FluidLaw>) {
     let lay = Layout::new(mesh);
     let (dim, n) = (lay.dim, lay.n());
     let ids = mesh.cell_ids();
@@ -127,11 +131,26 @@ fn check_thm_jacobian(mesh: &Mesh, theta: f64) {
     let coupling = BiotCoupling::new(poro);
     let storage = Storage::new(poro);
     let strain_rate = StrainRate::new(poro);
-    let darcy = Darcy::new(poro, GRAVITY);
     let heat_storage = HeatStorage::new(thermal);
     let conduction = HeatConduction::new(thermal);
-    let advection = HeatAdvection::new(thermal, GRAVITY);
-    let supg = Supg::new(thermal, |c| 0.3 + 0.1 * (c % 3) as f64, source, GRAVITY);
+    let size = |c: usize| 0.3 + 0.1 * (c % 3) as f64;
+    // The terms the fluid law changes, without and with it.
+    let (darcy, advection, supg) = (
+        Darcy::new(poro, GRAVITY),
+        HeatAdvection::new(thermal, GRAVITY),
+        Supg::new(thermal, size, source, GRAVITY),
+    );
+    let law = |_c: usize, t: f64| fluid.expect("with a fluid law").at(t);
+    let (darcy_t, advection_t, supg_t) = (
+        Darcy::new(poro, GRAVITY).with_fluid(2, law),
+        HeatAdvection::new(thermal, GRAVITY).with_fluid(law),
+        Supg::new(thermal, size, source, GRAVITY).with_fluid(law),
+    );
+    let (darcy, advection, supg): (&dyn VolumeTerm, &dyn VolumeTerm, &dyn VolumeTerm) =
+        match fluid {
+            None => (&darcy, &advection, &supg),
+            Some(_) => (&darcy_t, &advection_t, &supg_t),
+        };
     let heat_source = HeatSource::new(source);
     let thermal_strain = ThermalStrain::new(thermal, T0);
     let pressurization = ThermalPressurization::new(thermal);
@@ -140,11 +159,11 @@ fn check_thm_jacobian(mesh: &Mesh, theta: f64) {
         &coupling,
         &storage,
         &strain_rate,
-        &darcy,
+        darcy,
         &heat_storage,
         &conduction,
-        &advection,
-        &supg,
+        advection,
+        supg,
         &heat_source,
         &thermal_strain,
         &pressurization,
@@ -180,7 +199,7 @@ fn check_thm_jacobian(mesh: &Mesh, theta: f64) {
         }
     }
     let names = ["u", "p", "T"];
-    let tol = [1e-8, 1e-8, 1e-6];
+    let tol = [1e-8, if fluid.is_some() { 1e-6 } else { 1e-8 }, 1e-6];
     for a in 0..3 {
         for b in 0..3 {
             let (err, big) = stats[a][b];
@@ -206,7 +225,25 @@ fn check_thm_jacobian(mesh: &Mesh, theta: f64) {
 fn thm_jacobian_matches_finite_differences_tri6() {
     let mesh = square(2, CellKind::Tri6, true);
     for theta in [1.0, 0.5] {
-        check_thm_jacobian(&mesh, theta);
+        check_thm_jacobian(&mesh, theta, None);
+    }
+}
+
+/// Water-like tables over the test's temperatures (T0 to T0 + 10 K, inside one segment of
+/// each: no kink under the finite differences): the viscosity falls 2.5 times over 40 K and
+/// the density by 12 kg/m^3.
+fn water() -> FluidLaw {
+    let mu = Table::new("viscosity", vec![(280.0, 1.5e-3), (320.0, 0.6e-3)]).unwrap();
+    let rho = Table::new("density", vec![(280.0, 1002.0), (320.0, 990.0)]).unwrap();
+    FluidLaw::new(1e-3, 1000.0, Some(mu), Some(rho))
+}
+
+#[test]
+fn thm_jacobian_with_fluid_tables_matches_finite_differences() {
+    let law = water();
+    for theta in [1.0, 0.5] {
+        check_thm_jacobian(&square(2, CellKind::Tri6, true), theta, Some(&law));
+        check_thm_jacobian(&cube(1, CellKind::Tet10, true), theta, Some(&law));
     }
 }
 
@@ -214,7 +251,7 @@ fn thm_jacobian_matches_finite_differences_tri6() {
 fn thm_jacobian_matches_finite_differences_tet10() {
     let mesh = cube(1, CellKind::Tet10, true);
     for theta in [1.0, 0.5] {
-        check_thm_jacobian(&mesh, theta);
+        check_thm_jacobian(&mesh, theta, None);
     }
 }
 

@@ -165,6 +165,8 @@ pub struct InterfaceJacobian {
     pub f1_grad: f64,
     /// d f0 / dT (m/(K s)).
     pub f0_t: f64,
+    /// d f1 / dT (m^2/(K s)).
+    pub f1_t: f64,
     /// d heat / d jump (W/m^3).
     pub heat_jump: [f64; 2],
     /// d heat / d(dp/ds) (W/(m Pa)).
@@ -601,7 +603,7 @@ where
                     if fields.t.is_some() {
                         for b in 0..nv {
                             let col = ev.t_offset() + b;
-                            ke[row * nd + col] += w * na * j.f0_t * ev.np[q * nv + b];
+                            ke[row * nd + col] += w * (na * j.f0_t + da * j.f1_t) * ev.np[q * nv + b];
                         }
                     }
                 }

@@ -45,6 +45,30 @@ pub fn g3_pp(dim: usize, mobility: &Tensor, theta: f64) -> Tensor {
     g
 }
 
+/// `g2[d] = d f1_p[d] / dT` (m/(s K)) when the mobility `mobility` and the density `rho_w`
+/// depend on the temperature, with derivatives `d_mobility` (m^2/(Pa s K)) and `d_rho_w`
+/// (kg/(m^3 K)): (d mobility/dT) . drive - mobility . (d rho_w/dT) g.
+#[allow(clippy::too_many_arguments)]
+pub fn g2_pt(
+    dim: usize,
+    mobility: &Tensor,
+    d_mobility: &Tensor,
+    theta: f64,
+    grad_p: &Vector,
+    grad_p_n: &Vector,
+    rho_w: f64,
+    d_rho_w: f64,
+    g: &Vector,
+) -> Vector {
+    let mut out = f1_p(dim, d_mobility, theta, grad_p, grad_p_n, rho_w, g);
+    for d in 0..dim {
+        for e in 0..dim {
+            out[d] -= mobility[d][e] * d_rho_w * g[e];
+        }
+    }
+    out
+}
+
 /// Darcy velocity q = -(k/mu_w) (grad p - rho_w g) (m/s), for post-processing.
 pub fn velocity(dim: usize, mobility: &Tensor, grad_p: &Vector, rho_w: f64, g: &Vector) -> Vector {
     let f = f1_p(dim, mobility, 1.0, grad_p, grad_p, rho_w, g);
@@ -84,6 +108,28 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    #[test]
+    fn g2_is_the_temperature_derivative_of_f1() {
+        // mobility(T) = MOB (1 + 0.02 (T - 300)), rho_w(T) = 1000 - 0.4 (T - 300): f1 is
+        // quadratic in T, so central differences are exact up to rounding (~1e-16 |f1| / h
+        // with |f1| ~ 1e-7, h = 1 K: 1e-23) against entries ~ 1e-9: tolerance 1e-9 relative.
+        let (gp, gpn) = ([1.5e4, -2e4, 7e3], [1e4, 3e3, -5e3]);
+        let at = |t: f64| -> Vector {
+            let s = 1.0 + 0.02 * (t - 300.0);
+            let mob = MOB.map(|r| r.map(|v| v * s));
+            f1_p(3, &mob, 0.5, &gp, &gpn, 1000.0 - 0.4 * (t - 300.0), &G)
+        };
+        let t = 320.0;
+        let s = 1.0 + 0.02 * (t - 300.0);
+        let (mob, dmob) = (MOB.map(|r| r.map(|v| v * s)), MOB.map(|r| r.map(|v| v * 0.02)));
+        let g2 = g2_pt(3, &mob, &dmob, 0.5, &gp, &gpn, 1000.0 - 0.4 * 20.0, -0.4, &G);
+        let (a, b) = (at(t + 1.0), at(t - 1.0));
+        for d in 0..3 {
+            let fd = (a[d] - b[d]) / 2.0;
+            assert!((fd - g2[d]).abs() < 1e-9 * g2[d].abs().max(1e-12), "[{d}]: {fd} vs {}", g2[d]);
         }
     }
 

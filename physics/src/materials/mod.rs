@@ -2,11 +2,13 @@
 
 mod cohesive;
 mod elastic;
+mod fluid;
 mod poroelastic;
 mod thermal;
 
 pub use cohesive::{CohesiveLaw, CohesiveParameters, DEFAULT_INITIAL_OPENING_RATIO};
 pub use elastic::Elastic;
+pub use fluid::{FluidLaw, FluidState, Table};
 pub use poroelastic::{Biot, Permeability, Poroelastic, PoroelasticParameters};
 pub use thermal::{isotropic_tensor, Thermal, ThermalParameters};
 
@@ -102,6 +104,14 @@ pub enum MaterialError {
     /// Fluid viscosity not positive.
     #[error("fluid viscosity mu_w must be positive and finite, got mu_w = {0} Pa s")]
     Viscosity(f64),
+    /// A property table (e.g. the viscosity as a function of temperature) that is not usable.
+    #[error("{name} table: {reason}")]
+    Table {
+        /// Which property.
+        name: &'static str,
+        /// What is wrong with it.
+        reason: String,
+    },
     /// A negative or non-finite density.
     #[error("{name} must be non-negative and finite, got {value} kg/m^3")]
     Density {

@@ -6,7 +6,7 @@
 use crate::assembly::{InterfaceJacobian, InterfacePoint, InterfaceResidual, InterfaceTerm};
 use crate::kernels::cohesive::{response, CohesiveHistory};
 use crate::kernels::{crack_flow, crack_heat};
-use crate::materials::CohesiveLaw;
+use crate::materials::{CohesiveLaw, FluidLaw};
 
 /// The cohesive traction (and contact with friction when the lips close) of `law`, from the
 /// history of the last accepted step at each interface point (`history[face * n_points + q]`).
@@ -155,38 +155,59 @@ impl InterfaceTerm for CarterLeakOff<'_> {
 }
 
 /// Flow along the crack channel by the cubic law (m^2/s): f1 = C(w) (theta dp/ds + (1 - theta)
-/// dp_n/ds), C = max(w, w_min)^3/(12 mu_w) at t_{n+1} ([`crate::kernels::crack_flow`]).
+/// dp_n/ds), C = max(w, w_min)^3/(12 mu_w) at t_{n+1} ([`crate::kernels::crack_flow`]). With a
+/// fluid law, mu_w = mu_w(T) at the channel's temperature at t_{n+1}.
 #[derive(Copy, Clone, Debug)]
-pub struct ChannelFlow {
-    /// Fluid viscosity mu_w (Pa s).
+pub struct ChannelFlow<'a> {
+    /// Fluid viscosity mu_w (Pa s): the reference one of `fluid`, if given.
     pub viscosity: f64,
     /// Smallest aperture the channel conducts with (m), so that closed and fresh interface
     /// elements stay conductive.
     pub min_aperture: f64,
+    /// mu_w(T), if the viscosity depends on temperature (needs a temperature field).
+    pub fluid: Option<&'a FluidLaw>,
 }
 
-impl ChannelFlow {
+impl ChannelFlow<'_> {
     fn theta_and_previous(p: &InterfacePoint) -> (f64, f64) {
         match p.previous {
             Some((prev, step)) => (step.theta(), prev.dp_ds),
             None => (1.0, p.now.dp_ds),
         }
     }
+
+    /// The viscosity at `p` (Pa s) and d ln C / dT = -d ln mu_w / dT (1/K) of the
+    /// conductivity C ~ 1/mu_w.
+    fn viscosity(&self, p: &InterfacePoint) -> (f64, f64) {
+        match self.fluid {
+            None => (self.viscosity, 0.0),
+            Some(law) => {
+                let s = law.at(p.now.temperature);
+                (
+                    self.viscosity / s.mobility_scale,
+                    s.d_mobility_scale / s.mobility_scale,
+                )
+            }
+        }
+    }
 }
 
-impl InterfaceTerm for ChannelFlow {
+impl InterfaceTerm for ChannelFlow<'_> {
     fn residual(&self, p: &InterfacePoint, r: &mut InterfaceResidual) {
         let (theta, dp_n) = Self::theta_and_previous(p);
-        let c = crack_flow::conductivity(p.now.opening, self.viscosity, self.min_aperture);
+        let (mu, _) = self.viscosity(p);
+        let c = crack_flow::conductivity(p.now.opening, mu, self.min_aperture);
         r.f1 += crack_flow::f1(c, theta, p.now.dp_ds, dp_n);
     }
     fn jacobian(&self, p: &InterfacePoint, j: &mut InterfaceJacobian) {
         let (theta, dp_n) = Self::theta_and_previous(p);
         let w = p.now.opening;
-        let c = crack_flow::conductivity(w, self.viscosity, self.min_aperture);
-        let dc = crack_flow::conductivity_dw(w, self.viscosity, self.min_aperture);
+        let (mu, dlnc_dt) = self.viscosity(p);
+        let c = crack_flow::conductivity(w, mu, self.min_aperture);
+        let dc = crack_flow::conductivity_dw(w, mu, self.min_aperture);
         j.f1_grad += crack_flow::f1_dgrad(c, theta);
         j.f1_jump[0] += crack_flow::f1(dc, theta, p.now.dp_ds, dp_n);
+        j.f1_t += crack_flow::f1(c, theta, p.now.dp_ds, dp_n) * dlnc_dt;
     }
 }
 
@@ -195,23 +216,24 @@ impl InterfaceTerm for ChannelFlow {
 /// expansion in the channel mass balance. Needs the state at t_n (adds nothing in a stationary
 /// assembly) and a temperature field in the interface assembly.
 #[derive(Copy, Clone, Debug)]
-pub struct ChannelHeat {
+pub struct ChannelHeat<'a> {
     /// Fluid heat capacity rho_w c_w (J/(m^3 K)).
     pub fluid_heat_capacity: f64,
     /// Volumetric thermal expansion of the fluid alpha_w (1/K).
     pub fluid_expansion: f64,
     /// The channel's flow law.
-    pub flow: ChannelFlow,
+    pub flow: ChannelFlow<'a>,
 }
 
-impl InterfaceTerm for ChannelHeat {
+impl InterfaceTerm for ChannelHeat<'_> {
     fn residual(&self, p: &InterfacePoint, r: &mut InterfaceResidual) {
         let Some((prev, step)) = p.previous else {
             return;
         };
         let (now, dt, theta) = (p.now, step.dt(), step.theta());
         let rc = self.fluid_heat_capacity;
-        let c = crack_flow::conductivity(now.opening, self.flow.viscosity, self.flow.min_aperture);
+        let (mu, _) = self.flow.viscosity(p);
+        let c = crack_flow::conductivity(now.opening, mu, self.flow.min_aperture);
         let flux = -crack_flow::f1(c, theta, now.dp_ds, prev.dp_ds);
         let dt_ds = theta * now.dt_ds + (1.0 - theta) * prev.dt_ds;
         let (t, t_n, w) = (now.temperature, prev.temperature, now.opening);
@@ -225,7 +247,7 @@ impl InterfaceTerm for ChannelHeat {
         };
         let (now, dt, theta) = (p.now, step.dt(), step.theta());
         let (rc, aw) = (self.fluid_heat_capacity, self.fluid_expansion);
-        let (mu, w_min, w) = (self.flow.viscosity, self.flow.min_aperture, now.opening);
+        let ((mu, dlnc_dt), w_min, w) = (self.flow.viscosity(p), self.flow.min_aperture, now.opening);
         let c = crack_flow::conductivity(w, mu, w_min);
         let dc = crack_flow::conductivity_dw(w, mu, w_min);
         let flux = -crack_flow::f1(c, theta, now.dp_ds, prev.dp_ds);
@@ -234,7 +256,7 @@ impl InterfaceTerm for ChannelHeat {
         let rate = (now.temperature - prev.temperature) / dt;
         let wet = if w > 0.0 { 1.0 } else { 0.0 };
         j.heat_jump[0] += rc * wet * rate + rc * dflux_dw * dt_ds;
-        j.heat_t += rc * w.max(0.0) / dt;
+        j.heat_t += rc * w.max(0.0) / dt + rc * flux * dlnc_dt * dt_ds;
         j.heat_t_grad += rc * flux * theta;
         j.heat_p_grad += -rc * crack_flow::f1_dgrad(c, theta) * dt_ds;
         j.f0_jump[0] += -aw * wet * rate;
@@ -250,7 +272,7 @@ mod tests {
         InterfaceFields, InterfaceQuadrature, InterfaceSet, Interleaved, TimeLevel, TimeStep,
     };
     use crate::fe::CellKind;
-    use crate::materials::{CohesiveLaw, CohesiveParameters};
+    use crate::materials::{CohesiveLaw, CohesiveParameters, Table};
 
     /// The vertex scalar of lip vertex n at DOF `first + n` (p: 12, T: 14).
     struct VDofs(usize);
@@ -267,6 +289,18 @@ mod tests {
     /// u, p and T: the assembled Jacobian is the derivative of the assembled residual.
     #[test]
     fn crack_terms_jacobian_matches_finite_differences() {
+        check_crack_terms_jacobian(None);
+    }
+
+    /// The same with the viscosity falling linearly from 1.8 mPa s at 270 K to 0.2 mPa s at
+    /// 400 K (one segment: the lip temperatures of 310 to 335 K stay clear of a kink).
+    #[test]
+    fn crack_terms_jacobian_with_viscosity_table_matches_finite_differences() {
+        let table = Table::new("viscosity", vec![(270.0, 1.8e-3), (400.0, 0.2e-3)]).unwrap();
+        check_crack_terms_jacobian(Some(&FluidLaw::new(1e-3, 1000.0, Some(table), None)));
+    }
+
+    fn check_crack_terms_jacobian(fluid: Option<&FluidLaw>) {
         let (a, b, m) = ([0.1, 0.2, 0.0], [0.7, 0.5, 0.0], [0.4, 0.35, 0.0]);
         let coords = vec![a, b, m, a, b, m];
         let law = CohesiveLaw::new(CohesiveParameters {
@@ -286,6 +320,7 @@ mod tests {
         let flow = ChannelFlow {
             viscosity: 1e-3,
             min_aperture: 1e-6,
+            fluid,
         };
         // wetted from 5e-5 m: the points at 2e-5 and 4e-5 m on the ramp, the one at 6e-5 m not
         let leakoff = CarterLeakOff {

@@ -97,6 +97,10 @@ pub use thermal_pressurization::ThermalPressurization;
 pub use thermal_strain::ThermalStrain;
 pub use traction::{Pressure, Traction};
 
+/// The fluid-law type of a term whose fluid does not depend on temperature (the default; see
+/// [`Darcy::with_fluid`]).
+pub type NoFluidLaw = fn(usize, f64) -> crate::materials::FluidState;
+
 /// What every term is told besides its physics: the displacement field it tests (and, for
 /// Jacobians, depends on) and an optional quadrature degree override.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
@@ -179,7 +183,6 @@ macro_rules! poro_builders {
 
 poro_builders!(
     BiotCoupling,
-    Darcy,
     FixedStress,
     FluidFlux,
     FluidSource,
@@ -234,12 +237,12 @@ macro_rules! thm_builders {
 }
 
 thm_builders!(
-    HeatAdvection<M>,
+    HeatAdvection<M, L>,
     HeatConduction<M>,
     HeatFlux<F>,
     HeatSource<F>,
     HeatStorage<M>,
-    Supg<M, H, S>,
+    Supg<M, H, S, L>,
     ThermalPressurization<M>,
     ThermalStrain<M>
 );
