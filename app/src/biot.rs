@@ -35,7 +35,7 @@ use porofrac_physics::kernels::cohesive::{response, CohesiveHistory};
 use porofrac_physics::kernels::elasticity::von_mises;
 use porofrac_physics::kernels::Tensor;
 use porofrac_physics::materials::{
-    Biot, Elastic, Permeability, Poroelastic, PoroelasticParameters, Thermal,
+    Biot, Elastic, FluidLaw, FluidState, Permeability, Poroelastic, PoroelasticParameters, Thermal,
 };
 use porofrac_physics::terms::{
     cell_darcy_velocity, cell_heat_flux, cell_poroelastic_stress, cell_thermal_stress,
@@ -212,6 +212,8 @@ struct HeatModel<'a> {
     /// Point heat sources (power in `rate`, W) and heat spread over groups.
     sources: &'a [PointSource],
     group_sources: &'a [GroupSource],
+    /// The fluid at (cell, T (K)), if a `fluid_table` makes mu_w or rho_w depend on T.
+    fluid: Option<&'a dyn Fn(usize, f64) -> FluidState>,
 }
 
 /// Everything numbered by the DOF map: rebuilt when a crack grows.
@@ -511,12 +513,11 @@ fn solve_step(
     let heat_source = HeatSource::new(heat_rate);
     let supg = model.heat.and_then(|hm| {
         let (thermal, sizes) = (hm.thermal, hm.supg_sizes?);
-        Some(Supg::new(
-            |c| thermal[c],
-            |c| sizes[c],
-            heat_rate,
-            gravity(case),
-        ))
+        let supg = Supg::new(|c| thermal[c], move |c| sizes[c], heat_rate, gravity(case));
+        Some(match hm.fluid {
+            Some(f) => Box::new(supg.with_fluid(f)) as Box<dyn VolumeTerm>,
+            None => Box::new(supg),
+        })
     });
     let mut step_terms = model.volume_terms.clone();
     step_terms.extend(cell_sources.iter().map(|s| s as &dyn VolumeTerm));
@@ -525,8 +526,8 @@ fn solve_step(
         step_terms.push(&heat_source);
     }
     if let Some(s) = &supg {
-        step_terms.push(s);
-        jacobian_terms.push(s);
+        step_terms.push(s.as_ref());
+        jacobian_terms.push(s.as_ref());
     }
     // The heat injected fluid brings (sources with a temperature) and point heat sources.
     let injected = injected_heat(model, disc, source_t_dofs, t_theta);
@@ -1031,10 +1032,28 @@ pub fn run(
     let coupling = BiotCoupling::new(mat);
     let storage = Storage::new(mat);
     let strain_rate = StrainRate::new(mat);
+    // The fluid's mu_w(T) and rho_w(T) of `fluid_table`, by material (heat only).
+    let laws: Vec<FluidLaw> = case.materials.iter().map(crate::heat::fluid_law).collect();
+    let law_of = per_cell(case, &mesh, |m| {
+        Ok(case
+            .materials
+            .iter()
+            .position(|x| std::ptr::eq(x, m))
+            .unwrap_or(0))
+    })?;
+    let fluid_at = |c: usize, t: f64| laws[law_of[c]].at(t);
+    let fluid: Option<&dyn Fn(usize, f64) -> FluidState> = laws
+        .iter()
+        .any(FluidLaw::depends_on_temperature)
+        .then_some(&fluid_at);
     let darcy = Darcy::new(mat, g);
+    let darcy_t = fluid.map(|f| Darcy::new(mat, g).with_fluid(T, f));
     let weight = BodyForce::gravity(|c| materials[c].bulk_density(), g);
-    let mut volume_terms: Vec<&dyn VolumeTerm> =
-        vec![&elastic, &coupling, &storage, &strain_rate, &darcy];
+    let mut volume_terms: Vec<&dyn VolumeTerm> = vec![&elastic, &coupling, &storage, &strain_rate];
+    match &darcy_t {
+        Some(d) => volume_terms.push(d),
+        None => volume_terms.push(&darcy),
+    }
     if g.iter().any(|&x| x != 0.0) {
         volume_terms.push(&weight);
     }
@@ -1062,18 +1081,25 @@ pub fn run(
     let t0 = case.initial.temperature.unwrap_or(0.0);
     if let (Some(cm), Some(first)) = (cracks.as_mut(), thermal.first()) {
         cm.heat = Some((first.fluid_heat_capacity(), first.fluid_expansion()));
+        // the channel's fluid is cell 0's, as its viscosity
+        let law = &laws[law_of[0]];
+        cm.fluid = law.depends_on_temperature().then(|| law.clone());
     }
     let th = |c: usize| thermal[c];
     let heat_storage = HeatStorage::new(th);
     let conduction = HeatConduction::new(th);
     let advection = HeatAdvection::new(th, g);
+    let advection_t = fluid.map(|f| HeatAdvection::new(th, g).with_fluid(f));
     let thermal_strain = ThermalStrain::new(th, t0);
     let pressurization = ThermalPressurization::new(th);
     if case.physics.heat {
         volume_terms.extend([
             &heat_storage as &dyn VolumeTerm,
             &conduction,
-            &advection,
+            match &advection_t {
+                Some(a) => a as &dyn VolumeTerm,
+                None => &advection,
+            },
             &thermal_strain,
             &pressurization,
         ]);
@@ -1097,6 +1123,7 @@ pub fn run(
             supg_sizes: case.physics.supg.then_some(&supg_sizes[..]),
             sources: &heat_sources,
             group_sources: &heat_group_sources,
+            fluid,
         }),
         cracks: cracks.as_ref(),
         h_min,
@@ -1972,7 +1999,14 @@ impl EnergyBalance {
             assemble_residual(set, fields, state, tl(), &[&storage], &mut stored)
                 .map_err(Fatal::runtime)?;
             let advection = HeatAdvection::new(|c| hm.thermal[c], gravity(case));
-            assemble_residual(set, fields, state, tl(), &[&advection], &mut advected)
+            let advection_t = hm
+                .fluid
+                .map(|f| HeatAdvection::new(|c| hm.thermal[c], gravity(case)).with_fluid(f));
+            let advection: &dyn VolumeTerm = match &advection_t {
+                Some(a) => a,
+                None => &advection,
+            };
+            assemble_residual(set, fields, state, tl(), &[advection], &mut advected)
                 .map_err(Fatal::runtime)?;
             if let Some(cm) = model.cracks {
                 let terms = cm.terms(t, faces.history, faces.exposed);
@@ -2185,7 +2219,15 @@ fn write_fields(
                 mat,
                 initial.is_set().then_some(in_situ),
             ),
-            cell_darcy_velocity(set, fields, P, &state, mat, g),
+            cell_darcy_velocity(
+                set,
+                fields,
+                P,
+                &state,
+                mat,
+                g,
+                model.heat.and_then(|hm| hm.fluid).map(|f| (T, f)),
+            ),
             heat,
         )
     });

@@ -39,6 +39,15 @@
 //! fluid_specific_heat = "4186 J/(kg K)"   # c_w, >= 0; (1 - n) rho_s c_s + n rho_w c_w > 0
 //! solid_thermal_expansion = "3e-5 1/K"    # alpha_s, volumetric, 1/K (default 0)
 //! fluid_thermal_expansion = "2.1e-4 1/K"  # alpha_w, volumetric, 1/K (default 0)
+//! fluid_table = { temperature = ["20 degC", "60 degC", "120 degC"],
+//!                 viscosity = ["1.002 mPa s", "0.467 mPa s", "0.232 mPa s"],
+//!                 density = ["998 kg/m^3", "983 kg/m^3", "943 kg/m^3"] }
+//!                            # optional: mu_w(T) and/or rho_w(T), piecewise linear, constant
+//!                            # beyond the ends (temperatures increasing, values > 0, at least
+//!                            # two points), in place of fluid_viscosity / fluid_density (whose
+//!                            # values become the tables' at the initial temperature). mu_w(T)
+//!                            # scales the rock's and the crack channel's mobility, rho_w(T)
+//!                            # the buoyancy rho_w g of the Darcy flux (Boussinesq)
 //! [[bc]]
 //! group = "x0"
 //! type = "displacement"      # ux, uy, uz (m), at least one
@@ -157,7 +166,8 @@ use toml::Spanned;
 mod fracture;
 mod heat;
 pub use fracture::Fracture;
-pub use heat::{HeatSource, ThermalBcKind, ThermalMaterial};
+pub use heat::{FluidTables, HeatSource, ThermalBcKind, ThermalMaterial};
+use porofrac_physics::materials::Table;
 
 // ------------------------------------------------------------------------------------------------
 // Errors and locations
@@ -416,6 +426,9 @@ pub struct PoroMaterial {
     pub solid_density: f64,
     /// rho_w, kg/m^3 (>= 0, default 0).
     pub fluid_density: f64,
+    /// mu_w(T) and rho_w(T) (`fluid_table`, heat only); `fluid_viscosity` and `fluid_density`
+    /// are then their values at the initial temperature.
+    pub fluid_table: Option<FluidTables>,
     /// Location of `biot_coefficient` or `solid_bulk_modulus`, whichever is given.
     pub biot_loc: Loc,
     /// Location of `fluid_bulk_modulus`.
@@ -1373,6 +1386,8 @@ struct RawMaterial {
     solid_thermal_expansion: Option<Spanned<Quantity>>,
     /// heat: volumetric thermal expansion of the fluid alpha_w, 1/K (default 0).
     fluid_thermal_expansion: Option<Spanned<Quantity>>,
+    /// heat: the fluid's viscosity and density against temperature.
+    pub(super) fluid_table: Option<Spanned<heat::RawFluidTable>>,
 }
 
 /// `[[bc]]`.
@@ -2147,7 +2162,18 @@ impl Doc<'_> {
         let physics = self.physics(raw.physics)?;
         let model = physics.model;
         let heat = physics.heat;
-        let materials = self.materials(raw.material, model, heat)?;
+        // The initial temperature T0 with heat (fluid tables are evaluated there); the rest of
+        // [initial] is resolved below, after the tables before it in the file.
+        let t0 = match (&raw.initial, heat) {
+            (Some(i), true) => i
+                .get_ref()
+                .temperature
+                .as_ref()
+                .map(|q| self.quantity(q, units::TEMPERATURE, "[initial] temperature")),
+            _ => None,
+        }
+        .transpose()?;
+        let materials = self.materials(raw.material, model, heat, t0)?;
         let (bcs, fluid_bcs, thermal_bcs) = self.bcs(raw.bc, model, heat)?;
         let sources = self.sources(raw.source, model, heat)?;
         let heat_sources = self.heat_sources(raw.heat_source, &physics)?;
@@ -2394,11 +2420,13 @@ impl Doc<'_> {
         })
     }
 
+    /// The `[[material]]` tables; `t0` is the initial temperature, if given with `heat`.
     fn materials(
         &self,
         raw: Vec<Spanned<RawMaterial>>,
         model: Model,
         heat: bool,
+        t0: Option<f64>,
     ) -> Result<Vec<Material>, InputError> {
         if raw.is_empty() {
             return Err(self.err(
@@ -2494,7 +2522,7 @@ impl Doc<'_> {
             let poro = match model {
                 Model::Biot => {
                     let k_drained = youngs_modulus / (3.0 * (1.0 - 2.0 * nu));
-                    Some(self.poro_material(&m, &header, k_drained)?)
+                    Some(self.poro_material(&m, &header, k_drained, (heat, t0))?)
                 }
                 Model::Elasticity => {
                     let biot_keys = [
@@ -2512,6 +2540,9 @@ impl Doc<'_> {
                         .collect();
                     if let Some(k) = &m.permeability {
                         given.push(("permeability", k.span()));
+                    }
+                    if let Some(k) = &m.fluid_table {
+                        given.push(("fluid_table", k.span()));
                     }
                     if let Some((k, span)) = given.into_iter().min_by_key(|(_, s)| s.start) {
                         return Err(self.err(
@@ -2550,6 +2581,7 @@ impl Doc<'_> {
         m: &RawMaterial,
         header: &Range<usize>,
         k_drained: f64,
+        (heat, t0): (bool, Option<f64>),
     ) -> Result<PoroMaterial, InputError> {
         let required = |q: &Option<Spanned<Quantity>>, key: &str, what: &str| {
             q.clone().ok_or_else(|| {
@@ -2651,12 +2683,34 @@ impl Doc<'_> {
             Ok(v)
         })?;
 
-        let mu_q = required(&m.fluid_viscosity, "fluid_viscosity", "mu_w, Pa s")?;
-        let fluid_viscosity =
-            self.positive(&mu_q, units::VISCOSITY, "[[material]] fluid_viscosity")?;
+        // A fluid_table column replaces the constant; the constant is then the table's value at
+        // the initial temperature.
+        let fluid_table = self.fluid_table(&m.fluid_table, heat, t0)?;
+        let (mu_table, rho_table) = match &fluid_table {
+            Some(f) => (f.viscosity.as_ref(), f.density.as_ref()),
+            None => (None, None),
+        };
+        let at_t0 = |t: &Table| t.eval(t0.unwrap_or_default()).0;
+        let fluid_viscosity = match mu_table {
+            Some(t) => {
+                self.not_both(&m.fluid_viscosity, "fluid_viscosity", "viscosity")?;
+                at_t0(t)
+            }
+            None => {
+                let mu_q = required(&m.fluid_viscosity, "fluid_viscosity", "mu_w, Pa s")?;
+                self.positive(&mu_q, units::VISCOSITY, "[[material]] fluid_viscosity")?
+            }
+        };
         let density = |q: &Option<Spanned<Quantity>>, key: &str| match q {
             Some(q) => self.non_negative(q, units::DENSITY, key),
             None => Ok(0.0),
+        };
+        let fluid_density = match rho_table {
+            Some(t) => {
+                self.not_both(&m.fluid_density, "fluid_density", "density")?;
+                at_t0(t)
+            }
+            None => density(&m.fluid_density, "[[material]] fluid_density")?,
         };
         Ok(PoroMaterial {
             biot_coefficient,
@@ -2666,7 +2720,8 @@ impl Doc<'_> {
             permeability_components: components,
             fluid_viscosity,
             solid_density: density(&m.solid_density, "[[material]] solid_density")?,
-            fluid_density: density(&m.fluid_density, "[[material]] fluid_density")?,
+            fluid_density,
+            fluid_table,
             biot_loc,
             fluid_bulk_modulus_loc: self.loc(&kw_q.span(), KW),
             permeability_loc: self.loc(&k.span(), PERM),

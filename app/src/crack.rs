@@ -10,7 +10,7 @@ use porofrac_mesh::{CrackTip, Mesh};
 use porofrac_physics::assembly::{InterfaceQuadrature, InterfaceSet, InterfaceTerm};
 use porofrac_physics::kernels::cohesive::CohesiveHistory;
 use porofrac_physics::kernels::Tensor;
-use porofrac_physics::materials::{CohesiveLaw, CohesiveParameters, Poroelastic};
+use porofrac_physics::materials::{CohesiveLaw, CohesiveParameters, FluidLaw, Poroelastic};
 use porofrac_physics::terms::{
     CarterLeakOff, ChannelFlow, ChannelHeat, ChannelStorage, CohesiveTraction, FluidOnLips,
 };
@@ -142,15 +142,18 @@ pub struct CrackModel {
     /// With heat: the fluid's heat capacity rho_w c_w (J/(m^3 K)) and volumetric thermal
     /// expansion alpha_w (1/K) in the channel.
     pub heat: Option<(f64, f64)>,
+    /// With a temperature-dependent fluid (`fluid_table`): mu_w(T) in the channel, with
+    /// `viscosity` its value at the initial temperature.
+    pub fluid: Option<FluidLaw>,
 }
 
 /// The interface terms of a [`CrackModel`] at one time station.
 pub struct CrackTerms<'a> {
     cohesive: CohesiveTraction<'a>,
     storage: ChannelStorage,
-    flow: ChannelFlow,
+    flow: ChannelFlow<'a>,
     leakoff: Option<CarterLeakOff<'a>>,
-    heat: Option<ChannelHeat>,
+    heat: Option<ChannelHeat<'a>>,
 }
 
 impl CrackTerms<'_> {
@@ -284,6 +287,7 @@ impl CrackModel {
         Ok(Some(CrackModel {
             warning,
             heat: None,
+            fluid: None,
             strength: f.tensile_strength,
             fluid_modulus: material.fluid_modulus(),
             viscosity: material.viscosity(),
@@ -307,6 +311,7 @@ impl CrackModel {
         let flow = ChannelFlow {
             viscosity: self.viscosity,
             min_aperture: self.min_aperture,
+            fluid: self.fluid.as_ref(),
         };
         CrackTerms {
             leakoff: self.leakoff_term(t, exposed),

@@ -9,7 +9,7 @@ use crate::regions::owned_facets;
 use porofrac_mesh::Mesh;
 use porofrac_physics::assembly::{BoundaryTerm, DofValues};
 use porofrac_physics::fe::LocatedPoint;
-use porofrac_physics::materials::{Poroelastic, Thermal, ThermalParameters};
+use porofrac_physics::materials::{FluidLaw, Poroelastic, Thermal, ThermalParameters};
 use porofrac_physics::terms::{Convection, HeatFlux};
 
 /// The thermal material of `m` on its skeleton `poro`.
@@ -30,6 +30,22 @@ pub fn thermal(m: &Material, poro: &Poroelastic) -> Result<Thermal, String> {
         poro,
     )
     .map_err(|e| e.to_string())
+}
+
+/// The pore fluid of `m`: its viscosity and density, and their `fluid_table` if any.
+pub fn fluid_law(m: &Material) -> FluidLaw {
+    match &m.poro {
+        Some(p) => {
+            let tables = p.fluid_table.as_ref();
+            FluidLaw::new(
+                p.fluid_viscosity,
+                p.fluid_density,
+                tables.and_then(|t| t.viscosity.clone()),
+                tables.and_then(|t| t.density.clone()),
+            )
+        }
+        None => FluidLaw::new(1.0, 0.0, None, None),
+    }
 }
 
 /// The SUPG size of each cell (m): its diameter, the longest distance between two of its

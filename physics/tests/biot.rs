@@ -217,7 +217,7 @@ fn rate_terms_need_a_time_level_and_stationary_darcy_is_steady_flow() {
         "hydrostatic residual {worst:e}"
     );
     // And no velocity, to rounding against the scale mobility * rho_w |g| = 3e-6 m/s.
-    let q = cell_darcy_velocity(&set, &fields, 1, &x, same_fluid, GRAVITY).unwrap();
+    let q = cell_darcy_velocity(&set, &fields, 1, &x, same_fluid, GRAVITY, None).unwrap();
     assert!(q.iter().flatten().all(|v| v.abs() < 1e-12 * 3e-6), "{q:?}");
 }
 
@@ -329,7 +329,7 @@ fn stress_and_velocity_post_processing() {
         }
         let state = with_in_situ.then_some(in_situ);
         let s = cell_poroelastic_stress(&set, &fields, 0, 1, &x, material, state).unwrap();
-        let q = cell_darcy_velocity(&set, &fields, 1, &x, material, GRAVITY).unwrap();
+        let q = cell_darcy_velocity(&set, &fields, 1, &x, material, GRAVITY, None).unwrap();
         for (k, &c) in ids.iter().enumerate() {
             let m = material(c);
             let (l, mu) = (m.drained().lambda(), m.drained().mu());

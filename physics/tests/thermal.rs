@@ -146,11 +146,11 @@ fn check_thm_jacobian(mesh: &Mesh, theta: f64, fluid: Option<&FluidLaw>) {
         HeatAdvection::new(thermal, GRAVITY).with_fluid(law),
         Supg::new(thermal, size, source, GRAVITY).with_fluid(law),
     );
-    let (darcy, advection, supg): (&dyn VolumeTerm, &dyn VolumeTerm, &dyn VolumeTerm) =
-        match fluid {
-            None => (&darcy, &advection, &supg),
-            Some(_) => (&darcy_t, &advection_t, &supg_t),
-        };
+    let (darcy, advection, supg): (&dyn VolumeTerm, &dyn VolumeTerm, &dyn VolumeTerm) = match fluid
+    {
+        None => (&darcy, &advection, &supg),
+        Some(_) => (&darcy_t, &advection_t, &supg_t),
+    };
     let heat_source = HeatSource::new(source);
     let thermal_strain = ThermalStrain::new(thermal, T0);
     let pressurization = ThermalPressurization::new(thermal);

@@ -1,6 +1,7 @@
 //! Requirement (heat, issue 5): bad heat input (a negative conductivity or specific heat, a heat
 //! capacity of zero, a convection condition without its ambient temperature, heat keys without
-//! `[physics] heat = true`, heat without an initial temperature) is a clear message naming the
+//! `[physics] heat = true`, heat without an initial temperature, a fluid_table whose columns do not
+//! match, whose temperatures do not increase, or that repeats a constant) is a clear message naming the
 //! file, line and key, and exit code 2, on every rank alike.
 
 use porofrac_tests::*;
@@ -111,5 +112,57 @@ fn heat_needs_an_initial_temperature() {
         CASE,
         &[("temperature = \"20 degC\"", "")],
         &["[initial] temperature is required with [physics] heat = true"],
+    );
+}
+
+/// A `fluid_table` column as long as the temperatures, after the constant viscosity of heat-1d.
+fn with_table(table: &str) -> String {
+    format!("fluid_viscosity = \"1 mPa s\"\nfluid_table = {{ {table} }}")
+}
+
+#[test]
+fn fluid_table_column_of_another_length() {
+    let table = with_table(
+        "temperature = [\"20 degC\", \"60 degC\"], density = [\"998 kg/m^3\", \"983 kg/m^3\", \"943 kg/m^3\"]",
+    );
+    assert_variant_input_error(
+        CASE,
+        &[("fluid_viscosity = \"1 mPa s\"", table.as_str())],
+        &[
+            "case.toml:",
+            "[[material]] fluid_table density",
+            "3 values for 2 temperatures",
+        ],
+    );
+}
+
+#[test]
+fn fluid_table_temperatures_not_increasing() {
+    let table = with_table(
+        "temperature = [\"60 degC\", \"20 degC\"], density = [\"983 kg/m^3\", \"998 kg/m^3\"]",
+    );
+    assert_variant_input_error(
+        CASE,
+        &[("fluid_viscosity = \"1 mPa s\"", table.as_str())],
+        &[
+            "[[material]] fluid_table density",
+            "temperatures must increase",
+        ],
+    );
+}
+
+#[test]
+fn fluid_table_and_constant_viscosity_both_given() {
+    let table = with_table(
+        "temperature = [\"20 degC\", \"60 degC\"], viscosity = [\"1 mPa s\", \"0.467 mPa s\"]",
+    );
+    assert_variant_input_error(
+        CASE,
+        &[("fluid_viscosity = \"1 mPa s\"", table.as_str())],
+        &[
+            "[[material]] fluid_viscosity",
+            "given twice",
+            "fluid_table viscosity",
+        ],
     );
 }

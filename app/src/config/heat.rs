@@ -8,6 +8,7 @@ use super::{
     Spanned, TimeFunction,
 };
 use crate::config::Physics;
+use porofrac_physics::materials::Table;
 use serde::Deserialize;
 use std::ops::Range;
 
@@ -29,6 +30,29 @@ pub struct ThermalMaterial {
     pub fluid_expansion: f64,
     /// Location of `thermal_conductivity`.
     pub loc: Loc,
+}
+
+/// `[[material]] fluid_table`: the pore fluid's viscosity and density against temperature.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FluidTables {
+    /// mu_w(T), Pa s.
+    pub viscosity: Option<Table>,
+    /// rho_w(T), kg/m^3.
+    pub density: Option<Table>,
+    /// Location of `fluid_table`.
+    pub loc: Loc,
+}
+
+/// `[[material]] fluid_table`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawFluidTable {
+    /// The temperatures, K (increasing).
+    temperature: QuantityList,
+    /// mu_w at each temperature, Pa s.
+    viscosity: Option<QuantityList>,
+    /// rho_w at each temperature, kg/m^3.
+    density: Option<QuantityList>,
 }
 
 /// What a `[[bc]]` on the temperature prescribes.
@@ -161,6 +185,102 @@ impl Doc<'_> {
             fluid_expansion: expansion(&m.fluid_thermal_expansion, "fluid_thermal_expansion")?,
             loc: self.loc(&k.span(), LAMBDA),
         }))
+    }
+
+    /// `[[material]] fluid_table`, which needs `[physics] heat = true` and the initial
+    /// temperature `t0` (where the constants are read off the tables): each column as long as
+    /// `temperature`, at least one of viscosity and density.
+    pub(super) fn fluid_table(
+        &self,
+        raw: &Option<Spanned<RawFluidTable>>,
+        heat: bool,
+        t0: Option<f64>,
+    ) -> Result<Option<FluidTables>, InputError> {
+        const KEY: &str = "[[material]] fluid_table";
+        let Some(st) = raw else {
+            return Ok(None);
+        };
+        let span = st.span();
+        if !heat {
+            return Err(self.err(&span, KEY, heat_only("fluid_table is a key")));
+        }
+        if t0.is_none() {
+            return Err(self.err(
+                &span,
+                KEY,
+                "the tables need the initial temperature: give [initial] temperature",
+            ));
+        }
+        let t = st.get_ref();
+        let temperatures = t
+            .temperature
+            .get_ref()
+            .iter()
+            .map(|q| self.quantity(q, units::TEMPERATURE, &format!("{KEY} temperature")))
+            .collect::<Result<Vec<f64>, _>>()?;
+        let column = |col: &Option<QuantityList>,
+                      name: &'static str,
+                      unit: units::Dimension|
+         -> Result<Option<Table>, InputError> {
+            let Some(col) = col else {
+                return Ok(None);
+            };
+            let key = format!("{KEY} {name}");
+            let values = col
+                .get_ref()
+                .iter()
+                .map(|q| self.quantity(q, unit, &key))
+                .collect::<Result<Vec<f64>, _>>()?;
+            if values.len() != temperatures.len() {
+                return Err(self.err(
+                    &col.span(),
+                    &key,
+                    format!(
+                        "{} values for {} temperatures: give one {name} per temperature",
+                        values.len(),
+                        temperatures.len()
+                    ),
+                ));
+            }
+            let points = temperatures.iter().copied().zip(values).collect();
+            Table::new(name, points)
+                .map(Some)
+                .map_err(|e| self.err(&col.span(), &key, e.to_string()))
+        };
+        let viscosity = column(&t.viscosity, "viscosity", units::VISCOSITY)?;
+        let density = column(&t.density, "density", units::DENSITY)?;
+        if viscosity.is_none() && density.is_none() {
+            return Err(self.err(
+                &span,
+                KEY,
+                "give viscosity (Pa s) or density (kg/m^3), or both, one per temperature",
+            ));
+        }
+        Ok(Some(FluidTables {
+            viscosity,
+            density,
+            loc: self.loc(&span, KEY),
+        }))
+    }
+
+    /// An error if the constant `key` is given besides the fluid_table column `column`.
+    pub(super) fn not_both(
+        &self,
+        constant: &Option<Spanned<Quantity>>,
+        key: &str,
+        column: &str,
+    ) -> Result<(), InputError> {
+        match constant {
+            Some(q) => Err(self.err(
+                &q.span(),
+                &format!("[[material]] {key}"),
+                format!(
+                    "given twice: here and as fluid_table {column}; keep one (the table's value \
+                     at the initial temperature is the constant)"
+                ),
+            )),
+            None => Ok(()),
+        }
     }
 
     /// A thermal `[[bc]]` of type `type_name` with its `value` and `ambient_temperature`.

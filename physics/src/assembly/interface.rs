@@ -603,7 +603,8 @@ where
                     if fields.t.is_some() {
                         for b in 0..nv {
                             let col = ev.t_offset() + b;
-                            ke[row * nd + col] += w * (na * j.f0_t + da * j.f1_t) * ev.np[q * nv + b];
+                            ke[row * nd + col] +=
+                                w * (na * j.f0_t + da * j.f1_t) * ev.np[q * nv + b];
                         }
                     }
                 }

@@ -124,12 +124,29 @@ mod tests {
         };
         let t = 320.0;
         let s = 1.0 + 0.02 * (t - 300.0);
-        let (mob, dmob) = (MOB.map(|r| r.map(|v| v * s)), MOB.map(|r| r.map(|v| v * 0.02)));
-        let g2 = g2_pt(3, &mob, &dmob, 0.5, &gp, &gpn, 1000.0 - 0.4 * 20.0, -0.4, &G);
+        let (mob, dmob) = (
+            MOB.map(|r| r.map(|v| v * s)),
+            MOB.map(|r| r.map(|v| v * 0.02)),
+        );
+        let g2 = g2_pt(
+            3,
+            &mob,
+            &dmob,
+            0.5,
+            &gp,
+            &gpn,
+            1000.0 - 0.4 * 20.0,
+            -0.4,
+            &G,
+        );
         let (a, b) = (at(t + 1.0), at(t - 1.0));
         for d in 0..3 {
             let fd = (a[d] - b[d]) / 2.0;
-            assert!((fd - g2[d]).abs() < 1e-9 * g2[d].abs().max(1e-12), "[{d}]: {fd} vs {}", g2[d]);
+            assert!(
+                (fd - g2[d]).abs() < 1e-9 * g2[d].abs().max(1e-12),
+                "[{d}]: {fd} vs {}",
+                g2[d]
+            );
         }
     }
 

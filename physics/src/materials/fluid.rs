@@ -22,7 +22,10 @@ impl Table {
     pub fn new(name: &'static str, points: Vec<(f64, f64)>) -> Result<Table, MaterialError> {
         let bad = |reason: String| MaterialError::Table { name, reason };
         if points.len() < 2 {
-            return Err(bad(format!("needs at least 2 points, got {}", points.len())));
+            return Err(bad(format!(
+                "needs at least 2 points, got {}",
+                points.len()
+            )));
         }
         for (i, &(t, v)) in points.iter().enumerate() {
             if !(t.is_finite() && v.is_finite() && v > 0.0) {
@@ -175,7 +178,10 @@ mod tests {
     fn law_scales_the_mobility_and_differentiates() {
         let law = FluidLaw::new(0.232e-3, 1000.0, Some(water()), None);
         let s = law.at(393.15);
-        assert_eq!((s.mobility_scale, s.density, s.d_density), (1.0, 1000.0, 0.0));
+        assert_eq!(
+            (s.mobility_scale, s.density, s.d_density),
+            (1.0, 1000.0, 0.0)
+        );
         // At 20 degC water is 4.3 times as viscous as at 120 degC.
         assert!((law.at(293.15).mobility_scale - 0.232 / 1.002).abs() < 1e-15);
         // d s/dT against central differences inside a segment (s is smooth there: the error is

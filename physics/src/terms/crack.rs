@@ -247,7 +247,8 @@ impl InterfaceTerm for ChannelHeat<'_> {
         };
         let (now, dt, theta) = (p.now, step.dt(), step.theta());
         let (rc, aw) = (self.fluid_heat_capacity, self.fluid_expansion);
-        let ((mu, dlnc_dt), w_min, w) = (self.flow.viscosity(p), self.flow.min_aperture, now.opening);
+        let ((mu, dlnc_dt), w_min, w) =
+            (self.flow.viscosity(p), self.flow.min_aperture, now.opening);
         let c = crack_flow::conductivity(w, mu, w_min);
         let dc = crack_flow::conductivity_dw(w, mu, w_min);
         let flux = -crack_flow::f1(c, theta, now.dp_ds, prev.dp_ds);

@@ -78,7 +78,8 @@ impl Advection {
     ) -> Advection {
         let fluid = PointFluid::new(m.mobility(), m.fluid_density(), state);
         let (rc, gp) = (m.fluid_heat_capacity(), &p.fields[pf].grad[0]);
-        let a = heat_advection::advective_coefficient(p.dim, rc, &fluid.mobility, gp, fluid.density, g);
+        let a =
+            heat_advection::advective_coefficient(p.dim, rc, &fluid.mobility, gp, fluid.density, g);
         // q = -f1_p at theta = 1: da/dT = -rho_w c_w d f1_p/dT.
         let df = darcy::g2_pt(
             p.dim,
@@ -111,9 +112,7 @@ impl<M: Fn(usize) -> Thermal, L: Fn(usize, f64) -> FluidState> HeatAdvection<M, 
     }
 }
 
-impl<M: Fn(usize) -> Thermal, L: Fn(usize, f64) -> FluidState> VolumeTerm
-    for HeatAdvection<M, L>
-{
+impl<M: Fn(usize) -> Thermal, L: Fn(usize, f64) -> FluidState> VolumeTerm for HeatAdvection<M, L> {
     fn test_field(&self) -> usize {
         self.setup.t
     }

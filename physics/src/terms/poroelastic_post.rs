@@ -1,11 +1,12 @@
 //! Post-processing of a poroelastic state: cell-averaged Darcy velocity, effective and
 //! total stress.
 
+use super::darcy::PointFluid;
 use super::Elasticity;
 use crate::assembly::{cell_averages, CellSet, DofValues, Field, PostError};
 use crate::fe::CellKind;
 use crate::kernels::{darcy, elasticity, Tensor};
-use crate::materials::{Elastic, Poroelastic};
+use crate::materials::{Elastic, FluidState, Poroelastic};
 
 /// Cell-averaged stresses of a poroelastic state (Pa, full 3 x 3; sigma_zz of plane strain
 /// included), the in-situ state included.
@@ -73,7 +74,8 @@ where
 
 /// Cell averages of the Darcy velocity q = -(k/mu_w)(grad p - rho_w g) (m/s) of the
 /// pressure `fields[p_field]` at `state`, with gravity `gravity` (m/s^2). One vector per
-/// cell of `set.cells` (zero beyond the dimension).
+/// cell of `set.cells` (zero beyond the dimension). With `fluid` = (temperature field,
+/// law(cell, T)), mu_w and rho_w follow the temperature as in [`super::Darcy::with_fluid`].
 pub fn cell_darcy_velocity<V, M>(
     set: &CellSet<'_>,
     fields: &[Field<'_>],
@@ -81,6 +83,7 @@ pub fn cell_darcy_velocity<V, M>(
     state: &V,
     material: M,
     gravity: [f64; 3],
+    fluid: Option<(usize, &dyn Fn(usize, f64) -> FluidState)>,
 ) -> Result<Vec<[f64; 3]>, PostError>
 where
     V: DofValues + ?Sized,
@@ -88,11 +91,13 @@ where
 {
     cell_averages::<3, _, _>(set, fields, state, &|k: CellKind| k.order(), |cell, p| {
         let m = material(cell);
+        let at = fluid.map(|(t, law)| law(cell, p.fields[t].value[0]));
+        let f = PointFluid::new(m.mobility(), m.fluid_density(), at);
         darcy::velocity(
             p.dim,
-            m.mobility(),
+            &f.mobility,
             &p.fields[p_field].grad[0],
-            m.fluid_density(),
+            f.density,
             &gravity,
         )
     })

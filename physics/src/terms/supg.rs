@@ -77,7 +77,14 @@ where
         let (now, before) = (&p.fields[self.setup.t], &p.previous[self.setup.t]);
         let r0 = heat_storage::f0_t(m.heat_capacity(), now.value[0], before.value[0], step.dt())
             - (self.source)(cell, &p.x);
-        let s = supg::Supg::new(p.dim, (self.size)(cell), m.mean_conductivity(), &adv.a, r0, &gt);
+        let s = supg::Supg::new(
+            p.dim,
+            (self.size)(cell),
+            m.mean_conductivity(),
+            &adv.a,
+            r0,
+            &gt,
+        );
         (s, m, adv, theta, step.dt())
     }
 }
