@@ -35,7 +35,7 @@ use porofrac_physics::kernels::cohesive::{response, CohesiveHistory};
 use porofrac_physics::kernels::elasticity::von_mises;
 use porofrac_physics::kernels::Tensor;
 use porofrac_physics::materials::{
-    Biot, Elastic, FluidLaw, FluidState, Permeability, Poroelastic, PoroelasticParameters, Thermal,
+    Biot, Elastic, FluidAt, FluidLaw, Permeability, Poroelastic, PoroelasticParameters, Thermal,
 };
 use porofrac_physics::terms::{
     cell_darcy_velocity, cell_heat_flux, cell_poroelastic_stress, cell_thermal_stress,
@@ -213,7 +213,7 @@ struct HeatModel<'a> {
     sources: &'a [PointSource],
     group_sources: &'a [GroupSource],
     /// The fluid at (cell, T (K)), if a `fluid_table` makes mu_w or rho_w depend on T.
-    fluid: Option<&'a dyn Fn(usize, f64) -> FluidState>,
+    fluid: Option<FluidAt<'a>>,
 }
 
 /// Everything numbered by the DOF map: rebuilt when a crack grows.
@@ -1042,7 +1042,7 @@ pub fn run(
             .unwrap_or(0))
     })?;
     let fluid_at = |c: usize, t: f64| laws[law_of[c]].at(t);
-    let fluid: Option<&dyn Fn(usize, f64) -> FluidState> = laws
+    let fluid: Option<FluidAt> = laws
         .iter()
         .any(FluidLaw::depends_on_temperature)
         .then_some(&fluid_at);

@@ -79,6 +79,9 @@ pub struct FluidState {
     pub d_density: f64,
 }
 
+/// The fluid at (cell, temperature (K)) of a model whose materials have [`FluidLaw`]s.
+pub type FluidAt<'a> = &'a dyn Fn(usize, f64) -> FluidState;
+
 /// The fluid's viscosity and density laws: each a [`Table`] or the constant reference value.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FluidLaw {

@@ -8,7 +8,7 @@ mod thermal;
 
 pub use cohesive::{CohesiveLaw, CohesiveParameters, DEFAULT_INITIAL_OPENING_RATIO};
 pub use elastic::Elastic;
-pub use fluid::{FluidLaw, FluidState, Table};
+pub use fluid::{FluidAt, FluidLaw, FluidState, Table};
 pub use poroelastic::{Biot, Permeability, Poroelastic, PoroelasticParameters};
 pub use thermal::{isotropic_tensor, Thermal, ThermalParameters};
 

@@ -6,7 +6,7 @@ use super::Elasticity;
 use crate::assembly::{cell_averages, CellSet, DofValues, Field, PostError};
 use crate::fe::CellKind;
 use crate::kernels::{darcy, elasticity, Tensor};
-use crate::materials::{Elastic, FluidState, Poroelastic};
+use crate::materials::{Elastic, FluidAt, Poroelastic};
 
 /// Cell-averaged stresses of a poroelastic state (Pa, full 3 x 3; sigma_zz of plane strain
 /// included), the in-situ state included.
@@ -83,7 +83,7 @@ pub fn cell_darcy_velocity<V, M>(
     state: &V,
     material: M,
     gravity: [f64; 3],
-    fluid: Option<(usize, &dyn Fn(usize, f64) -> FluidState)>,
+    fluid: Option<(usize, FluidAt<'_>)>,
 ) -> Result<Vec<[f64; 3]>, PostError>
 where
     V: DofValues + ?Sized,
