@@ -1876,8 +1876,11 @@ impl porofrac_physics::assembly::VectorSink for RowSum<'_> {
 /// law the advective form comes from: the enthalpy injected, rho_w c_w Q (T_in - T0) dt summed
 /// with the heat sources, equals the heat content of the rock, int C (T - T0), plus that of the
 /// crack fluid, int rho_w c_w w (T - T0) over the crack, plus what left through the boundaries.
-/// The discrete advective form conserves it up to the discretisation error (the fluid stored in
-/// the matrix, with its enthalpy, is left out: it is negligible in an impermeable rock).
+/// The discrete advective form conserves it step by step in the channel (its heat storage takes
+/// the opening at t_n: see `kernels::crack_heat`), up to what the channel's mass balance holds
+/// besides the opening (the compression and thermal expansion of its fluid, the rock's storage at
+/// the crack nodes) and the fluid stored in the matrix, whose enthalpy is left out (negligible
+/// in an impermeable rock).
 #[derive(Default)]
 struct EnergyBalance {
     injected: f64,

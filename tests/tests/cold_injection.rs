@@ -5,8 +5,8 @@
 //! energy balance of the
 //! run closes: per step, the heat brought in equals the heat stored in the rock plus that taken up
 //! by the fluid flowing along the crack plus what the fixed-temperature boundary conducts out, to
-//! the Newton tolerance; the enthalpy balance relative to T0 (the conservation law of the
-//! advective form) to its discretisation error.
+//! the Newton tolerance; and the enthalpy balance relative to T0 (injected = stored + conducted
+//! out) to 1e-4.
 
 use porofrac_tests::*;
 
@@ -82,12 +82,14 @@ fn cold_injection_opens_the_crack_further() {
         if name == "cold" {
             // Newton stops at 1e-12 of the load scale: the per-step sum is exact to about 1e-9.
             assert!(per_step < 1e-6, "energy balance {per_step}");
-            // The advective form conserves enthalpy to its discretisation error, 0.6 % after the
-            // first step and falling (0.1 % at 40 s).
-            assert!(
-                *enthalpy.last().unwrap() < 3e-3,
-                "enthalpy balance {enthalpy:?}"
-            );
+            // The enthalpy injected relative to T0 = the heat content of the rock and of the
+            // crack fluid + what left, to 1e-4 at every step (the acceptance; measured 1.1e-5
+            // to 3.2e-5). The channel's heat storage at the opening of t_n makes the advective
+            // form conserve it in discrete time (see kernels::crack_heat); what is left is
+            // what the channel's mass balance holds besides w: the compression and thermal
+            // expansion of its fluid and the rock's storage at the crack nodes.
+            let worst = enthalpy.iter().copied().fold(0.0, f64::max);
+            assert!(worst < 1e-4, "enthalpy balance {enthalpy:?}");
         }
     }
 }

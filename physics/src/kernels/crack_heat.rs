@@ -1,16 +1,24 @@
 //! Heat carried by the fluid in the crack channel (DESIGN.md section 3), per unit crack area,
 //! in the advective form of the energy balance: the channel's fluid (aperture w, heat capacity
-//! rho_w c_w) stores heat, rho_w c_w w_+ (T - T_n)/dt, and carries it along the crack with the
+//! rho_w c_w) stores heat, rho_w c_w w_n+ (T - T_n)/dt, and carries it along the crack with the
 //! channel's volumetric flux Q = -C (theta dp/ds + (1 - theta) dp_n/ds) (m^2/s, the cubic-law
 //! flux of [`super::crack_flow`]): rho_w c_w Q dT_theta/ds (W/m^2). The channel fluid is at the
 //! temperature of the lips (the crack shares the temperature nodes), so the exchange with the
 //! lips is the rock's own conduction. The fluid's thermal expansion adds -alpha_w w_+ (T - T_n)/dt
 //! (m/s) to the channel mass balance. w_+ = max(w, 0): interpenetrating lips hold no fluid.
+//!
+//! The storage takes the opening at t_n. The advective form is the conservative one,
+//! rho_w c_w (d(w T)/dt + d(Q T)/ds), less T times the channel's mass balance
+//! (dw/dt + dQ/ds); in discrete time (w T - w_n T_n) - T (w - w_n) = w_n (T - T_n) exactly, so
+//! with the mass balance the Newton solve satisfies at t_{n+1}, the heat content of the channel
+//! fluid, int rho_w c_w w (T - T0), changes step by step by exactly what the advective form
+//! moves (with w (T - T_n) it would carry a first-order error (w - w_n)(T - T_n) per step).
 
-/// Heat stored per unit crack area (W/m^2): rho_c_w max(w, 0) (T - T_n)/dt for the fluid heat
-/// capacity `rho_c_w` (J/(m^3 K)), opening `w` (m), temperatures `t`, `t_n` (K), step `dt` (s).
-pub fn f0_storage(rho_c_w: f64, w: f64, t: f64, t_n: f64, dt: f64) -> f64 {
-    rho_c_w * w.max(0.0) * (t - t_n) / dt
+/// Heat stored per unit crack area (W/m^2): rho_c_w max(w_n, 0) (T - T_n)/dt for the fluid heat
+/// capacity `rho_c_w` (J/(m^3 K)), the opening at t_n `w_n` (m), temperatures `t`, `t_n` (K),
+/// step `dt` (s).
+pub fn f0_storage(rho_c_w: f64, w_n: f64, t: f64, t_n: f64, dt: f64) -> f64 {
+    rho_c_w * w_n.max(0.0) * (t - t_n) / dt
 }
 
 /// Heat advected per unit crack area (W/m^2): rho_c_w Q dT/ds for the flux `flux` = Q (m^2/s)

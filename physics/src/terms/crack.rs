@@ -237,8 +237,8 @@ impl InterfaceTerm for ChannelHeat<'_> {
         let flux = -crack_flow::f1(c, theta, now.dp_ds, prev.dp_ds);
         let dt_ds = theta * now.dt_ds + (1.0 - theta) * prev.dt_ds;
         let (t, t_n, w) = (now.temperature, prev.temperature, now.opening);
-        r.heat +=
-            crack_heat::f0_storage(rc, w, t, t_n, dt) + crack_heat::f0_advection(rc, flux, dt_ds);
+        r.heat += crack_heat::f0_storage(rc, prev.opening, t, t_n, dt)
+            + crack_heat::f0_advection(rc, flux, dt_ds);
         r.f0 += crack_heat::f0_expansion(self.fluid_expansion, w, t, t_n, dt);
     }
     fn jacobian(&self, p: &InterfacePoint, j: &mut InterfaceJacobian) {
@@ -256,8 +256,8 @@ impl InterfaceTerm for ChannelHeat<'_> {
         let dt_ds = theta * now.dt_ds + (1.0 - theta) * prev.dt_ds;
         let rate = (now.temperature - prev.temperature) / dt;
         let wet = if w > 0.0 { 1.0 } else { 0.0 };
-        j.heat_jump[0] += rc * wet * rate + rc * dflux_dw * dt_ds;
-        j.heat_t += rc * w.max(0.0) / dt + rc * flux * dlnc_dt * dt_ds;
+        j.heat_jump[0] += rc * dflux_dw * dt_ds;
+        j.heat_t += rc * prev.opening.max(0.0) / dt + rc * flux * dlnc_dt * dt_ds;
         j.heat_t_grad += rc * flux * theta;
         j.heat_p_grad += -rc * crack_flow::f1_dgrad(c, theta) * dt_ds;
         j.f0_jump[0] += -aw * wet * rate;
