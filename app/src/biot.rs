@@ -1202,10 +1202,27 @@ pub fn run(
         .iter()
         .map(|t| t.vertex)
         .collect();
-    let injection_at = case.sources.iter().find_map(|s| match &s.at {
-        SourceAt::Point(x) => Some(*x),
-        SourceAt::Group(_) => None,
-    });
+    // Where the fluid enters: the first point source, or else a pore pressure held on a physical
+    // point (a pressure-controlled wellbore).
+    let injection_at = case
+        .sources
+        .iter()
+        .find_map(|s| match &s.at {
+            SourceAt::Point(x) => Some(*x),
+            SourceAt::Group(_) => None,
+        })
+        .or_else(|| {
+            let mesh = &sys.disc.mesh;
+            case.fluid_bcs
+                .iter()
+                .filter(|b| matches!(b.kind, FluidBcKind::PorePressure(_)))
+                .find_map(|b| match mesh.group(&b.group) {
+                    Some(g) if g.dim == 0 && g.entities.len() == 1 => {
+                        Some(mesh.coords[g.entities[0]])
+                    }
+                    _ => None,
+                })
+        });
 
     let mut results = Results::create(world, petsc, &sys.disc, out_dir, &case.name)?;
     let mut columns: Vec<String> = Vec::new();
@@ -1576,6 +1593,7 @@ fn visit_lips(
     sys: &System,
     dim: usize,
     state: &LocalValues,
+    time: Option<TimeLevel<'_>>,
     visit: impl FnMut(&porofrac_physics::assembly::InterfacePoint),
 ) -> Result<(), Fatal> {
     let set = sys.lips.set(&sys.disc.mesh);
@@ -1585,7 +1603,7 @@ fn visit_lips(
             p: Some(fields[P]),
             t: fields.get(T).copied(),
         };
-        visit_interface_points(&set, lip_fields, state, None, visit)
+        visit_interface_points(&set, lip_fields, state, time, visit)
     })
     .map_err(Fatal::runtime)
 }
@@ -1650,7 +1668,7 @@ fn update_history(
     history: &mut [CohesiveHistory],
 ) -> Result<(), Fatal> {
     let mut updates = Vec::new();
-    visit_lips(sys, sys.disc.mesh.dim, state, |p| {
+    visit_lips(sys, sys.disc.mesh.dim, state, None, |p| {
         let k = p.face * p.n_points + p.q;
         let r = response(&cm.law, [p.now.opening, p.now.slip], &history[k]);
         updates.push((k, r.history));
@@ -1673,44 +1691,51 @@ impl porofrac_physics::assembly::VectorSink for Sum {
     }
 }
 
-/// |input - accounted| relative to |input| (absolute when nothing came in).
-fn imbalance(input: f64, accounted: f64) -> f64 {
-    let gap = (input - accounted).abs();
-    if input != 0.0 {
-        gap / input.abs()
+/// |input - sum of parts| relative to the largest of |input| and the |parts| (0 when all are
+/// zero): how far a balance is from closing, on the scale of what it moves.
+fn imbalance(input: f64, parts: &[f64]) -> f64 {
+    let gap = (input - parts.iter().sum::<f64>()).abs();
+    let scale = parts.iter().fold(input.abs(), |m, p| m.max(p.abs()));
+    if scale > 0.0 {
+        gap / scale
     } else {
-        gap
+        0.0
     }
 }
 
 /// What the constraints on field `field` take out of the body at `t` (s): minus the sum of the
 /// unconstrained residual `r` (this rank's owned entries) over this rank's constrained rows of
 /// that field (a drained boundary's outflow on the pressure rows, the heat conducted out through
-/// a fixed-temperature boundary on the temperature rows).
+/// a fixed-temperature boundary on the temperature rows), each row weighted by `weight(node)`.
 fn taken_by_constraints(
     case: &Case,
     disc: &Discretization,
     field: usize,
     t: f64,
     r: &[f64],
+    weight: impl Fn(usize) -> f64,
 ) -> f64 {
     let (dofs, rank) = (&disc.dofs, disc.rank);
-    let (start, rows) = (
-        dofs.owned_range(rank).start,
-        dofs.field_owned_range(field, rank),
-    );
+    let owned = dofs.owned_range(rank);
     let (fixed, _) = constraints(case, disc, t);
-    -fixed
-        .iter()
-        .filter(|d| rows.contains(d))
-        .map(|&d| r[d - start])
-        .sum::<f64>()
+    let mut rows: std::collections::HashSet<usize> = fixed.into_iter().collect();
+    // each constrained row once (the lip nodes of a crack share their parent's p and T DOFs)
+    let mut taken = 0.0;
+    for n in 0..disc.mesh.coords.len() {
+        if let Some(d) = dofs.dof(field, n, 0).filter(|d| owned.contains(d)) {
+            if rows.remove(&d) {
+                taken -= r[d - owned.start] * weight(n);
+            }
+        }
+    }
+    taken
 }
 
 /// The fluid volume balance of a run with cracks (m^3, per unit thickness in 2D), step by step:
-/// injected = stored in the crack + stored in the matrix + out through fluid_flux boundaries +
-/// out through drained (pore_pressure) boundaries + leaked off by the Carter term. Each part is
-/// integrated on its own: the matrix storage and strain-rate terms, the channel storage term, the
+/// injected = stored in the crack (less what its fluid's thermal expansion adds) + stored in the
+/// matrix + out through fluid_flux boundaries + out through drained (pore_pressure) boundaries +
+/// leaked off by the Carter term. Each part is integrated on its own: the matrix storage,
+/// strain-rate and thermal pressurization terms, the channel storage and expansion terms, the
 /// flux terms, the unconstrained residual of the constrained pressure rows, and the leak-off
 /// term. Their sum matches the injection up
 /// to the residual the Newton solve leaves on the free pressure rows.
@@ -1722,7 +1747,9 @@ struct MassBalance {
     boundary_flux: f64,
     drained: f64,
     leaked: f64,
-    /// |imbalance| / injected after each step.
+    /// The volume the crack fluid's thermal expansion adds, as a residual (< 0: expansion).
+    crack_expansion: f64,
+    /// |imbalance| relative to the largest part after each step.
     per_step: Vec<f64>,
 }
 
@@ -1761,7 +1788,12 @@ impl MassBalance {
         with_fields(sys, model.dim, |fields, set| -> Result<(), Fatal> {
             let storage = Storage::new(|c| model.materials[c]);
             let strain_rate = StrainRate::new(|c| model.materials[c]);
-            let terms: [&dyn VolumeTerm; 2] = [&storage, &strain_rate];
+            let thermal = model.heat.map(|hm| hm.thermal);
+            let pressurization = ThermalPressurization::new(|c| thermal.expect("heat")[c]);
+            let mut terms: Vec<&dyn VolumeTerm> = vec![&storage, &strain_rate];
+            if thermal.is_some() {
+                terms.push(&pressurization);
+            }
             assemble_residual(set, fields, state, tl(), &terms, &mut matrix)
                 .map_err(Fatal::runtime)?;
             if let Some(cm) = model.cracks {
@@ -1807,16 +1839,28 @@ impl MassBalance {
             }
             Ok(())
         })?;
+        // The crack fluid's thermal expansion (a volume source, with heat).
+        let mut expansion = 0.0;
+        if let Some(heat) = model.cracks.map(|cm| cm.terms(t, &[], exposed)) {
+            if let Some(h) = heat.heat() {
+                visit_lips(sys, model.dim, state, tl(), |p| {
+                    expansion += p.jxw * h.expansion(p);
+                })?;
+            }
+        }
         // The drained boundaries: what the constrained pressure rows would need to balance.
-        let drained = unconstrained.map_or(0.0, |r| taken_by_constraints(case, &sys.disc, P, t, r));
+        let drained = unconstrained.map_or(0.0, |r| {
+            taken_by_constraints(case, &sys.disc, P, t, r, |_| 1.0)
+        });
         let local = [
             matrix.0 * dt,
             crack.0 * dt,
             flux.0 * dt,
             drained * dt,
             leaked.0 * dt,
+            expansion * dt,
         ];
-        let mut sum = [0.0; 5];
+        let mut sum = [0.0; 6];
         world.all_reduce_into(&local[..], &mut sum[..], SystemOperation::sum());
         self.injected += injected;
         self.matrix += sum[0];
@@ -1824,8 +1868,16 @@ impl MassBalance {
         self.boundary_flux += sum[2];
         self.drained += sum[3];
         self.leaked += sum[4];
-        let stored = self.crack + self.matrix + self.boundary_flux + self.drained + self.leaked;
-        self.per_step.push(imbalance(self.injected, stored));
+        self.crack_expansion += sum[5];
+        let parts = [
+            self.crack,
+            self.crack_expansion,
+            self.matrix,
+            self.boundary_flux,
+            self.drained,
+            self.leaked,
+        ];
+        self.per_step.push(imbalance(self.injected, &parts));
         Ok(())
     }
 
@@ -1833,6 +1885,7 @@ impl MassBalance {
         serde_json::json!({
             "injected": self.injected,
             "crack": self.crack,
+            "crack_thermal_expansion": self.crack_expansion,
             "matrix": self.matrix,
             "boundary_flux": self.boundary_flux,
             "drained": self.drained,
@@ -1895,6 +1948,10 @@ struct EnergyBalance {
     enthalpy_in: f64,
     /// The latest heat contents relative to T0 of the rock and of the crack fluid (J).
     content: [f64; 2],
+    /// Enthalpy relative to T0 of the volume the crack fluid's thermal expansion adds (J).
+    expansion: f64,
+    /// Enthalpy relative to T0 carried out by the fluid through fixed-pressure boundaries (J).
+    through_pressure: f64,
     /// |enthalpy imbalance| / |enthalpy injected| after each step.
     enthalpy_per_step: Vec<f64>,
 }
@@ -1989,12 +2046,25 @@ impl EnergyBalance {
             assemble_residual(set, fields, state, at_t0, &[&storage], &mut rock)
                 .map_err(Fatal::runtime)
         })?;
-        if let Some((rc, _)) = model.cracks.and_then(|c| c.heat) {
-            visit_lips(sys, model.dim, state, |p| {
+        let tl = || Some(TimeLevel::new(prev, level));
+        // The enthalpy the fluid's thermal expansion brings into the crack: under the Boussinesq
+        // approximation the volume it adds to the channel's mass balance holds fluid at T with
+        // no mass injected for it, rho_w c_w (T - T0) times that volume.
+        let mut expansion = 0.0;
+        if let Some(cm) = model.cracks {
+            let Some((rc, _)) = cm.heat else {
+                unreachable!("a crack model with heat has its fluid's heat capacity")
+            };
+            visit_lips(sys, model.dim, state, None, |p| {
                 fluid += p.jxw * rc * p.now.opening.max(0.0) * (p.now.temperature - hm.t0);
             })?;
+            let terms = cm.terms(t, faces.history, faces.exposed);
+            if let Some(heat) = terms.heat() {
+                visit_lips(sys, model.dim, state, tl(), |p| {
+                    expansion -= p.jxw * rc * (p.now.temperature - hm.t0) * heat.expansion(p);
+                })?;
+            }
         }
-        let tl = || Some(TimeLevel::new(prev, level));
         let (mut stored, mut advected, mut crack, mut flux) = (sum(), sum(), sum(), sum());
         let facets = MeshEntities::facets(mesh);
         with_fields(sys, model.dim, |fields, set| -> Result<(), Fatal> {
@@ -2034,7 +2104,18 @@ impl EnergyBalance {
         })?;
         // Conducted out through the fixed-temperature boundaries: minus what their rows would
         // need to balance.
-        let conducted = unconstrained.map_or(0.0, |r| taken_by_constraints(case, disc, T, t, r));
+        let conducted =
+            unconstrained.map_or(0.0, |r| taken_by_constraints(case, disc, T, t, r, |_| 1.0));
+        // The enthalpy relative to T0 the fluid carries out through the fixed-pressure boundaries
+        // (in, where it enters: a pressure-controlled injection), at the fluid heat capacity of
+        // cell 0's material.
+        let rc = hm.thermal[0].fluid_heat_capacity();
+        let through_pressure = unconstrained.map_or(0.0, |r| {
+            taken_by_constraints(case, disc, P, t, r, |n| {
+                dofs.dof(T, n, 0)
+                    .map_or(0.0, |d| rc * (state.value(d) - hm.t0))
+            })
+        });
         let local = [
             injected * dt,
             stored.total * dt,
@@ -2045,23 +2126,39 @@ impl EnergyBalance {
             enthalpy * dt,
             rock.total,
             fluid,
+            expansion * dt,
+            through_pressure * dt,
         ];
-        let mut total = [0.0; 9];
+        let mut total = [0.0; 11];
         world.all_reduce_into(&local[..], &mut total[..], SystemOperation::sum());
         self.enthalpy_in += total[6];
         self.content = [total[7], total[8]];
+        self.expansion += total[9];
         self.injected += total[0];
         self.stored += total[1];
         self.advected += total[2];
         self.crack += total[3];
         self.boundary_flux += total[4];
         self.conducted_out += total[5];
-        let out =
-            self.stored + self.advected + self.crack + self.boundary_flux + self.conducted_out;
-        self.per_step.push(imbalance(self.injected, out));
-        let held = self.content[0] + self.content[1] + self.boundary_flux + self.conducted_out;
+        self.through_pressure += total[10];
+        let out = [
+            self.stored,
+            self.advected,
+            self.crack,
+            self.boundary_flux,
+            self.conducted_out,
+        ];
+        self.per_step.push(imbalance(self.injected, &out));
+        let held = [
+            self.content[0],
+            self.content[1],
+            self.boundary_flux,
+            self.conducted_out,
+            self.through_pressure,
+            -self.expansion,
+        ];
         self.enthalpy_per_step
-            .push(imbalance(self.enthalpy_in, held));
+            .push(imbalance(self.enthalpy_in, &held));
         Ok(())
     }
 
@@ -2077,6 +2174,8 @@ impl EnergyBalance {
             "imbalance_rel_per_step": self.per_step,
             "enthalpy": {
                 "injected": self.enthalpy_in,
+                "expansion": self.expansion,
+                "through_pressure_boundaries": self.through_pressure,
                 "rock": self.content[0],
                 "crack_fluid": self.content[1],
                 "imbalance_rel_per_step": self.enthalpy_per_step,
@@ -2131,7 +2230,7 @@ fn crack_columns(
     // and the opening at the injection point.
     let mut faces: BTreeMap<usize, Vec<(f64, f64, usize)>> = BTreeMap::new();
     let mut mouth = 0.0f64;
-    visit_lips(sys, model.dim, state, |p| {
+    visit_lips(sys, model.dim, state, None, |p| {
         let nearest = (0..tips.len())
             .min_by(|&a, &b| {
                 let d = |k: usize| crack::distance(&p.x, &mesh.coords[tips[k]]);
@@ -2270,7 +2369,7 @@ fn write_fields(
             coords.extend(mesh.lip_nodes(f, 0).map(|n| mesh.coords[n]));
         }
         let mut sums = vec![[0.0f64; 6]; mesh.crack_faces().len()];
-        visit_lips(sys, model.dim, &state, |p| {
+        visit_lips(sys, model.dim, &state, None, |p| {
             let h = &history[p.face * p.n_points + p.q];
             let r = response(&cm.law, [p.now.opening, p.now.slip], h);
             let w = 1.0 / p.n_points as f64;

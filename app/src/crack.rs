@@ -161,6 +161,10 @@ impl CrackTerms<'_> {
     pub fn heat_terms(&self) -> Vec<&dyn InterfaceTerm> {
         self.heat.iter().map(|h| h as &dyn InterfaceTerm).collect()
     }
+    /// The channel's heat term, if any.
+    pub fn heat(&self) -> Option<&ChannelHeat<'_>> {
+        self.heat.as_ref()
+    }
 
     /// The terms, for the interface assembly.
     pub fn list(&self) -> Vec<&dyn InterfaceTerm> {

@@ -29,9 +29,14 @@ pub fn porofrac() -> PathBuf {
     bin
 }
 
-/// A case file under cases/.
+/// A case file under cases/: `cases/<name>/case.toml`, or `cases/<name>` when `name` is a .toml
+/// file beside a case (a variant, e.g. "thermoelastic-bar/clamped.toml").
 pub fn case(name: &str) -> PathBuf {
-    root().join("cases").join(name).join("case.toml")
+    let path = root().join("cases").join(name);
+    match name.ends_with(".toml") {
+        true => path,
+        false => path.join("case.toml"),
+    }
 }
 
 /// Result of one run.

@@ -1,12 +1,12 @@
 //! Requirement (heat, issue 5): cold water injected into a hydraulic fracture in hot rock
 //! (cases/cold-injection-2d) opens the crack further than the same injection at the rock's
-//! temperature (the cooled, contracting rock around the crack), its splits following the same
-//! course within one element (the crack is not longer here: see the case's README), and the
-//! energy balance of the
-//! run closes: per step, the heat brought in equals the heat stored in the rock plus that taken up
-//! by the fluid flowing along the crack plus what the fixed-temperature boundary conducts out, to
-//! the Newton tolerance; and the enthalpy balance relative to T0 (injected = stored + conducted
-//! out) to 1e-4.
+//! temperature (the cooled, contracting rock around the crack). At a fixed injection rate its
+//! splits follow the same course within one element (the crack is not longer there: see the
+//! case's README); at a fixed wellbore pressure (pressure.toml) the cooled crack is longer and
+//! wider. The balances close: per step, the heat brought in equals the heat stored in the rock
+//! plus that taken up by the fluid flowing along the crack plus what the boundaries conduct out,
+//! to the Newton tolerance; and the enthalpy relative to T0 (injected = stored + conducted out)
+//! to 1e-4.
 
 use porofrac_tests::*;
 
@@ -60,7 +60,7 @@ fn cold_injection_opens_the_crack_further() {
             lw[k]
         );
     }
-    // By 40 s more than 5 % wider (measured +1.9 % at 2 s, +8.9 % at 40 s).
+    // By 40 s more than 5 % wider (measured +2.0 % at 2 s, +9.2 % at 40 s).
     let gain = wc.last().unwrap() / ww.last().unwrap() - 1.0;
     assert!(gain > 0.05, "mouth opening {gain} wider at the end");
     // The mouth is cooled by tens of kelvin, the reference stays at 120 degC.
@@ -83,13 +83,93 @@ fn cold_injection_opens_the_crack_further() {
             // Newton stops at 1e-12 of the load scale: the per-step sum is exact to about 1e-9.
             assert!(per_step < 1e-6, "energy balance {per_step}");
             // The enthalpy injected relative to T0 = the heat content of the rock and of the
-            // crack fluid + what left, to 1e-4 at every step (the acceptance; measured 1.1e-5
-            // to 3.2e-5). The channel's heat storage at the opening of t_n makes the advective
-            // form conserve it in discrete time (see kernels::crack_heat); what is left is
-            // what the channel's mass balance holds besides w: the compression and thermal
-            // expansion of its fluid and the rock's storage at the crack nodes.
+            // crack fluid + what left (with the enthalpy of the volume the fluid's thermal
+            // expansion adds), to 1e-4 at every step (the acceptance; measured 2.6e-6 to
+            // 7.6e-6). The channel's heat storage at the opening of t_n makes the advective form
+            // conserve it in discrete time (see kernels::crack_heat); what is left is the
+            // compression of the channel's fluid and the rock's storage at the crack nodes.
             let worst = enthalpy.iter().copied().fold(0.0, f64::max);
             assert!(worst < 1e-4, "enthalpy balance {enthalpy:?}");
         }
+    }
+}
+
+/// cases/cold-injection-2d/pressure.toml over its first 20 s, the wellbore at `temperature`.
+fn run_pressure(temperature: &str) -> CaseRun {
+    let held = format!("value = \"{temperature}\"\nfunction");
+    run_case(
+        "cold-injection-2d/pressure.toml",
+        &[
+            ("t_end = \"40 s\"", "t_end = \"20 s\""),
+            ("value = \"20 degC\"\nfunction", held.as_str()),
+        ],
+        2,
+        &["--quiet"],
+    )
+}
+
+/// Requirement (heat, issue 5): at the same wellbore pressure, cold water makes the crack longer
+/// and wider than water at the rock's temperature: the cooled rock contracts around the crack,
+/// its tension adds to the fluid pressure in opening the crack, and at 1.2 MPa the crack runs
+/// where the warm one stays at its notch. The mass, energy and enthalpy balances close (the
+/// water enters through the fixed wellbore pressure and temperature).
+#[test]
+fn pressure_controlled_cold_injection_runs_further() {
+    let (cold, warm) = (run_pressure("20 degC"), run_pressure("120 degC"));
+    let (hc, hw) = (History::read(&cold.out), History::read(&warm.out));
+    let (lc, lw) = (hc.column("crack_length_0"), hw.column("crack_length_0"));
+    let (oc, ow) = (hc.column("open_length_0"), hw.column("open_length_0"));
+    let (wc, ww) = (hc.column("mouth_opening"), hw.column("mouth_opening"));
+    for (k, t) in hc.column("time").iter().enumerate() {
+        eprintln!(
+            "t = {t} s: split length {:.4} / {:.4} m, open length {:.4} / {:.4} m, mouth opening {:.4e} / {:.4e} m",
+            lc[k], lw[k], oc[k], ow[k], wc[k], ww[k]
+        );
+        assert!(
+            wc[k] > ww[k],
+            "t = {t}: mouth opening {} vs {}",
+            wc[k],
+            ww[k]
+        );
+        assert!(
+            lc[k] >= lw[k],
+            "t = {t}: split length {} vs {}",
+            lc[k],
+            lw[k]
+        );
+    }
+    // Measured at 20 s: 0.109 against 0.050 m per wing (the notch), open 0.060 against 0 m,
+    // the mouth 15 times wider. More than two elements (2 cm) ahead, and open over more than
+    // 3 cm where the warm crack is nowhere open by d_c.
+    let (l_cold, l_warm) = (lc.last().unwrap(), lw.last().unwrap());
+    assert!(
+        l_cold - l_warm > 2.5 * 0.02,
+        "split lengths {l_cold} vs {l_warm}"
+    );
+    assert!(
+        oc.last().unwrap() - ow.last().unwrap() > 0.03,
+        "open lengths {oc:?} vs {ow:?}"
+    );
+    // The balances of the cold run (in the warm one the heat terms are round-off only).
+    {
+        let (name, run) = ("cold", &cold);
+        let e = &run.summary["heat"]["energy_balance"];
+        let m = &run.summary["fracture"]["mass_balance"];
+        let worst = |v: &serde_json::Value| {
+            v.as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .fold(0.0, f64::max)
+        };
+        let (energy, enthalpy, mass) = (
+            e["imbalance_max_rel"].as_f64().unwrap(),
+            worst(&e["enthalpy"]["imbalance_rel_per_step"]),
+            m["imbalance_max_rel"].as_f64().unwrap(),
+        );
+        eprintln!("{name}: mass {mass:.1e}, energy {energy:.1e}, enthalpy {enthalpy:.1e}");
+        // Newton's tolerance for the per-step sums; the enthalpy to 1e-4 (measured 5.6e-5 cold).
+        assert!(mass < 1e-6 && energy < 1e-6, "{name}: {mass} {energy}");
+        assert!(enthalpy < 1e-4, "{name}: enthalpy {enthalpy}");
     }
 }

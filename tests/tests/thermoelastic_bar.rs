@@ -23,21 +23,7 @@ fn final_stresses(run: &CaseRun, case: &str) -> Vec<[f64; 9]> {
 }
 
 fn run_variant(file: &str) -> CaseRun {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("out");
-    let src = root().join("cases/thermoelastic-bar").join(file);
-    let run = mpirun(
-        2,
-        &["run", src.to_str().unwrap(), "--out", out.to_str().unwrap()],
-        300,
-    )
-    .ok();
-    CaseRun {
-        summary: summary(&out),
-        dir,
-        out,
-        run,
-    }
+    run_case(&format!("thermoelastic-bar/{file}"), &[], 2, &[])
 }
 
 #[test]

@@ -159,6 +159,8 @@ pub struct InterfaceJacobian {
     pub f0_jump: [f64; 2],
     /// d f0 / dp (m/(Pa s)).
     pub f0_p: f64,
+    /// d f0 / d(dp/ds) (m^2/(Pa s)).
+    pub f0_p_grad: f64,
     /// d f1 / d jump (m/s).
     pub f1_jump: [f64; 2],
     /// d f1 / d(dp/ds) (m^3/(Pa s)).
@@ -167,6 +169,8 @@ pub struct InterfaceJacobian {
     pub f0_t: f64,
     /// d f1 / dT (m^2/(K s)).
     pub f1_t: f64,
+    /// d f0 / d(dT/ds) (m^2/(K s)).
+    pub f0_t_grad: f64,
     /// d heat / d jump (W/m^3).
     pub heat_jump: [f64; 2],
     /// d heat / d(dp/ds) (W/(m Pa)).
@@ -598,13 +602,15 @@ where
                     for b in 0..nv {
                         let col = 2 * nu + b;
                         let (nb, db) = (ev.np[q * nv + b], ev.dnp[q * nv + b] / len);
-                        ke[row * nd + col] += w * (na * j.f0_p * nb + da * j.f1_grad * db);
+                        ke[row * nd + col] +=
+                            w * (na * (j.f0_p * nb + j.f0_p_grad * db) + da * j.f1_grad * db);
                     }
                     if fields.t.is_some() {
                         for b in 0..nv {
                             let col = ev.t_offset() + b;
+                            let (nb, db) = (ev.np[q * nv + b], ev.dnp[q * nv + b] / len);
                             ke[row * nd + col] +=
-                                w * (na * j.f0_t + da * j.f1_t) * ev.np[q * nv + b];
+                                w * (na * (j.f0_t * nb + j.f0_t_grad * db) + da * j.f1_t * nb);
                         }
                     }
                 }
@@ -654,14 +660,16 @@ mod tests {
     use crate::assembly::{DenseMatrix, Interleaved};
 
     /// A nonlinear test term exercising every derivative: t_n = a w^3 + b s - c p,
-    /// t_s = d s w, f0 = e w p + g p^2, f1 = h w^2 dp/ds.
+    /// t_s = d s w, f0 = e w p + g p^2 + k w dp/ds, f1 = h w^2 dp/ds.
     struct Poly;
     impl InterfaceTerm for Poly {
         fn residual(&self, p: &InterfacePoint, r: &mut InterfaceResidual) {
             let s = p.now;
             r.traction[0] += 2e12 * s.opening.powi(3) + 3e8 * s.slip - 0.7 * s.pressure;
             r.traction[1] += 5e9 * s.slip * s.opening * 1e2;
-            r.f0 += 1e-9 * s.opening * s.pressure + 1e-14 * s.pressure * s.pressure;
+            r.f0 += 1e-9 * s.opening * s.pressure
+                + 1e-14 * s.pressure * s.pressure
+                + 1e-12 * s.opening * s.dp_ds;
             r.f1 += 1e-3 * s.opening * s.opening * s.dp_ds;
         }
         fn jacobian(&self, p: &InterfacePoint, j: &mut InterfaceJacobian) {
@@ -671,8 +679,9 @@ mod tests {
             j.traction_p[0] += -0.7;
             j.traction_jump[1][0] += 5e11 * s.slip;
             j.traction_jump[1][1] += 5e11 * s.opening;
-            j.f0_jump[0] += 1e-9 * s.pressure;
+            j.f0_jump[0] += 1e-9 * s.pressure + 1e-12 * s.dp_ds;
             j.f0_p += 1e-9 * s.opening + 2e-14 * s.pressure;
+            j.f0_p_grad += 1e-12 * s.opening;
             j.f1_jump[0] += 2e-3 * s.opening * s.dp_ds;
             j.f1_grad += 1e-3 * s.opening * s.opening;
         }

@@ -4,8 +4,9 @@
 //! channel's volumetric flux Q = -C (theta dp/ds + (1 - theta) dp_n/ds) (m^2/s, the cubic-law
 //! flux of [`super::crack_flow`]): rho_w c_w Q dT_theta/ds (W/m^2). The channel fluid is at the
 //! temperature of the lips (the crack shares the temperature nodes), so the exchange with the
-//! lips is the rock's own conduction. The fluid's thermal expansion adds -alpha_w w_+ (T - T_n)/dt
-//! (m/s) to the channel mass balance. w_+ = max(w, 0): interpenetrating lips hold no fluid.
+//! lips is the rock's own conduction. The fluid's thermal expansion adds
+//! -alpha_w (w_+ (T - T_n)/dt + Q dT/ds) (m/s) to the channel mass balance. w_+ = max(w, 0):
+//! interpenetrating lips hold no fluid.
 //!
 //! The storage takes the opening at t_n. The advective form is the conservative one,
 //! rho_w c_w (d(w T)/dt + d(Q T)/ds), less T times the channel's mass balance
@@ -27,10 +28,14 @@ pub fn f0_advection(rho_c_w: f64, flux: f64, dt_ds: f64) -> f64 {
     rho_c_w * flux * dt_ds
 }
 
-/// The fluid's thermal expansion in the channel mass balance (m/s):
-/// -alpha_w max(w, 0) (T - T_n)/dt for the volumetric expansion `alpha_w` (1/K).
-pub fn f0_expansion(alpha_w: f64, w: f64, t: f64, t_n: f64, dt: f64) -> f64 {
-    -alpha_w * w.max(0.0) * (t - t_n) / dt
+/// The fluid's thermal expansion in the channel mass balance (m/s), as the fluid is heated in
+/// place and as it flows: -alpha_w (max(w, 0) (T - T_n)/dt + Q dT/ds), the material derivative
+/// of the volumetric mass balance (1/rho_w) D(rho_w)/Dt = -alpha_w DT/Dt, for the volumetric
+/// expansion `alpha_w` (1/K), the flux `flux` = Q (m^2/s) and the theta-weighted `dt_ds` (K/m).
+/// Cold fluid warming on its way along the crack expands and holds more of the crack open.
+#[allow(clippy::too_many_arguments)]
+pub fn f0_expansion(alpha_w: f64, w: f64, t: f64, t_n: f64, dt: f64, flux: f64, dt_ds: f64) -> f64 {
+    -alpha_w * (w.max(0.0) * (t - t_n) / dt + flux * dt_ds)
 }
 
 #[cfg(test)]
@@ -44,6 +49,9 @@ mod tests {
         assert!(f0_advection(4.2e6, 1e-4, 50.0) > 0.0);
         assert_eq!(f0_storage(4e6, -1e-4, 300.0, 290.0, 1.0), 0.0);
         assert!((f0_storage(4e6, 1e-3, 300.0, 290.0, 2.0) - 2e4).abs() < 1e-9);
-        assert!((f0_expansion(2e-4, 1e-3, 300.0, 290.0, 2.0) + 1e-6).abs() < 1e-18);
+        assert!((f0_expansion(2e-4, 1e-3, 300.0, 290.0, 2.0, 0.0, 0.0) + 1e-6).abs() < 1e-18);
+        // Fluid flowing along +s into warmer rock (dT/ds > 0) warms and expands: a volume
+        // source, a negative mass residual, 2e-4 * 1e-4 * 50 = 1e-6 m/s.
+        assert!((f0_expansion(2e-4, 0.0, 300.0, 300.0, 1.0, 1e-4, 50.0) + 1e-6).abs() < 1e-18);
     }
 }

@@ -225,21 +225,50 @@ pub struct ChannelHeat<'a> {
     pub flow: ChannelFlow<'a>,
 }
 
+impl ChannelHeat<'_> {
+    /// The channel flux Q (m^2/s) and the theta-weighted dT/ds (K/m) at `p`, with the state at
+    /// t_n and the step.
+    fn flux_and_gradient(&self, p: &InterfacePoint) -> Option<(f64, f64)> {
+        let (prev, step) = p.previous?;
+        let theta = step.theta();
+        let (mu, _) = self.flow.viscosity(p);
+        let c = crack_flow::conductivity(p.now.opening, mu, self.flow.min_aperture);
+        let flux = -crack_flow::f1(c, theta, p.now.dp_ds, prev.dp_ds);
+        Some((flux, theta * p.now.dt_ds + (1.0 - theta) * prev.dt_ds))
+    }
+
+    /// The fluid's thermal expansion in the channel mass balance at `p` (m/s, the f0 it adds;
+    /// zero in a stationary assembly).
+    pub fn expansion(&self, p: &InterfacePoint) -> f64 {
+        match (p.previous, self.flux_and_gradient(p)) {
+            (Some((prev, step)), Some((flux, dt_ds))) => crack_heat::f0_expansion(
+                self.fluid_expansion,
+                p.now.opening,
+                p.now.temperature,
+                prev.temperature,
+                step.dt(),
+                flux,
+                dt_ds,
+            ),
+            _ => 0.0,
+        }
+    }
+}
+
 impl InterfaceTerm for ChannelHeat<'_> {
     fn residual(&self, p: &InterfacePoint, r: &mut InterfaceResidual) {
-        let Some((prev, step)) = p.previous else {
+        let (Some((prev, step)), Some((flux, dt_ds))) = (p.previous, self.flux_and_gradient(p))
+        else {
             return;
         };
-        let (now, dt, theta) = (p.now, step.dt(), step.theta());
-        let rc = self.fluid_heat_capacity;
-        let (mu, _) = self.flow.viscosity(p);
-        let c = crack_flow::conductivity(now.opening, mu, self.flow.min_aperture);
-        let flux = -crack_flow::f1(c, theta, now.dp_ds, prev.dp_ds);
-        let dt_ds = theta * now.dt_ds + (1.0 - theta) * prev.dt_ds;
-        let (t, t_n, w) = (now.temperature, prev.temperature, now.opening);
-        r.heat += crack_heat::f0_storage(rc, prev.opening, t, t_n, dt)
+        let (rc, t, t_n) = (
+            self.fluid_heat_capacity,
+            p.now.temperature,
+            prev.temperature,
+        );
+        r.heat += crack_heat::f0_storage(rc, prev.opening, t, t_n, step.dt())
             + crack_heat::f0_advection(rc, flux, dt_ds);
-        r.f0 += crack_heat::f0_expansion(self.fluid_expansion, w, t, t_n, dt);
+        r.f0 += self.expansion(p);
     }
     fn jacobian(&self, p: &InterfacePoint, j: &mut InterfaceJacobian) {
         let Some((prev, step)) = p.previous else {
@@ -260,8 +289,11 @@ impl InterfaceTerm for ChannelHeat<'_> {
         j.heat_t += rc * prev.opening.max(0.0) / dt + rc * flux * dlnc_dt * dt_ds;
         j.heat_t_grad += rc * flux * theta;
         j.heat_p_grad += -rc * crack_flow::f1_dgrad(c, theta) * dt_ds;
-        j.f0_jump[0] += -aw * wet * rate;
-        j.f0_t += -aw * w.max(0.0) / dt;
+        // the expansion -alpha_w (w_+ (T - T_n)/dt + Q dT/ds), Q = Q(w, dp/ds, T)
+        j.f0_jump[0] += -aw * (wet * rate + dflux_dw * dt_ds);
+        j.f0_t += -aw * (w.max(0.0) / dt + flux * dlnc_dt * dt_ds);
+        j.f0_t_grad += -aw * flux * theta;
+        j.f0_p_grad += aw * crack_flow::f1_dgrad(c, theta) * dt_ds;
     }
 }
 
