@@ -1,9 +1,9 @@
 //! Requirement (heat, issue 5): cold water injected into a hydraulic fracture in hot rock
 //! (cases/cold-injection-2d) opens the crack further than the same injection at the rock's
-//! temperature (the cooled, contracting rock around the crack). At a fixed injection rate its
-//! splits follow the same course within one element (the crack is not longer there: see the
-//! case's README); at a fixed wellbore pressure (pressure.toml) the cooled crack is longer and
-//! wider. The balances close: per step, the heat brought in equals the heat stored in the rock
+//! temperature (the cooled, contracting rock around the crack): at a fixed wellbore pressure
+//! (case.toml) the cooled crack is longer and wider; at a fixed injection rate (rate.toml) it is
+//! wider and its splits follow the same course within one element (it is not longer there: see
+//! the case's README). The balances close: per step, the heat brought in equals the heat stored in the rock
 //! plus that taken up by the fluid flowing along the crack plus what the boundaries conduct out,
 //! to the Newton tolerance; and the enthalpy relative to T0 (injected = stored + conducted out)
 //! to 1e-4.
@@ -14,7 +14,7 @@ use porofrac_tests::*;
 fn run(temperature: &str) -> CaseRun {
     let source = format!("temperature = \"{temperature}\"\n\n# Process");
     run_case(
-        "cold-injection-2d",
+        "cold-injection-2d/rate.toml",
         &[
             ("t_end = \"100 s\"", "t_end = \"40 s\""),
             ("temperature = \"20 degC\"\n\n# Process", source.as_str()),
@@ -94,11 +94,12 @@ fn cold_injection_opens_the_crack_further() {
     }
 }
 
-/// cases/cold-injection-2d/pressure.toml over its first 20 s, the wellbore at `temperature`.
+/// cases/cold-injection-2d (pressure-controlled) over its first 20 s, the wellbore at
+/// `temperature`.
 fn run_pressure(temperature: &str) -> CaseRun {
     let held = format!("value = \"{temperature}\"\nfunction");
     run_case(
-        "cold-injection-2d/pressure.toml",
+        "cold-injection-2d",
         &[
             ("t_end = \"40 s\"", "t_end = \"20 s\""),
             ("value = \"20 degC\"\nfunction", held.as_str()),
