@@ -1788,11 +1788,12 @@ impl MassBalance {
         with_fields(sys, model.dim, |fields, set| -> Result<(), Fatal> {
             let storage = Storage::new(|c| model.materials[c]);
             let strain_rate = StrainRate::new(|c| model.materials[c]);
-            let thermal = model.heat.map(|hm| hm.thermal);
-            let pressurization = ThermalPressurization::new(|c| thermal.expect("heat")[c]);
+            let pressurization = model
+                .heat
+                .map(|hm| ThermalPressurization::new(move |c| hm.thermal[c]));
             let mut terms: Vec<&dyn VolumeTerm> = vec![&storage, &strain_rate];
-            if thermal.is_some() {
-                terms.push(&pressurization);
+            if let Some(p) = &pressurization {
+                terms.push(p);
             }
             assemble_residual(set, fields, state, tl(), &terms, &mut matrix)
                 .map_err(Fatal::runtime)?;
@@ -1929,11 +1930,12 @@ impl porofrac_physics::assembly::VectorSink for RowSum<'_> {
 /// law the advective form comes from: the enthalpy injected, rho_w c_w Q (T_in - T0) dt summed
 /// with the heat sources, equals the heat content of the rock, int C (T - T0), plus that of the
 /// crack fluid, int rho_w c_w w (T - T0) over the crack, plus what left through the boundaries.
+/// It counts the enthalpy of the volume the crack fluid's thermal expansion adds (Boussinesq: no
+/// mass is injected for it) and the enthalpy the fluid carries through fixed-pressure boundaries.
 /// The discrete advective form conserves it step by step in the channel (its heat storage takes
-/// the opening at t_n: see `kernels::crack_heat`), up to what the channel's mass balance holds
-/// besides the opening (the compression and thermal expansion of its fluid, the rock's storage at
-/// the crack nodes) and the fluid stored in the matrix, whose enthalpy is left out (negligible
-/// in an impermeable rock).
+/// the opening at t_n: see `kernels::crack_heat`), up to the compression of the channel's fluid,
+/// the rock's storage at the crack nodes and the fluid stored in the matrix, whose enthalpy is left
+/// out (negligible in an impermeable rock).
 #[derive(Default)]
 struct EnergyBalance {
     injected: f64,
@@ -1942,7 +1944,7 @@ struct EnergyBalance {
     crack: f64,
     boundary_flux: f64,
     conducted_out: f64,
-    /// |imbalance| / |heat brought in| after each step.
+    /// The imbalance relative to its largest part after each step.
     per_step: Vec<f64>,
     /// Enthalpy injected relative to T0 (J).
     enthalpy_in: f64,
@@ -1952,7 +1954,7 @@ struct EnergyBalance {
     expansion: f64,
     /// Enthalpy relative to T0 carried out by the fluid through fixed-pressure boundaries (J).
     through_pressure: f64,
-    /// |enthalpy imbalance| / |enthalpy injected| after each step.
+    /// The enthalpy imbalance relative to its largest part after each step.
     enthalpy_per_step: Vec<f64>,
 }
 
@@ -2051,10 +2053,7 @@ impl EnergyBalance {
         // approximation the volume it adds to the channel's mass balance holds fluid at T with
         // no mass injected for it, rho_w c_w (T - T0) times that volume.
         let mut expansion = 0.0;
-        if let Some(cm) = model.cracks {
-            let Some((rc, _)) = cm.heat else {
-                unreachable!("a crack model with heat has its fluid's heat capacity")
-            };
+        if let Some((cm, (rc, _))) = model.cracks.and_then(|c| c.heat.map(|h| (c, h))) {
             visit_lips(sys, model.dim, state, None, |p| {
                 fluid += p.jxw * rc * p.now.opening.max(0.0) * (p.now.temperature - hm.t0);
             })?;
