@@ -19,6 +19,7 @@ use crate::results::{CrackGrid, Results};
 use crate::solver;
 use crate::state::{LocalValues, MatSink, VecSink};
 use crate::summary::{MeshReport, Report, SolverReport};
+use crate::timestep::{Controller, Reason};
 use mpi::collective::SystemOperation;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
@@ -1239,12 +1240,17 @@ pub fn run(
         columns.extend(["splits".into(), "resolves".into()]);
     }
     columns.extend(case.probes.iter().map(|p| p.name.clone()));
+    // With adaptive steps the last column says why each step has its size.
+    let mut controller = time.adapt.map(|a| Controller::new(a, time.dt));
+    if controller.is_some() {
+        columns.push("dt_reason".into());
+    }
     let mut history_csv = History::create(world, out_dir, &columns)?;
     write_fields(world, &mut results, &model, &sys, &history, 0.0)?;
 
     let nsteps = (time.t_end / time.dt - 1e-9).ceil() as usize;
     let (mut newton_total, mut krylov_total) = (0usize, 0usize);
-    let mut progress = Progress::new(rank, quiet, nsteps);
+    let mut progress = Progress::new(rank, quiet, controller.is_none().then_some(nsteps));
     let mut last = SolverReport::default();
     let mut residual_scale = 0.0f64;
     let mut balance = MassBalance::default();
@@ -1252,12 +1258,38 @@ pub fn run(
     let mut splits_per_step: Vec<usize> = Vec::new();
     let mut capped_stations = 0usize;
     let mut t_prev = 0.0;
-    // The state one accepted step back and that step's dt (runs with cracks).
+    // The state one accepted step back and that step's dt (runs with cracks or adaptive steps).
     let mut older: Option<(Vector, f64)> = None;
+    // Each field's smallest and largest value so far, the range the step error is measured on.
+    let mut extremes = FieldExtremes::new(world, &sys, if case.physics.heat { 3 } else { 2 })?;
     // Whether the mesh has split since the last output step.
     let mut remeshed = false;
-    for step in 1..=nsteps {
-        let t_station = (step as f64 * time.dt).min(time.t_end);
+    let mut step = 0usize;
+    while t_prev < time.t_end * (1.0 - 1e-12) {
+        step += 1;
+        let t_before = t_prev;
+        // The station: the next multiple of dt, or with adaptive steps the controller's step,
+        // landing on the next output time or t_end.
+        let stop = time
+            .output_times
+            .iter()
+            .copied()
+            .find(|&to| to > t_prev * (1.0 + 1e-12))
+            .unwrap_or(time.t_end);
+        let (mut t_station, mut reason) = match &controller {
+            None => ((step as f64 * time.dt).min(time.t_end), Reason::Fixed),
+            Some(c) => {
+                let (dt, reason) = c.step_from(t_prev, stop);
+                (
+                    if reason == Reason::Output {
+                        stop
+                    } else {
+                        t_prev + dt
+                    },
+                    reason,
+                )
+            }
+        };
         // The step in use: the station's, halved on each Newton failure, doubled back after each
         // success (never past the station).
         let mut cuts = 0usize;
@@ -1412,6 +1444,29 @@ pub fn run(
                 splits += split.len();
             };
             if !attempt.converged {
+                if let Some(c) = controller.as_mut() {
+                    // The controller cuts the step (the station moves with it).
+                    if c.diverged(dt).is_err() {
+                        return Err(Fatal::runtime(format!(
+                            "t = {t_prev:.6e} s: Newton did not converge ({}) after {} iterations, |F| = {:.3e}, and the step {dt:.3e} s cannot be cut below dt_min = {:.3e} s",
+                            attempt.report.reason,
+                            attempt.newton,
+                            attempt.report.residual_norm,
+                            time.adapt.map_or(0.0, |a| a.dt_min)
+                        )));
+                    }
+                    let (dt_next, why) = c.step_from(t_prev, stop);
+                    (t_station, reason, dt_sub) = (t_prev + dt_next, why, dt_next);
+                    sys.x.copy_from(&prev_x)?;
+                    sys.x.ghost_update()?;
+                    if rank == 0 && !quiet {
+                        println!(
+                            "porofrac: t = {t:.6e} s: Newton diverged ({}), cutting dt to {dt_next:.3e} s",
+                            attempt.report.reason
+                        );
+                    }
+                    continue;
+                }
                 cuts += 1;
                 dt_sub = dt / 2.0;
                 if cuts > 8 {
@@ -1430,6 +1485,32 @@ pub fn run(
                     );
                 }
                 continue;
+            }
+            // With adaptive steps, the step's error decides: a rejected step is solved again,
+            // shorter (never one where the crack grew: see crate::timestep).
+            if let Some(c) = controller.as_mut() {
+                let err = match &older {
+                    Some((old, dt_old)) => Some(extremes.step_error(
+                        world,
+                        &sys,
+                        (&prev_x, old),
+                        (dt, *dt_old, c.tolerance()),
+                    )?),
+                    None => None,
+                };
+                if !c.converged(dt, err, splits > 0) {
+                    let (dt_next, why) = c.step_from(t_prev, stop);
+                    if rank == 0 && !quiet {
+                        println!(
+                            "porofrac: t = {t:.6e} s: step error {:.3} of the tolerance, solving again with dt = {dt_next:.3e} s",
+                            err.unwrap_or(0.0)
+                        );
+                    }
+                    (t_station, reason, dt_sub) = (t_prev + dt_next, why, dt_next);
+                    sys.x.copy_from(&prev_x)?;
+                    sys.x.ghost_update()?;
+                    continue;
+                }
             }
             // The station is accepted: the energy balance and the cohesive history move on.
             let state = sys.state()?;
@@ -1486,10 +1567,12 @@ pub fn run(
                 &state,
                 attempt.unconstrained.as_deref(),
             ));
-            history_csv.row(world, &row)?;
+            let why = [reason.name()];
+            history_csv.row(world, &row, if controller.is_some() { &why } else { &[] })?;
             last = attempt.report;
             t_prev = t;
-            if cracks.is_some() {
+            extremes.update(world, &sys)?;
+            if cracks.is_some() || controller.is_some() {
                 older = Some((prev_x, dt));
             }
             (resolves, splits) = (0, 0);
@@ -1499,12 +1582,12 @@ pub fn run(
             }
         }
         let t = t_station;
-        let is_output = time.output_every.is_some_and(|k| step % k == 0)
+        let is_output = time.output_every.is_some_and(|k| step.is_multiple_of(k))
             || time
                 .output_times
                 .iter()
                 .any(|&to| (to - t).abs() <= 1e-9 * to.abs().max(time.dt))
-            || step == nsteps;
+            || t >= time.t_end * (1.0 - 1e-12);
         if is_output {
             // the output mesh follows the splits made since the last output
             if remeshed {
@@ -1513,14 +1596,14 @@ pub fn run(
             }
             write_fields(world, &mut results, &model, &sys, &history, t)?;
         }
-        progress.step(step, t, time.dt, newton_total, krylov_total, is_output);
+        progress.step(step, t, t - t_before, newton_total, krylov_total, is_output);
     }
     progress.finish();
     results.close()?;
     let n_global = sys.disc.dofs.n_global();
     if rank == 0 && !quiet {
         println!(
-            "porofrac: {n_global} DOFs on {} ranks, {nsteps} steps to t = {:.6e} s: {newton_total} Newton and {krylov_total} Krylov iterations ({} + {})",
+            "porofrac: {n_global} DOFs on {} ranks, {step} steps to t = {:.6e} s: {newton_total} Newton and {krylov_total} Krylov iterations ({} + {})",
             sys.disc.nranks, time.t_end, last.ksp_type, last.pc_type
         );
     }
@@ -1894,6 +1977,90 @@ impl MassBalance {
             "imbalance_max_rel": self.per_step.iter().copied().fold(0.0, f64::max),
             "imbalance_rel_per_step": self.per_step,
         })
+    }
+}
+
+/// The smallest and largest value of each field (u, p and T) so far, over all ranks and
+/// accepted steps: the range an adaptive step's error is measured on ([`crate::timestep`]).
+struct FieldExtremes {
+    fields: usize,
+    lo: [f64; 3],
+    hi: [f64; 3],
+}
+
+impl FieldExtremes {
+    /// The extremes of the `fields` first fields of the state of `sys`. Collective.
+    fn new(world: &SimpleCommunicator, sys: &System, fields: usize) -> Result<Self, Fatal> {
+        let mut e = FieldExtremes {
+            fields,
+            lo: [f64::INFINITY; 3],
+            hi: [f64::NEG_INFINITY; 3],
+        };
+        e.update(world, sys)?;
+        Ok(e)
+    }
+
+    /// This rank's owned entries of `x`, by field (indices into the owned array).
+    fn by_field(&self, sys: &System) -> Vec<std::ops::Range<usize>> {
+        let (dofs, rank) = (&sys.disc.dofs, sys.disc.rank);
+        let start = dofs.owned_range(rank).start;
+        (0..self.fields)
+            .map(|f| {
+                let r = dofs.field_owned_range(f, rank);
+                r.start - start..r.end - start
+            })
+            .collect()
+    }
+
+    /// Takes in the state of `sys` (an accepted step). Collective.
+    fn update(&mut self, world: &SimpleCommunicator, sys: &System) -> Result<(), Fatal> {
+        let x = sys.x.with_array(|a| a.to_vec())?;
+        let (mut lo, mut hi) = (self.lo, self.hi);
+        for (f, r) in self.by_field(sys).into_iter().enumerate() {
+            for &v in &x[r] {
+                lo[f] = lo[f].min(v);
+                hi[f] = hi[f].max(v);
+            }
+        }
+        world.all_reduce_into(&lo[..], &mut self.lo[..], SystemOperation::min());
+        world.all_reduce_into(&hi[..], &mut self.hi[..], SystemOperation::max());
+        Ok(())
+    }
+
+    /// The error of the step just solved (1: at the tolerance): the state of `sys` against the
+    /// predictor from `(x_n, x_{n-1})`, for steps `(dt, dt_prev, tolerance)`. Collective.
+    fn step_error(
+        &self,
+        world: &SimpleCommunicator,
+        sys: &System,
+        (x_n, x_old): (&Vector, &Vector),
+        (dt, dt_prev, tolerance): (f64, f64, f64),
+    ) -> Result<f64, Fatal> {
+        let (x, a, b) = (
+            sys.x.with_array(|v| v.to_vec())?,
+            x_n.with_array(|v| v.to_vec())?,
+            x_old.with_array(|v| v.to_vec())?,
+        );
+        let ratio = dt / dt_prev;
+        let mut diff = [0.0f64; 3];
+        for (f, r) in self.by_field(sys).into_iter().enumerate() {
+            for i in r {
+                let predicted = a[i] + ratio * (a[i] - b[i]);
+                diff[f] = diff[f].max((x[i] - predicted).abs());
+            }
+        }
+        let mut global = [0.0; 3];
+        world.all_reduce_into(&diff[..], &mut global[..], SystemOperation::max());
+        let range: Vec<f64> = (0..self.fields)
+            .map(|f| (self.hi[f] - self.lo[f]).max(0.0))
+            .collect();
+        Ok(crate::timestep::step_error(
+            &global[..self.fields],
+            &range,
+            dt,
+            dt_prev,
+            tolerance,
+        ))
     }
 }
 

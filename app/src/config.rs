@@ -126,6 +126,13 @@
 //! theta = 1.0                # 0.5 <= theta <= 1 (default 1, backward Euler)
 //! output_every = 10          # write every N steps, N >= 1 (default 1 unless only output_times)
 //! output_times = ["1 h", "2 h"]  # also write at these times, in (0, t_end], increasing
+//! adapt = true               # adaptive steps (default false): dt is the first step, then a PI
+//!                            # controller on the local error (each dt and why: history.csv)
+//! tolerance = 1e-3           # adapt: local error per step relative to each field's range
+//! dt_min = "1 ms"            # adapt: smallest step (default 1e-6 dt); below it the run stops
+//! dt_max = "10 min"          # adapt: largest step (default t_end / 10)
+//! growth = 2.0               # adapt: largest growth of the step, > 1 (default 2)
+//! cut = 0.5                  # adapt: factor on the step after a failed solve, in (0, 1)
 //! [[probe]]                  # optional, any model: a history.csv column
 //! name = "p_centre"          # unique; letters, digits, '_', '-'
 //! field = "pressure"         # "pressure" (biot only), "temperature" (heat only),
@@ -579,6 +586,8 @@ pub struct Time {
     pub output_every: Option<usize>,
     /// Also write at these times, s: increasing, in (0, t_end].
     pub output_times: Vec<f64>,
+    /// `adapt = true`: the step controller's settings (`dt` is the first step).
+    pub adapt: Option<crate::timestep::Adapt>,
     /// Location of `dt`.
     pub loc: Loc,
 }
@@ -1480,6 +1489,18 @@ struct RawTime {
     output_every: Option<Spanned<i64>>,
     /// Also write at these times, s, increasing, in (0, t_end].
     output_times: Option<QuantityList>,
+    /// Adaptive time stepping (default false): `dt` is then the first step.
+    adapt: Option<Spanned<bool>>,
+    /// adapt: local error per step relative to each field's range (default 1e-3).
+    tolerance: Option<Spanned<Quantity>>,
+    /// adapt: smallest step, s (default 1e-6 dt).
+    dt_min: Option<Spanned<Quantity>>,
+    /// adapt: largest step, s (default t_end / 10).
+    dt_max: Option<Spanned<Quantity>>,
+    /// adapt: largest growth factor of the step (> 1, default 2).
+    growth: Option<Spanned<Quantity>>,
+    /// adapt: factor on the step after a failed solve (in (0, 1), default 0.5).
+    cut: Option<Spanned<Quantity>>,
 }
 
 /// `[[probe]]`.
@@ -3390,13 +3411,103 @@ impl Doc<'_> {
             None if output_times.is_empty() => Some(1),
             other => other,
         };
+        let adapt = self.adapt(&t, t_end, dt)?;
         Ok(Some(Time {
             t_end,
             dt,
             theta,
             output_every,
             output_times,
+            adapt,
             loc: self.loc(&t.dt.span(), DT),
+        }))
+    }
+
+    /// The `[time]` keys of adaptive stepping (`adapt = true`), with `t_end` and the first step
+    /// `dt` (s) for the defaults.
+    fn adapt(
+        &self,
+        t: &RawTime,
+        t_end: f64,
+        dt: f64,
+    ) -> Result<Option<crate::timestep::Adapt>, InputError> {
+        let keys = [
+            ("tolerance", &t.tolerance),
+            ("dt_min", &t.dt_min),
+            ("dt_max", &t.dt_max),
+            ("growth", &t.growth),
+            ("cut", &t.cut),
+        ];
+        if !t.adapt.as_ref().is_some_and(|a| *a.get_ref()) {
+            if let Some((k, q)) = keys.iter().find_map(|(k, q)| q.as_ref().map(|q| (k, q))) {
+                return Err(self.err(
+                    &q.span(),
+                    &format!("[time] {k}"),
+                    format!("{k} belongs to adaptive time stepping: set [time] adapt = true"),
+                ));
+            }
+            return Ok(None);
+        }
+        let get = |q: &Option<Spanned<Quantity>>, key: &str, dim, default: f64| match q {
+            Some(q) => self.positive(q, dim, &format!("[time] {key}")),
+            None => Ok(default),
+        };
+        let tolerance = get(&t.tolerance, "tolerance", units::DIMENSIONLESS, 1e-3)?;
+        let dt_min = get(&t.dt_min, "dt_min", units::TIME, 1e-6 * dt)?;
+        let dt_max = get(&t.dt_max, "dt_max", units::TIME, (t_end / 10.0).max(dt))?;
+        let growth = get(&t.growth, "growth", units::DIMENSIONLESS, 2.0)?;
+        let cut = get(&t.cut, "cut", units::DIMENSIONLESS, 0.5)?;
+        let at = |q: &Option<Spanned<Quantity>>| q.as_ref().map_or(0..0, |q| q.span());
+        let bad = |key: &str, q: &Option<Spanned<Quantity>>, why: String| {
+            let span = match q {
+                Some(q) => q.span(),
+                None => t.adapt.as_ref().map_or(0..0, |a| a.span()),
+            };
+            Err(self.err(&span, &format!("[time] {key}"), why))
+        };
+        if dt_min > dt_max {
+            return bad(
+                "dt_min",
+                &t.dt_min,
+                format!(
+                    "dt_min = {} s exceeds dt_max = {} s (the default dt_max is t_end / 10)",
+                    sig(dt_min),
+                    sig(dt_max)
+                ),
+            );
+        }
+        if !(dt_min..=dt_max).contains(&dt) {
+            return Err(self.err(
+                &t.dt.span(),
+                "[time] dt",
+                format!(
+                    "the first step dt = {} s must lie in [dt_min, dt_max] = [{}, {}] s",
+                    sig(dt),
+                    sig(dt_min),
+                    sig(dt_max)
+                ),
+            ));
+        }
+        if growth <= 1.0 {
+            return bad(
+                "growth",
+                &t.growth,
+                format!("growth must exceed 1, got {}", self.lit(&at(&t.growth))),
+            );
+        }
+        if cut >= 1.0 {
+            return bad(
+                "cut",
+                &t.cut,
+                format!("cut must lie in (0, 1), got {}", self.lit(&at(&t.cut))),
+            );
+        }
+        Ok(Some(crate::timestep::Adapt {
+            tolerance,
+            dt_min,
+            dt_max,
+            growth,
+            cut,
         }))
     }
 

@@ -51,12 +51,19 @@ impl History {
         })
     }
 
-    /// Appends one row (all columns, in order) and flushes it. Collective.
-    pub fn row(&mut self, world: &SimpleCommunicator, values: &[f64]) -> Result<(), Fatal> {
-        assert_eq!(values.len(), self.columns, "history row width");
+    /// Appends one row (all columns, in order: the numbers `values`, then the words `text`) and
+    /// flushes it. Collective.
+    pub fn row(
+        &mut self,
+        world: &SimpleCommunicator,
+        values: &[f64],
+        text: &[&str],
+    ) -> Result<(), Fatal> {
+        assert_eq!(values.len() + text.len(), self.columns, "history row width");
         let written = match &mut self.file {
             Some(w) => {
-                let line: Vec<String> = values.iter().map(|v| format!("{v:.10e}")).collect();
+                let mut line: Vec<String> = values.iter().map(|v| format!("{v:.10e}")).collect();
+                line.extend(text.iter().map(|t| t.to_string()));
                 writeln!(w, "{}", line.join(","))
                     .and_then(|_| w.flush())
                     .map_err(|e| {

@@ -19,4 +19,5 @@ pub mod results;
 pub mod solver;
 pub mod state;
 pub mod summary;
+pub mod timestep;
 pub mod units;

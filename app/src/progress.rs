@@ -19,22 +19,29 @@ enum Mode {
 /// Reports the steps of one time loop.
 pub struct Progress {
     mode: Mode,
-    nsteps: usize,
+    /// The number of steps, if known (not with adaptive steps).
+    nsteps: Option<usize>,
     /// Newton and Krylov totals at the previous step (the step's share is the difference).
     newton: usize,
     krylov: usize,
 }
 
 impl Progress {
-    /// Progress of a loop of `nsteps` steps, shown on rank 0 unless `quiet`.
-    pub fn new(rank: usize, quiet: bool, nsteps: usize) -> Progress {
+    /// Progress of a loop of `nsteps` steps (`None`: not known ahead), shown on rank 0 unless
+    /// `quiet`.
+    pub fn new(rank: usize, quiet: bool, nsteps: Option<usize>) -> Progress {
         let mode = if quiet || rank != 0 {
             Mode::Silent
         } else if stdout_is_terminal() {
-            let bar =
-                ProgressBar::with_draw_target(Some(nsteps as u64), ProgressDrawTarget::stdout());
-            let style = ProgressStyle::with_template("step {pos}/{len} {msg} {wide_bar} {eta}")
-                .expect("the template is valid");
+            let bar = ProgressBar::with_draw_target(
+                nsteps.map(|n| n as u64),
+                ProgressDrawTarget::stdout(),
+            );
+            let template = match nsteps {
+                Some(_) => "step {pos}/{len} {msg} {wide_bar} {eta}",
+                None => "step {pos} {msg} {spinner}",
+            };
+            let style = ProgressStyle::with_template(template).expect("the template is valid");
             bar.set_style(style);
             Mode::Bar(bar)
         } else {
@@ -70,8 +77,8 @@ impl Progress {
                 ));
             }
             Mode::Lines if output => println!(
-                "porofrac: step {step}/{}: t = {t:.6e} s, dt = {dt:.6e} s, Newton {dn}, Krylov {dk} (totals {newton}, {krylov})",
-                self.nsteps
+                "porofrac: step {step}{}: t = {t:.6e} s, dt = {dt:.6e} s, Newton {dn}, Krylov {dk} (totals {newton}, {krylov})",
+                self.nsteps.map_or(String::new(), |n| format!("/{n}"))
             ),
             Mode::Lines => {}
         }

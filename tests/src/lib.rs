@@ -158,7 +158,7 @@ pub fn summary(out: &Path) -> serde_json::Value {
 /// Krylov iterations, then the probes).
 pub struct History {
     pub columns: Vec<String>,
-    pub rows: Vec<Vec<f64>>,
+    pub rows: Vec<Vec<String>>,
 }
 
 impl History {
@@ -170,19 +170,30 @@ impl History {
         History {
             columns: columns.map(str::to_string).collect(),
             rows: lines
-                .map(|l| l.split(',').map(|x| x.parse().expect("a number")).collect())
+                .map(|l| l.split(',').map(str::to_string).collect())
                 .collect(),
         }
     }
 
-    /// The values of column `name`, one per row.
-    pub fn column(&self, name: &str) -> Vec<f64> {
+    /// The words of column `name`, one per row.
+    pub fn text(&self, name: &str) -> Vec<String> {
         let col = self
             .columns
             .iter()
             .position(|c| c == name)
             .unwrap_or_else(|| panic!("no column {name} in {:?}", self.columns));
-        self.rows.iter().map(|r| r[col]).collect()
+        self.rows.iter().map(|r| r[col].clone()).collect()
+    }
+
+    /// The values of column `name`, one per row.
+    pub fn column(&self, name: &str) -> Vec<f64> {
+        self.text(name)
+            .iter()
+            .map(|x| {
+                x.parse()
+                    .unwrap_or_else(|_| panic!("column {name}: {x:?} is not a number"))
+            })
+            .collect()
     }
 }
 

@@ -172,3 +172,37 @@ fn reaction_probe_on_a_cell_group_is_rejected() {
         ],
     );
 }
+
+/// Requirement (issue 6): adaptive time stepping with dt_min above dt_max is a clear message
+/// naming the key, exit 2.
+#[test]
+fn dt_min_above_dt_max_is_rejected() {
+    assert_variant_input_error(
+        "terzaghi",
+        &[(
+            "theta = 1.0",
+            "theta = 1.0\nadapt = true\ndt_min = \"10 s\"\ndt_max = \"1 s\"",
+        )],
+        &["case.toml:", "[time] dt_min", "exceeds dt_max"],
+    );
+}
+
+/// Requirement (issue 6): an adaptive-stepping key without `adapt = true` is named, not ignored.
+#[test]
+fn adaptive_key_without_adapt_is_rejected() {
+    assert_variant_input_error(
+        "terzaghi",
+        &[("theta = 1.0", "theta = 1.0\ntolerance = 1e-3")],
+        &["[time] tolerance", "set [time] adapt = true"],
+    );
+}
+
+/// Requirement (issue 6): an output time beyond t_end is named with the allowed range.
+#[test]
+fn output_time_beyond_t_end_is_rejected() {
+    assert_variant_input_error(
+        "terzaghi",
+        &[("\"8347 s\"]", "\"9000 s\"]")],
+        &["[time] output_times", "(0, t_end]"],
+    );
+}

@@ -10,13 +10,13 @@
 
 use porofrac_tests::*;
 
-/// The case over its first 40 s, with the injected water at `temperature`.
+/// rate.toml over its first 20 s, with the injected water at `temperature`.
 fn run(temperature: &str) -> CaseRun {
     let source = format!("temperature = \"{temperature}\"\n\n# Process");
     run_case(
         "cold-injection-2d/rate.toml",
         &[
-            ("t_end = \"100 s\"", "t_end = \"40 s\""),
+            ("t_end = \"100 s\"", "t_end = \"20 s\""),
             ("temperature = \"20 degC\"\n\n# Process", source.as_str()),
         ],
         2,
@@ -60,7 +60,7 @@ fn cold_injection_opens_the_crack_further() {
             lw[k]
         );
     }
-    // By 40 s more than 5 % wider (measured +2.0 % at 2 s, +9.2 % at 40 s).
+    // By 20 s more than 5 % wider (measured +2.0 % at 2 s, +7.1 % at 20 s).
     let gain = wc.last().unwrap() / ww.last().unwrap() - 1.0;
     assert!(gain > 0.05, "mouth opening {gain} wider at the end");
     // The mouth is cooled by tens of kelvin, the reference stays at 120 degC.

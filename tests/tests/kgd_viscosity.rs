@@ -171,3 +171,44 @@ fn kgd_viscosity_same_splits_and_lengths_on_1_2_3_ranks() {
         }
     }
 }
+
+/// Requirement (issue 6): with `[time] adapt = true` the coarsest variant runs from breakdown to
+/// its end without a failure and follows the M vertex to its mesh's error, the controller
+/// reacting to the splits without deciding them.
+#[test]
+fn kgd_viscosity_with_adaptive_steps_follows_the_m_vertex() {
+    let adaptive = variant(
+        0.2,
+        5.0,
+        0.4,
+        1,
+        &[(
+            "output_every = 50",
+            "output_every = 50\noutput_times = [\"2.4 s\", \"3.2 s\", \"4 s\"]\nadapt = true\ntolerance = 5e-2",
+        )],
+    );
+    let h = History::read(&adaptive.out);
+    let (dt, why, splits) = (h.column("dt"), h.text("dt_reason"), h.column("splits"));
+    for (k, t) in h.column("time").iter().enumerate() {
+        eprintln!(
+            "t = {t:.4} s: dt = {:.3e} s ({}), splits {}",
+            dt[k], why[k], splits[k]
+        );
+    }
+    for t in [2.4, 3.2, 4.0] {
+        let e = errors(&h, t);
+        eprintln!("t = {t} s: (length, opening, pressure) errors {e:?}");
+        // Measured: length +11.7 to +12.4 %, opening -4.3 to -4.4 %, pressure -4.6 to -4.8 %:
+        // the coarsest mesh's own error (the coarse fixed-step run is at +9 to +11 % in length;
+        // with adaptive steps on the coarse mesh, +7.5 to +8.1 %, -3.3 to -3.4 %, -3.3 to -3.5 %,
+        // in 73 s instead of 26 s).
+        assert!(e[0].abs() < 0.14, "t = {t} s: open length error {}", e[0]);
+        assert!(e[1].abs() < 0.065, "t = {t} s: opening error {}", e[1]);
+        assert!(e[2].abs() < 0.065, "t = {t} s: pressure error {}", e[2]);
+    }
+    assert!(why.iter().any(|w| w == "splits"), "{why:?}");
+    let worst = adaptive.summary["fracture"]["mass_balance"]["imbalance_max_rel"]
+        .as_f64()
+        .unwrap();
+    assert!(worst < 1e-6, "volume imbalance {worst}");
+}

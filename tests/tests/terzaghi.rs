@@ -12,12 +12,12 @@ fn reference() -> Terzaghi {
     Terzaghi::new(1e7 / 1.5, 4e6, 1.0, 2.2e9 / 0.3, 1e-9, 1e4, 10.0)
 }
 
-#[test]
-fn terzaghi_matches_the_series_solution() {
-    let run = run_case("terzaghi", &[], 2, &[]);
+/// Checks the run's outputs against the series solution: the undrained first step, then pressure
+/// and settlement within 1 % at T_v = 0.01, 0.1, 0.5 and 1 (the requirement).
+fn check_against_the_series(run: &CaseRun) {
     let tz = reference();
-    let p = read_field(&run, "terzaghi", "pressure");
-    let u = read_field(&run, "terzaghi", "displacement");
+    let p = read_field(run, "terzaghi", "pressure");
+    let u = read_field(run, "terzaghi", "displacement");
     let top = (0..p.coords.len())
         .max_by(|&a, &b| p.coords[a][1].total_cmp(&p.coords[b][1]))
         .unwrap();
@@ -83,6 +83,12 @@ fn terzaghi_matches_the_series_solution() {
             "output at T_v = {a}, expected {b}"
         );
     }
+}
+
+#[test]
+fn terzaghi_matches_the_series_solution() {
+    let run = run_case("terzaghi", &[], 2, &[]);
+    check_against_the_series(&run);
     // The problem is linear: one Newton step per time step.
     let history = std::fs::read_to_string(run.out.join("history.csv")).unwrap();
     assert!(history.lines().skip(1).all(|l| l
@@ -99,6 +105,46 @@ fn terzaghi_matches_the_series_solution() {
             "base reaction {} N/m, expected {load}",
             row[2]
         );
+    }
+}
+
+/// Requirement (issue 6): with `[time] adapt = true` the same accuracy (1 % of p0 and of the
+/// settlement at the four output times) in at least 3 times fewer steps than the fixed steps of
+/// 4.17 s (2000), the step growing as consolidation slows, each step's size and reason in
+/// history.csv.
+#[test]
+fn terzaghi_adaptive_steps_keep_the_accuracy_in_fewer_steps() {
+    let run = run_case(
+        "terzaghi",
+        &[("theta = 1.0", "theta = 1.0\nadapt = true\ntolerance = 2e-3")],
+        2,
+        &[],
+    );
+    check_against_the_series(&run);
+    let h = History::read(&run.out);
+    let (dt, why) = (h.column("dt"), h.text("dt_reason"));
+    for (k, (d, w)) in dt.iter().zip(&why).enumerate() {
+        eprintln!("step {k}: dt = {d:.4e} s ({w})");
+    }
+    // Measured: 138 steps (2000 fixed), errors up to 0.82 % of p0 and 0.67 % of the settlement.
+    assert!(dt.len() * 3 <= 2000, "{} steps", dt.len());
+    // The step after the loading is cut (the predictor extrapolates the jump of the load), then
+    // grows as consolidation slows: measured from 0.15 s to 357 s.
+    let smallest = dt.iter().copied().fold(f64::MAX, f64::min);
+    let largest = dt.iter().copied().fold(0.0, f64::max);
+    assert!(
+        largest > 1000.0 * smallest,
+        "steps {smallest} to {largest} s"
+    );
+    let half = dt.len() / 2;
+    let (early, late) = (&dt[1..half], &dt[half..]);
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    assert!(
+        mean(late) > 10.0 * mean(early),
+        "no growth: {early:?} then {late:?}"
+    );
+    for w in ["rejected", "error", "growth", "output_time"] {
+        assert!(why.iter().any(|x| x == w), "no step for {w}: {why:?}");
     }
 }
 
