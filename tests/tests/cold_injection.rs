@@ -10,18 +10,29 @@
 
 use porofrac_tests::*;
 
-/// rate.toml over its first 20 s, with the injected water at `temperature`.
-fn run(temperature: &str) -> CaseRun {
-    let source = format!("temperature = \"{temperature}\"\n\n# Process");
+/// Case file `file` of cases/cold-injection-2d over its first 20 s (its end `t_end` replaced),
+/// with the water entering at `temperature`: `marker` is the text that follows the case's own
+/// 20 degC there.
+fn run_at(file: &str, t_end: &str, marker: &str, temperature: &str) -> CaseRun {
+    let (end, here) = (
+        format!("t_end = \"{t_end}\""),
+        format!("\"20 degC\"{marker}"),
+    );
+    let given = format!("\"{temperature}\"{marker}");
     run_case(
-        "cold-injection-2d/rate.toml",
+        &format!("cold-injection-2d/{file}"),
         &[
-            ("t_end = \"100 s\"", "t_end = \"20 s\""),
-            ("temperature = \"20 degC\"\n\n# Process", source.as_str()),
+            (end.as_str(), "t_end = \"20 s\""),
+            (here.as_str(), given.as_str()),
         ],
         2,
         &["--quiet"],
     )
+}
+
+/// rate.toml (its `[[source]]` temperature).
+fn run(temperature: &str) -> CaseRun {
+    run_at("rate.toml", "100 s", "\n\n# Process", temperature)
 }
 
 #[test]
@@ -94,19 +105,9 @@ fn cold_injection_opens_the_crack_further() {
     }
 }
 
-/// cases/cold-injection-2d (pressure-controlled) over its first 20 s, the wellbore at
-/// `temperature`.
+/// case.toml, pressure-controlled (the wellbore's temperature condition).
 fn run_pressure(temperature: &str) -> CaseRun {
-    let held = format!("value = \"{temperature}\"\nfunction");
-    run_case(
-        "cold-injection-2d",
-        &[
-            ("t_end = \"40 s\"", "t_end = \"20 s\""),
-            ("value = \"20 degC\"\nfunction", held.as_str()),
-        ],
-        2,
-        &["--quiet"],
-    )
+    run_at("case.toml", "40 s", "\nfunction", temperature)
 }
 
 /// Requirement (heat, issue 5): at the same wellbore pressure, cold water makes the crack longer

@@ -71,17 +71,6 @@ impl<M: Fn(usize) -> Poroelastic> Darcy<M> {
 }
 
 impl<M, L> Darcy<M, L> {
-    /// Use fields `u` (displacement) and `p` (pore pressure) of the assembly call.
-    pub fn on_fields(mut self, u: usize, p: usize) -> Self {
-        self.setup.u = u;
-        self.setup.p = p;
-        self
-    }
-    /// Override the quadrature degree.
-    pub fn with_quadrature_degree(mut self, degree: usize) -> Self {
-        self.setup.degree = Some(degree);
-        self
-    }
     /// Let the viscosity and density follow the temperature field `t` through
     /// `law(cell, T)`; the mobility of the material is the one at the reference viscosity.
     pub fn with_fluid<L2: Fn(usize, f64) -> FluidState>(self, t: usize, law: L2) -> Darcy<M, L2> {

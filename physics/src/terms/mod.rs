@@ -164,8 +164,8 @@ impl PoroSetup {
 
 /// The builder methods of the poroelastic terms, each of which has `setup: PoroSetup`.
 macro_rules! poro_builders {
-    ($($term:ident),+) => {$(
-        impl<F> $term<F> {
+    ($($term:ident<$($g:ident),+>),+) => {$(
+        impl<$($g),+> $term<$($g),+> {
             /// Use fields `u` (displacement) and `p` (pore pressure) of the assembly call.
             pub fn on_fields(mut self, u: usize, p: usize) -> Self {
                 self.setup.u = u;
@@ -182,12 +182,13 @@ macro_rules! poro_builders {
 }
 
 poro_builders!(
-    BiotCoupling,
-    FixedStress,
-    FluidFlux,
-    FluidSource,
-    Storage,
-    StrainRate
+    BiotCoupling<F>,
+    Darcy<F, L>,
+    FixedStress<F>,
+    FluidFlux<F>,
+    FluidSource<F>,
+    Storage<F>,
+    StrainRate<F>
 );
 
 /// The fields of a heat or thermal-coupling term, displacement `u`, pressure `p` and
