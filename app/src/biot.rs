@@ -7,7 +7,8 @@
 //! R(x; x_n) = 0, where R is assembled from one pointwise term per PDE term (physics::terms) and
 //! constrained rows read x_i - g_i (their columns eliminated so du = 0 there).
 
-use crate::config::{Case, FluidBcKind, SourceAt};
+use crate::checkpoint::{self, Signals};
+use crate::config::{Case, CheckpointEvery, FluidBcKind, SourceAt};
 use crate::crack::{self, tip_stresses, CrackModel, Lips};
 use crate::discretization::{Discretization, MeshEntities};
 use crate::history::History;
@@ -44,6 +45,7 @@ use porofrac_physics::terms::{
     FluidFlux, FluidSource, HeatAdvection, HeatConduction, HeatFlux, HeatSource, HeatStorage,
     InitialStress, Storage, StrainRate, Supg, ThermalPressurization, ThermalStrain,
 };
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::time::Instant;
@@ -965,6 +967,10 @@ fn solve_station(
 /// several elements within one step, and crack events never change the time step. A station
 /// whose Newton solve fails is solved again at the same t with the other line search, then in
 /// pseudo-time ([`solve_station`]); only if that fails too is dt cut in halves (at most 8 times).
+///
+/// With `restart`, the run continues from that checkpoint (see [`crate::checkpoint`]). A
+/// SIGINT or SIGTERM caught by `signals` ends the run after the current step with a checkpoint:
+/// then the result is `None`.
 pub fn run(
     world: &SimpleCommunicator,
     petsc: &Petsc,
@@ -972,7 +978,8 @@ pub fn run(
     mesh: Mesh,
     out_dir: &Path,
     quiet: bool,
-) -> Result<Report, Fatal> {
+    (restart, signals): (Option<&Path>, &Signals),
+) -> Result<Option<Report>, Fatal> {
     let start = Instant::now();
     let time = case.time.as_ref().expect("model biot has [time]");
     let mut mesh = mesh;
@@ -1144,6 +1151,25 @@ pub fn run(
         &case.petsc_options(),
     )?;
     let with_preconditioner = solver::schur_from_preconditioning_matrix()?;
+    // A restart: the checkpoint's bookkeeping, checked against this case, its mesh and the
+    // number of ranks, and its splits made again, in order (the same numbering as before).
+    let case_hash = agree(
+        world,
+        checkpoint::case_hash(&[case.path.as_path(), case.mesh.file.as_path()]),
+    )?;
+    let mut resumed = match restart {
+        Some(path) => {
+            let mut reader = checkpoint::Reader::open(world, petsc, path)?;
+            let json = reader.state(world, petsc)?;
+            let state = RunState::parse(&json, path, &case_hash, nranks);
+            let state = agree(world, state)?;
+            for batch in &state.splits {
+                agree(world, mesh.split_facets(batch).map_err(Fatal::runtime))?;
+            }
+            Some((state, reader))
+        }
+        None => None,
+    };
     let mut sys = System::new(
         world,
         petsc,
@@ -1156,8 +1182,17 @@ pub fn run(
     )?;
     let need_residual = probes::need_residual(&sys.probes);
 
-    // Initial state: u = 0, p from [initial].
-    {
+    // Initial state: u = 0, p from [initial]; or the checkpoint's.
+    let mut older: Option<(Vector, f64)> = None;
+    if let Some((state, reader)) = resumed.as_mut() {
+        reader.vector_into(world, petsc, "x", &mut sys.x)?;
+        sys.x.ghost_update()?;
+        if let Some(dt) = state.older_dt {
+            let mut v = sys.x.duplicate()?;
+            reader.vector_into(world, petsc, "older", &mut v)?;
+            older = Some((v, dt));
+        }
+    } else {
         let (dofs, mesh) = (&sys.disc.dofs, &sys.disc.mesh);
         let (p_rows, p_vals): (Vec<usize>, Vec<f64>) = dofs
             .owned_nodes(rank)
@@ -1193,6 +1228,22 @@ pub fn run(
         Some(_) => vec![0.0; sys.disc.mesh.crack_faces().len()],
         None => Vec::new(),
     };
+    if let Some((_, reader)) = resumed.as_mut() {
+        let n = history.len();
+        let (d_max, slip) = (
+            reader.array(world, petsc, "d_max", n)?,
+            reader.array(world, petsc, "slip_plastic", n)?,
+        );
+        history = d_max
+            .iter()
+            .zip(&slip)
+            .map(|(&d_max, &slip_plastic)| CohesiveHistory {
+                d_max,
+                slip_plastic,
+            })
+            .collect();
+        exposed = reader.array(world, petsc, "exposed", exposed.len())?;
+    }
     // Cracks nucleated away from the existing ones: time, place, normal stress (summary.json).
     let mut nucleations: Vec<serde_json::Value> = Vec::new();
     // The tips the case starts with name the crack_length_<k> columns (k = 0, 1, ...).
@@ -1225,7 +1276,12 @@ pub fn run(
                 })
         });
 
-    let mut results = Results::create(world, petsc, &sys.disc, out_dir, &case.name)?;
+    let mut results = match &resumed {
+        Some((state, _)) => {
+            Results::reopen(world, petsc, &sys.disc, out_dir, &case.name, &state.output)?
+        }
+        None => Results::create(world, petsc, &sys.disc, out_dir, &case.name)?,
+    };
     let mut columns: Vec<String> = Vec::new();
     if cracks.is_some() {
         if injection_at.is_some() {
@@ -1245,8 +1301,13 @@ pub fn run(
     if controller.is_some() {
         columns.push("dt_reason".into());
     }
-    let mut history_csv = History::create(world, out_dir, &columns)?;
-    write_fields(world, &mut results, &model, &sys, &history, 0.0)?;
+    let mut history_csv = match &resumed {
+        Some((state, _)) => History::reopen(world, out_dir, &columns, state.history_rows)?,
+        None => History::create(world, out_dir, &columns)?,
+    };
+    if resumed.is_none() {
+        write_fields(world, &mut results, &model, &sys, &history, 0.0)?;
+    }
 
     let nsteps = (time.t_end / time.dt - 1e-9).ceil() as usize;
     let (mut newton_total, mut krylov_total) = (0usize, 0usize);
@@ -1258,13 +1319,35 @@ pub fn run(
     let mut splits_per_step: Vec<usize> = Vec::new();
     let mut capped_stations = 0usize;
     let mut t_prev = 0.0;
-    // The state one accepted step back and that step's dt (runs with cracks or adaptive steps).
-    let mut older: Option<(Vector, f64)> = None;
     // Each field's smallest and largest value so far, the range the step error is measured on.
     let mut extremes = FieldExtremes::new(world, &sys, if case.physics.heat { 3 } else { 2 })?;
     // Whether the mesh has split since the last output step.
     let mut remeshed = false;
     let mut step = 0usize;
+    // The facets split, batch by batch (a checkpoint's mesh is the case's with these splits).
+    let mut split_log: Vec<Vec<Vec<usize>>> = Vec::new();
+    // `older` is the state one accepted step back and that step's dt (runs with cracks or
+    // adaptive steps), read above on a restart with the rest of the bookkeeping.
+    if let Some((state, _)) = resumed.take() {
+        (t_prev, step, newton_total, krylov_total) =
+            (state.t, state.step, state.newton_total, state.krylov_total);
+        (residual_scale, split_log, tips, nucleations) =
+            (state.residual_scale, state.splits, state.tips, state.nucleations);
+        (balance, energy, splits_per_step, capped_stations) = (
+            state.mass,
+            state.energy,
+            state.splits_per_step,
+            state.capped_stations,
+        );
+        (controller, extremes, remeshed) = (state.controller, state.extremes, state.remeshed);
+        if rank == 0 && !quiet {
+            println!(
+                "porofrac: restarting at t = {t_prev:.6e} s after {step} steps from {}",
+                restart.map(Path::display).expect("resumed from a checkpoint")
+            );
+        }
+    }
+    let (mut checkpoints, mut last_checkpoint) = (0usize, Instant::now());
     while t_prev < time.t_end * (1.0 - 1e-12) {
         step += 1;
         let t_before = t_prev;
@@ -1390,6 +1473,7 @@ pub fn run(
                 // Split, rebuild, and solve the station again from the state at t_n.
                 let mut mesh = sys.disc.mesh.clone();
                 let report = agree(world, mesh.split_facets(&split).map_err(Fatal::runtime))?;
+                split_log.push(split.clone());
                 for tip in tips.iter_mut() {
                     if let Some(e) = split.iter().find(|e| e.contains(tip)) {
                         *tip = if e[0] == *tip { e[1] } else { e[0] };
@@ -1597,6 +1681,64 @@ pub fn run(
             write_fields(world, &mut results, &model, &sys, &history, t)?;
         }
         progress.step(step, t, t - t_before, newton_total, krylov_total, is_output);
+
+        // A checkpoint when one is due or a signal asked for it (then the run stops here).
+        let stop = signals.stop_requested(world);
+        let due = match case.output.checkpoint_every {
+            Some(CheckpointEvery::Steps(k)) => step.is_multiple_of(k),
+            Some(CheckpointEvery::WallClock(s)) => {
+                let mut due = u8::from(last_checkpoint.elapsed().as_secs_f64() >= s);
+                world.process_at_rank(0).broadcast_into(&mut due);
+                due == 1
+            }
+            None => false,
+        };
+        if (stop || due) && t < time.t_end * (1.0 - 1e-12) {
+            let state = RunState {
+                case_hash: case_hash.clone(),
+                ranks: nranks,
+                t,
+                step,
+                newton_total,
+                krylov_total,
+                residual_scale,
+                splits: split_log.clone(),
+                tips: tips.clone(),
+                older_dt: older.as_ref().map(|o| o.1),
+                controller: controller.clone(),
+                extremes: extremes.clone(),
+                mass: balance.clone(),
+                energy: energy.clone(),
+                splits_per_step: splits_per_step.clone(),
+                capped_stations,
+                nucleations: nucleations.clone(),
+                remeshed,
+                history_rows: history_csv.rows(),
+                output: results.document(),
+            };
+            checkpoints += 1;
+            let path = state.save(
+                world,
+                petsc,
+                out_dir,
+                (&sys.x, older.as_ref().map(|o| &o.0)),
+                (&history, &exposed),
+                checkpoints,
+            )?;
+            last_checkpoint = Instant::now();
+            if stop {
+                progress.finish();
+                results.close()?;
+                if rank == 0 {
+                    eprintln!(
+                        "porofrac: stopped by a signal at t = {t:.6e} s after {step} steps; continue with: porofrac run {} --restart {}",
+                        case.path.display(),
+                        path.display()
+                    );
+                }
+                return Ok(None);
+            }
+        }
     }
     progress.finish();
     results.close()?;
@@ -1622,7 +1764,7 @@ pub fn run(
         })
     });
     let mesh = &sys.disc.mesh;
-    Ok(Report {
+    Ok(Some(Report {
         dofs: n_global,
         mesh: MeshReport {
             kind: mesh.cells.kind.name().to_string(),
@@ -1641,7 +1783,89 @@ pub fn run(
             .is_some()
             .then(|| serde_json::json!({ "energy_balance": energy.report() })),
         timings: vec![("time_loop".to_string(), start.elapsed().as_secs_f64())],
-    })
+    }))
+}
+
+/// The time loop's bookkeeping in a checkpoint (`/run/state`, see [`crate::checkpoint`]); the
+/// state vectors and the per-interface arrays are beside it.
+#[derive(Serialize, Deserialize)]
+struct RunState {
+    /// [`checkpoint::case_hash`] of the case file and its mesh file.
+    case_hash: String,
+    /// The number of ranks (the vectors are in their DOF numbering).
+    ranks: usize,
+    /// The time reached (s) and the steps taken to it.
+    t: f64,
+    step: usize,
+    newton_total: usize,
+    krylov_total: usize,
+    /// The largest initial residual so far (Newton's tolerance is relative to it).
+    residual_scale: f64,
+    /// The facets split, batch by batch, in the numbering of the mesh of their time.
+    splits: Vec<Vec<Vec<usize>>>,
+    /// The crack tips (vertices).
+    tips: Vec<usize>,
+    /// The step (s) from the state one step back to the state (`/vectors/older`).
+    older_dt: Option<f64>,
+    controller: Option<Controller>,
+    extremes: FieldExtremes,
+    mass: MassBalance,
+    energy: EnergyBalance,
+    splits_per_step: Vec<usize>,
+    capped_stations: usize,
+    nucleations: Vec<serde_json::Value>,
+    /// Whether the mesh has split since the last output step.
+    remeshed: bool,
+    /// The rows of history.csv written.
+    history_rows: usize,
+    /// The output index ([`Results::document`]).
+    output: String,
+}
+
+impl RunState {
+    /// The bookkeeping in `json`, read from the checkpoint `path`, checked against this run's
+    /// inputs and number of ranks.
+    fn parse(json: &str, path: &Path, case_hash: &str, ranks: usize) -> Result<RunState, Fatal> {
+        let at = path.display();
+        let state: RunState = serde_json::from_str(json)
+            .map_err(|e| Fatal::input(format!("--restart {at}: not a porofrac checkpoint ({e})")))?;
+        if state.case_hash != case_hash {
+            return Err(Fatal::input(format!(
+                "--restart {at}: the checkpoint is of another case or mesh (its inputs hash to {}, this case and mesh to {case_hash})",
+                state.case_hash
+            )));
+        }
+        if state.ranks != ranks {
+            return Err(Fatal::input(format!(
+                "--restart {at}: the checkpoint was written on {} ranks; restart it on as many (mpirun -n {})",
+                state.ranks, state.ranks
+            )));
+        }
+        Ok(state)
+    }
+
+    /// Writes the checkpoint with the state `x`, the state one step back and the cohesive
+    /// history and exposure times of the interface. Collective.
+    fn save(
+        &self,
+        world: &SimpleCommunicator,
+        petsc: &Petsc,
+        out_dir: &Path,
+        (x, older): (&Vector, Option<&Vector>),
+        (history, exposed): (&[CohesiveHistory], &[f64]),
+        count: usize,
+    ) -> Result<std::path::PathBuf, Fatal> {
+        let d_max: Vec<f64> = history.iter().map(|h| h.d_max).collect();
+        let slip: Vec<f64> = history.iter().map(|h| h.slip_plastic).collect();
+        let mut vectors = vec![("x", x)];
+        vectors.extend(older.map(|o| ("older", o)));
+        let content = checkpoint::Content {
+            state: serde_json::to_string(self).map_err(Fatal::runtime)?,
+            vectors,
+            arrays: vec![("d_max", &d_max), ("slip_plastic", &slip), ("exposed", exposed)],
+        };
+        checkpoint::write(world, petsc, out_dir, &content, count)
+    }
 }
 
 /// The u, p (and T, with heat) fields of `sys` for the physics crate.
@@ -1822,7 +2046,7 @@ fn taken_by_constraints(
 /// flux terms, the unconstrained residual of the constrained pressure rows, and the leak-off
 /// term. Their sum matches the injection up
 /// to the residual the Newton solve leaves on the free pressure rows.
-#[derive(Default)]
+#[derive(Clone, Default, Serialize, Deserialize)]
 struct MassBalance {
     injected: f64,
     crack: f64,
@@ -1982,10 +2206,12 @@ impl MassBalance {
 
 /// The smallest and largest value of each field (u, p and T) so far, over all ranks and
 /// accepted steps: the range an adaptive step's error is measured on ([`crate::timestep`]).
+#[derive(Clone, Serialize, Deserialize)]
 struct FieldExtremes {
     fields: usize,
-    lo: [f64; 3],
-    hi: [f64; 3],
+    /// The smallest and largest value of each field.
+    lo: Vec<f64>,
+    hi: Vec<f64>,
 }
 
 impl FieldExtremes {
@@ -1993,8 +2219,8 @@ impl FieldExtremes {
     fn new(world: &SimpleCommunicator, sys: &System, fields: usize) -> Result<Self, Fatal> {
         let mut e = FieldExtremes {
             fields,
-            lo: [f64::INFINITY; 3],
-            hi: [f64::NEG_INFINITY; 3],
+            lo: vec![f64::INFINITY; fields],
+            hi: vec![f64::NEG_INFINITY; fields],
         };
         e.update(world, sys)?;
         Ok(e)
@@ -2015,7 +2241,7 @@ impl FieldExtremes {
     /// Takes in the state of `sys` (an accepted step). Collective.
     fn update(&mut self, world: &SimpleCommunicator, sys: &System) -> Result<(), Fatal> {
         let x = sys.x.with_array(|a| a.to_vec())?;
-        let (mut lo, mut hi) = (self.lo, self.hi);
+        let (mut lo, mut hi) = (self.lo.clone(), self.hi.clone());
         for (f, r) in self.by_field(sys).into_iter().enumerate() {
             for &v in &x[r] {
                 lo[f] = lo[f].min(v);
@@ -2103,7 +2329,7 @@ impl porofrac_physics::assembly::VectorSink for RowSum<'_> {
 /// the opening at t_n: see `kernels::crack_heat`), up to the compression of the channel's fluid,
 /// the rock's storage at the crack nodes and the fluid stored in the matrix, whose enthalpy is left
 /// out (negligible in an impermeable rock).
-#[derive(Default)]
+#[derive(Clone, Default, Serialize, Deserialize)]
 struct EnergyBalance {
     injected: f64,
     stored: f64,

@@ -1,5 +1,6 @@
 //! The subcommands: `run`, `check` and `info`. Each is collective over `world`.
 
+use crate::checkpoint::Signals;
 use crate::config::{Case, Model};
 use crate::discretization::load_mesh;
 use crate::parallel::{agree, Fatal};
@@ -53,26 +54,46 @@ fn load_case_and_mesh(
     Ok((case, mesh, out_dir))
 }
 
-/// `porofrac run CASE.toml [--out DIR] [--quiet] [PETSc options...]`: `quiet` silences the
-/// progress report and the messages on stdout.
+/// `porofrac run CASE.toml [--out DIR] [--restart CKPT] [--quiet] [PETSc options...]`: `quiet`
+/// silences the progress report and the messages on stdout; `restart` continues the run from a
+/// checkpoint ([`crate::checkpoint`]).
 pub fn run(
     world: &SimpleCommunicator,
     case_file: &Path,
-    out: Option<&Path>,
+    (out, restart): (Option<&Path>, Option<&Path>),
     petsc_args: &[String],
     quiet: bool,
 ) -> Result<(), Fatal> {
     let start = Instant::now();
-    let mut args = vec!["porofrac".to_string()];
+    // porofrac handles SIGINT and SIGTERM itself (a checkpoint, then exit 0), not PETSc.
+    let mut args = vec!["porofrac".to_string(), "-no_signal_handler".to_string()];
     args.extend(petsc_args.iter().cloned());
+    let signals = agree(world, Signals::install())?;
     let petsc = agree(world, Petsc::init(world, &args).map_err(Fatal::runtime))?;
     let (case, mesh, out_dir) = load_case_and_mesh(world, case_file, out)?;
     let t_mesh = start.elapsed().as_secs_f64();
+    if restart.is_some() && case.physics.model != Model::Biot {
+        return Err(Fatal::input(format!(
+            "--restart: {} is a static case (model = \"elasticity\"): there is nothing to continue",
+            case.path.display()
+        )));
+    }
     let result = match case.physics.model {
-        Model::Elasticity => elasticity::run(world, &petsc, &case, mesh, &out_dir),
-        Model::Biot => biot::run(world, &petsc, &case, mesh, &out_dir, quiet),
+        Model::Elasticity => elasticity::run(world, &petsc, &case, mesh, &out_dir).map(Some),
+        Model::Biot => biot::run(
+            world,
+            &petsc,
+            &case,
+            mesh,
+            &out_dir,
+            quiet,
+            (restart, &signals),
+        ),
     };
-    let mut report = agree(world, result)?;
+    // None: stopped by a signal after writing a checkpoint (no summary: the run goes on later)
+    let Some(mut report) = agree(world, result)? else {
+        return Ok(());
+    };
     report.timings.insert(0, ("mesh".into(), t_mesh));
     report
         .timings

@@ -150,6 +150,8 @@
 //! ksp_rtol = 1e-10
 //! [output]
 //! dir = "out"                # default: out/<case name> in the current directory
+//! checkpoint_every = 20      # write <out>/ckpt.h5 every 20 steps, or "30 min" of wall-clock
+//!                            # time (biot; `porofrac run case.toml --restart out/ckpt.h5`)
 //! [exact]                    # optional reference solution
 //! kind = "lame"
 //! inner_radius = "1 m"
@@ -823,6 +825,17 @@ impl Solver {
 pub struct Output {
     /// `dir`, resolved against the case folder, if given.
     pub dir: Option<PathBuf>,
+    /// `checkpoint_every`: how often the run writes its checkpoint, if at all.
+    pub checkpoint_every: Option<CheckpointEvery>,
+}
+
+/// `[output] checkpoint_every`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CheckpointEvery {
+    /// Every this many time steps (>= 1).
+    Steps(usize),
+    /// At the end of the first step after this much wall-clock time (s) since the last one.
+    WallClock(f64),
 }
 
 /// `[exact]`: a closed-form reference solution.
@@ -1539,6 +1552,16 @@ struct RawOutput {
     /// Output folder, relative to the case folder. Default: `out/<case name>` in the current
     /// directory; `--out` overrides.
     dir: Option<Spanned<String>>,
+    /// A number of steps, or a wall-clock time ("30 min").
+    checkpoint_every: Option<Spanned<StepsOrTime>>,
+}
+
+/// A number of steps or a time with its unit.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum StepsOrTime {
+    Steps(i64),
+    Time(String),
 }
 
 /// `[exact]`.
@@ -2000,6 +2023,35 @@ fn valid_name_char(c: char) -> bool {
 }
 
 impl Doc<'_> {
+    /// `[output] checkpoint_every`: steps >= 1 or a positive wall-clock time with its unit.
+    fn checkpoint_every(&self, c: &Spanned<StepsOrTime>) -> Result<CheckpointEvery, InputError> {
+        const KEY: &str = "[output] checkpoint_every";
+        let expected = || {
+            self.err(
+                &c.span(),
+                KEY,
+                format!(
+                    "expected a number of steps >= 1 or a wall-clock time such as \"30 min\", got {}",
+                    self.lit(&c.span())
+                ),
+            )
+        };
+        match c.get_ref() {
+            StepsOrTime::Steps(n) => match usize::try_from(*n) {
+                Ok(n) if n >= 1 => Ok(CheckpointEvery::Steps(n)),
+                _ => Err(expected()),
+            },
+            // a time with its unit (a bare number in a string would be ambiguous)
+            StepsOrTime::Time(text) => match Quantity::parse(text) {
+                Ok(q) if q.dimension() == Some(units::TIME) => match q.si(units::TIME) {
+                    Ok(s) if s > 0.0 && s.is_finite() => Ok(CheckpointEvery::WallClock(s)),
+                    _ => Err(expected()),
+                },
+                _ => Err(expected()),
+            },
+        }
+    }
+
     fn quantity(
         &self,
         q: &Spanned<Quantity>,
@@ -2213,12 +2265,25 @@ impl Doc<'_> {
         let time = self.time(raw.time, &physics)?;
         let probes = self.probes(raw.probe, model, heat)?;
         let solver = self.solver(raw.solver, model)?;
+        let (out_dir, checkpoint_every) = match raw.output {
+            Some(o) => (o.dir, o.checkpoint_every),
+            None => (None, None),
+        };
         let output = Output {
-            dir: match raw.output.and_then(|o| o.dir) {
+            dir: match out_dir {
                 Some(d) => Some(dir.join(self.non_empty(&d, "[output] dir")?)),
                 None => None,
             },
+            checkpoint_every: checkpoint_every
+                .map(|c| self.checkpoint_every(&c))
+                .transpose()?,
         };
+        if output.checkpoint_every.is_some() && model != Model::Biot {
+            return Err(InputError::new(
+                self.path,
+                "[output] checkpoint_every: only model = \"biot\" writes checkpoints",
+            ));
+        }
         let exact = raw.exact.map(|e| self.exact(e)).transpose()?;
         let fracture = match raw.fracture {
             Some(f) => {

@@ -17,6 +17,8 @@ pub struct History {
     file: Option<BufWriter<File>>,
     path: PathBuf,
     columns: usize,
+    /// Rows written so far (the same on every rank).
+    rows: usize,
 }
 
 impl History {
@@ -48,7 +50,66 @@ impl History {
             file,
             path,
             columns: names.len(),
+            rows: 0,
         })
+    }
+
+    /// Continues `<out_dir>/history.csv` of an earlier run from a checkpoint taken after its
+    /// first `rows` rows: rank 0 checks the header names the same columns, drops the rows written
+    /// after the checkpoint (replaced atomically: the file is complete at every moment) and
+    /// appends from there. Collective.
+    pub fn reopen(
+        world: &SimpleCommunicator,
+        out_dir: &Path,
+        extra: &[String],
+        rows: usize,
+    ) -> Result<Self, Fatal> {
+        let path = out_dir.join("history.csv");
+        let mut names: Vec<&str> = LEADING.to_vec();
+        names.extend(extra.iter().map(String::as_str));
+        let file = if world.rank() == 0 {
+            let cannot = |e: &dyn std::fmt::Display| {
+                Fatal::runtime(format!("cannot continue {}: {e}", path.display()))
+            };
+            let kept = std::fs::read_to_string(&path).map_err(|e| cannot(&e)).and_then(|text| {
+                let mut lines = text.lines();
+                let header = lines.next().unwrap_or("");
+                if header != names.join(",") {
+                    return Err(cannot(&format!(
+                        "its columns are {header:?}, the run's {:?}",
+                        names.join(",")
+                    )));
+                }
+                let kept: Vec<&str> = std::iter::once(header).chain(lines.take(rows)).collect();
+                if kept.len() != rows + 1 {
+                    return Err(cannot(&format!(
+                        "it has {} rows, the checkpoint was taken after {rows}",
+                        kept.len() - 1
+                    )));
+                }
+                Ok(kept.join("\n") + "\n")
+            })?;
+            let tmp = out_dir.join("history.csv.tmp");
+            std::fs::write(&tmp, kept)
+                .and_then(|()| std::fs::rename(&tmp, &path))
+                .and_then(|()| std::fs::OpenOptions::new().append(true).open(&path))
+                .map(|f| Some(BufWriter::new(f)))
+                .map_err(|e| cannot(&e))
+        } else {
+            Ok(None)
+        };
+        let file = agree(world, file)?;
+        Ok(History {
+            file,
+            path,
+            columns: names.len(),
+            rows,
+        })
+    }
+
+    /// The number of rows written, by the earlier run and this one (every rank).
+    pub fn rows(&self) -> usize {
+        self.rows
     }
 
     /// Appends one row (all columns, in order: the numbers `values`, then the words `text`) and
@@ -72,6 +133,7 @@ impl History {
             }
             None => Ok(()),
         };
+        self.rows += 1;
         agree(world, written)
     }
 }

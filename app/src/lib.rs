@@ -2,6 +2,7 @@
 //! into PETSc solves, and the HDF5/XDMF output.
 
 pub mod biot;
+pub mod checkpoint;
 pub mod commands;
 pub mod config;
 pub mod crack;

@@ -14,13 +14,17 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run a case: `mpirun -n N porofrac run case.toml [--out DIR] [--quiet] [PETSc options...]`.
+    /// Run a case: `mpirun -n N porofrac run case.toml [--out DIR] [--restart CKPT] [--quiet] [PETSc options...]`.
     Run {
         /// The case file (case.toml).
         case: PathBuf,
         /// Output folder (default: [output] dir of the case, or out/<case name>).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Continue the run from this checkpoint (written by `[output] checkpoint_every` or on
+        /// SIGINT/SIGTERM as <out>/ckpt.h5), on as many ranks as wrote it.
+        #[arg(long, value_name = "CKPT")]
+        restart: Option<PathBuf>,
         /// Print nothing on stdout: no progress bar or log lines, no messages (errors still go
         /// to stderr).
         #[arg(long)]
@@ -58,9 +62,16 @@ fn main() -> ExitCode {
         Command::Run {
             case,
             out,
+            restart,
             quiet,
             petsc,
-        } => porofrac::commands::run(&world, &case, out.as_deref(), &petsc, quiet),
+        } => porofrac::commands::run(
+            &world,
+            &case,
+            (out.as_deref(), restart.as_deref()),
+            &petsc,
+            quiet,
+        ),
         Command::Check { case, ranks } => porofrac::commands::check(&world, &case, ranks),
         Command::Info => porofrac::commands::info(&world),
     };

@@ -150,6 +150,40 @@ impl<'a> Results<'a> {
         })
     }
 
+    /// Continues the time series of an earlier run in `<out_dir>/<name>.h5` from a checkpoint
+    /// (see [`Writer::reopen`]): `document` is what [`Results::document`] gave when it was
+    /// written, `disc` the current discretisation. Collective.
+    pub fn reopen(
+        world: &'a SimpleCommunicator,
+        petsc: &Petsc,
+        disc: &Discretization,
+        out_dir: &Path,
+        name: &str,
+        document: &str,
+    ) -> Result<Self, Fatal> {
+        let m = MeshRows::new(world, disc)?;
+        let writer = Writer::reopen(
+            world,
+            petsc,
+            out_dir,
+            name,
+            document,
+            m.cell_type,
+            (m.n_nodes, m.node_offset, &m.coords),
+            (m.n_cells, m.cell_offset, &m.conn),
+        );
+        Ok(Results {
+            world,
+            writer: writer.map_err(Fatal::runtime)?,
+            snapshot: Snapshot::new(disc),
+        })
+    }
+
+    /// The index of what has been written (JSON), for a checkpoint.
+    pub fn document(&self) -> String {
+        self.writer.document()
+    }
+
     /// After a topology change (e.g. crack splits: new nodes, cells pointing at them, a new DOF
     /// map): writes the mesh of `disc` as a new mesh (`/mesh_<k>`) and makes it the mesh of the
     /// following steps (a new grid in the `.xdmf` from the next step on). Collective; not inside

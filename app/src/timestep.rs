@@ -15,8 +15,10 @@
 //! error (the jump of a split is not a time-discretisation error), its error only shapes the next
 //! step.
 
+use serde::{Deserialize, Serialize};
+
 /// `[time] adapt = true` settings.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Adapt {
     /// Local error per step relative to the range of each field (-), > 0.
     pub tolerance: f64,
@@ -31,7 +33,7 @@ pub struct Adapt {
 }
 
 /// Why a step has its size (history.csv `dt_reason`).
-#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Reason {
     /// The first step: `[time] dt`.
     Initial,
@@ -76,7 +78,7 @@ const SAFETY: f64 = 0.9;
 const ORDER: f64 = 2.0;
 
 /// The step controller: the step it proposes and why.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Controller {
     adapt: Adapt,
     dt: f64,

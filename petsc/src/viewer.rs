@@ -95,6 +95,16 @@ impl Viewer {
         Ok(viewer)
     }
 
+    /// Opens the existing HDF5 file `path` for reading and writing (`FILE_MODE_APPEND`: nothing
+    /// is truncated; datasets written again with their sizes are overwritten in place), collective
+    /// transfers on. Collective.
+    pub fn hdf5_append(_p: &Petsc, path: &Path) -> Result<Viewer> {
+        let viewer = Self::open(path, sys::FILE_MODE_APPEND)?;
+        // SAFETY: `viewer.raw` is a valid HDF5 viewer.
+        unsafe { chk!(PetscViewerHDF5SetCollective(viewer.raw, sys::PETSC_TRUE))? };
+        Ok(viewer)
+    }
+
     /// Opens the existing HDF5 file `path` for reading (`FILE_MODE_READ`), collective transfers
     /// on. Collective.
     pub fn hdf5_open_read(_p: &Petsc, path: &Path) -> Result<Viewer> {
@@ -258,6 +268,19 @@ impl Viewer {
             chk!(VecLoad(v.raw(), self.raw))?;
         }
         Ok(v)
+    }
+
+    /// Reads dataset `name` of the current group into `v` (VecLoad), keeping the layout of `v`:
+    /// each rank gets the rows of its ownership range. The dataset must have `v`'s global size.
+    /// Collective.
+    pub fn read_vec_into(&mut self, v: &mut Vector, name: &str) -> Result<()> {
+        let c = name_cstring("dataset", name)?;
+        // SAFETY: `v` and `self.raw` are valid; a Vec is a PetscObject; PETSc copies the name.
+        // VecLoad keeps the sizes already set on `v` and writes its owned values.
+        unsafe {
+            chk!(PetscObjectSetName(v.raw() as sys::PetscObject, c.as_ptr()))?;
+            chk!(VecLoad(v.raw(), self.raw))
+        }
     }
 
     /// Flushes HDF5's buffers to the file (PetscViewerFlush, `H5Fflush`), so that readers see

@@ -451,7 +451,7 @@ pub fn run_checks<C>(
 /// the origin with the tips' `crack_length_0` and `crack_length_1` columns) is two straight wings
 /// on y = 0 at least `min_wing` m long, and that it split exactly as the run `held` (the same
 /// case with the crack held to its path); panics naming what differs.
-pub fn assert_straight_wings_on_y0(free: &CaseRun, held: &CaseRun, name: &str, min_wing: f64) {
+pub fn assert_straight_wings_on_y0(free: &CaseRun, held: &History, name: &str, min_wing: f64) {
     let h = History::read(&free.out);
     let (total, left, right) = (
         h.column("crack_length"),
@@ -479,7 +479,6 @@ pub fn assert_straight_wings_on_y0(free: &CaseRun, held: &CaseRun, name: &str, m
     let y: f64 = run.stdout.trim().parse().unwrap();
     assert!(y < 1e-9, "a crack vertex at |y| = {y} m");
     // and the same crack as when it is held to the path
-    let held = History::read(&held.out);
     assert_eq!(held.column("splits"), h.column("splits"));
     assert_eq!(held.column("crack_length_0"), left);
 }

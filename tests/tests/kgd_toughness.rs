@@ -13,6 +13,7 @@
 
 use porofrac::exact::kgd::Kgd;
 use porofrac_tests::*;
+use std::sync::OnceLock;
 
 /// The case's K vertex: E = 10 GPa, nu = 0.25, mu = 1e-4 Pa s, G_f = 714 J/m^2, Q0 = 1e-3 m^2/s.
 fn k_vertex() -> Kgd {
@@ -40,6 +41,23 @@ fn variant_with(h0: f64, dt: f64, more: &[(&str, &str)]) -> CaseRun {
     ];
     let edits: Vec<(&str, &str)> = edits.iter().chain(more).copied().collect();
     run_case("kgd-toughness", &edits, 1, &["--quiet"])
+}
+
+/// The coarse variant h0 = 0.1 m, dt = 0.2 s: its history and worst volume imbalance, run once
+/// for the two tests that use it (the second runs it while the first runs the fine variant).
+fn coarse() -> &'static (History, f64) {
+    static RUN: OnceLock<(History, f64)> = OnceLock::new();
+    RUN.get_or_init(|| {
+        let run = variant(0.1, 0.2);
+        (History::read(&run.out), worst_imbalance(&run))
+    })
+}
+
+/// The largest relative volume imbalance of any step of `run`.
+fn worst_imbalance(run: &CaseRun) -> f64 {
+    run.summary["fracture"]["mass_balance"]["imbalance_max_rel"]
+        .as_f64()
+        .unwrap()
 }
 
 /// Relative errors of the split half-length (mean of the two wings), the wellbore opening and the
@@ -101,9 +119,10 @@ fn kgd_toughness_converges_to_the_k_vertex_under_refinement() {
     let k = k_vertex();
     assert!(k.toughness_number() > 4.0, "not toughness-dominated");
     // h0 = 0.1 m, dt = 0.2 s (3 elements in the process zone), then both halved (6 elements).
-    let (a, b) = (variant(0.1, 0.2), variant(0.05, 0.1));
-    let (ha, hb) = (History::read(&a.out), History::read(&b.out));
-    let (ea, eb) = (errors(&ha), errors(&hb));
+    let b = variant(0.05, 0.1);
+    let hb = History::read(&b.out);
+    let (ha, worst_a) = coarse();
+    let (ea, eb) = (errors(ha), errors(&hb));
     for (t, e) in &eb {
         eprintln!("t = {t} s: (split length, opening, open length) errors {e:?}");
         // Measured: split length -0.1 to -5.2 %, opening +2.8 to +7.5 %. The length moves in
@@ -137,7 +156,7 @@ fn kgd_toughness_converges_to_the_k_vertex_under_refinement() {
             "{column} grows as t^{s}, expected t^{exponent}"
         );
     }
-    for (h, h0) in [(&ha, 0.1), (&hb, 0.05)] {
+    for (h, h0) in [(ha, 0.1), (&hb, 0.05)] {
         // both wings alike, within one element (the mesh is mirror-symmetric: measured equal)
         for (x, y) in h
             .column("crack_length_0")
@@ -160,10 +179,7 @@ fn kgd_toughness_converges_to_the_k_vertex_under_refinement() {
         "no quiet step once the crack grows: {splits:?}"
     );
     // the injected fluid is in the crack (impermeable matrix): 1e-6 is the acceptance bound
-    for run in [&a, &b] {
-        let worst = run.summary["fracture"]["mass_balance"]["imbalance_max_rel"]
-            .as_f64()
-            .unwrap();
+    for worst in [*worst_a, worst_imbalance(&b)] {
         assert!(worst < 1e-6, "volume imbalance {worst}");
     }
 }
@@ -171,6 +187,8 @@ fn kgd_toughness_converges_to_the_k_vertex_under_refinement() {
 #[test]
 fn kgd_toughness_crack_grows_straight_along_the_symmetry_line_when_every_edge_may_split() {
     // The coarse variant with `paths` removed: the Rankine direction alone picks the facets.
+    // (The coarse run first: the other test needs it once its fine variant is done.)
+    let held = &coarse().0;
     let free = variant_with(0.1, 0.2, &[("paths = [\"path\"]\n", "")]);
-    assert_straight_wings_on_y0(&free, &variant(0.1, 0.2), "kgd-toughness", 1.5);
+    assert_straight_wings_on_y0(&free, held, "kgd-toughness", 1.5);
 }

@@ -12,6 +12,7 @@
 
 use porofrac::exact::kgd::Kgd;
 use porofrac_tests::*;
+use std::sync::OnceLock;
 
 /// The case's M vertex: E = 10 GPa, nu = 0.25, mu = 0.1 Pa s, G_f = 14 J/m^2, Q0 = 1e-3 m^2/s.
 fn m_vertex() -> Kgd {
@@ -40,6 +41,12 @@ fn variant(h0: f64, q: f64, dt: f64, ranks: usize, more: &[(&str, &str)]) -> Cas
 /// The coarsest variant: 0.2 m elements at the wellbore, q = 5, dt = 0.4 s.
 fn coarser(ranks: usize) -> CaseRun {
     variant(0.2, 5.0, 0.4, ranks, &[])
+}
+
+/// The history of [`coarser`] on 1 rank, run once for the three tests that compare with it.
+fn coarser_on_1_rank() -> &'static History {
+    static HISTORY: OnceLock<History> = OnceLock::new();
+    HISTORY.get_or_init(|| History::read(&coarser(1).out))
 }
 
 /// One refinement of [`coarser`]: h and dt halved (0.1 m, q = 10, dt = 0.2 s).
@@ -78,11 +85,11 @@ fn kgd_viscosity_converges_to_the_m_vertex_under_refinement() {
         m_vertex().toughness_number() < 1.0,
         "not viscosity-dominated"
     );
-    let (a, b) = (coarser(1), coarse());
-    let (ha, hb) = (History::read(&a.out), History::read(&b.out));
+    let b = coarse();
+    let (ha, hb) = (coarser_on_1_rank(), &History::read(&b.out));
     // after the initial transient of the 0.2 m notch (the M half-length is 1.4 m at 2 s)
     for t in [2.4, 3.2, 4.0] {
-        let (ea, eb) = (errors(&ha, t), errors(&hb, t));
+        let (ea, eb) = (errors(ha, t), errors(hb, t));
         eprintln!("t = {t} s: (length, opening, pressure) errors coarser {ea:?}, coarse {eb:?}");
         // Measured on the coarse variant: length +9 to +11 %, opening and pressure -4 to -5 %;
         // the opening and pressure errors come mostly from the backward-Euler step (halving dt
@@ -107,7 +114,7 @@ fn kgd_viscosity_converges_to_the_m_vertex_under_refinement() {
         ("mouth_opening", 1.0 / 3.0),
         ("injection_pressure", -1.0 / 3.0),
     ] {
-        let s = slope(&hb, column, 2.0, 4.0);
+        let s = slope(hb, column, 2.0, 4.0);
         assert!(
             (s - exponent).abs() < 0.05,
             "{column} grows as t^{s}, expected t^{exponent}"
@@ -138,34 +145,34 @@ fn kgd_viscosity_converges_to_the_m_vertex_under_refinement() {
 #[test]
 fn kgd_crack_grows_straight_along_the_symmetry_line_when_every_edge_may_split() {
     // The coarsest variant with `paths` removed: the Rankine direction alone picks the facets.
+    let held = coarser_on_1_rank();
     let free = variant(0.2, 5.0, 0.4, 1, &[("paths = [\"path\"]\n", "")]);
-    assert_straight_wings_on_y0(&free, &coarser(1), "kgd-viscosity", 2.0);
+    assert_straight_wings_on_y0(&free, held, "kgd-viscosity", 2.0);
 }
 
 #[test]
 fn kgd_viscosity_same_splits_and_lengths_on_1_2_3_ranks() {
-    let histories: Vec<History> = [1, 2, 3]
+    let histories: Vec<History> = [2, 3]
         .iter()
         .map(|&n| History::read(&coarser(n).out))
         .collect();
-    let h = &histories[0];
+    let h = coarser_on_1_rank();
     assert!(
         h.column("splits").iter().sum::<f64>() >= 10.0,
         "the crack hardly grew: {:?}",
         h.column("crack_length_0")
     );
-    for (n, other) in histories.iter().enumerate().skip(1) {
+    for (n, other) in [2, 3].iter().zip(&histories) {
         // the split sequence exactly, and so the crack lengths to the last bit
         for c in ["splits", "resolves", "crack_length_0", "crack_length_1"] {
-            assert_eq!(other.column(c), h.column(c), "{c} on {} ranks", n + 1);
+            assert_eq!(other.column(c), h.column(c), "{c} on {n} ranks");
         }
         // the solution to the Newton tolerance
         for c in ["open_length_0", "mouth_opening", "injection_pressure"] {
             for (a, b) in h.column(c).iter().zip(other.column(c)) {
                 assert!(
                     (a - b).abs() <= 1e-6 * a.abs(),
-                    "{c} on {} ranks: {b} against {a}",
-                    n + 1
+                    "{c} on {n} ranks: {b} against {a}"
                 );
             }
         }

@@ -9,16 +9,16 @@
 use petsc::Viewer;
 
 /// Runs `f` with `group` (absolute path) as the viewer's current group, which PETSc creates when
-/// something is written into it. The group is popped again even if `f` fails.
-fn in_group(
+/// something is written into it (or reads from it). The group is popped again even if `f` fails.
+pub(crate) fn in_group<T>(
     viewer: &mut Viewer,
     group: &str,
-    f: impl FnOnce(&mut Viewer) -> petsc::Result<()>,
-) -> petsc::Result<()> {
+    f: impl FnOnce(&mut Viewer) -> petsc::Result<T>,
+) -> petsc::Result<T> {
     viewer.push_group(group)?;
-    let written = f(viewer);
+    let done = f(viewer);
     let popped = viewer.pop_group();
-    written.and(popped)
+    popped.and(done)
 }
 
 /// Writes dataset `<group>/<name>` of `f64` rows of `ncomp` components (1-D when `ncomp == 1`,

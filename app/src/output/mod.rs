@@ -71,7 +71,7 @@
 //! A topology change (crack growth) is [`Writer::new_mesh`]: later steps reference
 //! `/mesh_<k>`, so the XDMF has a new grid from that step on.
 
-mod h5;
+pub(crate) mod h5;
 mod xdmf;
 
 use mpi::collective::SystemOperation;
@@ -507,6 +507,76 @@ impl Writer {
         Ok(writer)
     }
 
+    /// Reopens the time series `<dir>/<name>.h5` of an earlier run to continue it (a restart):
+    /// the file is opened for appending (`FILE_MODE_APPEND`) and its index becomes `document`,
+    /// what [`Writer::document`] returned when the run's checkpoint was written. Steps and meshes
+    /// the earlier run wrote after that are forgotten: the continued run writes their groups
+    /// again (HDF5 overwrites datasets of the same size in place). The other arguments describe
+    /// the current mesh, the one the next step is written on, as in [`Writer::create`]. Rank 0
+    /// rewrites the `.xdmf` at once, so it lists the steps up to the checkpoint. Collective.
+    #[allow(clippy::too_many_arguments)]
+    pub fn reopen(
+        comm: &SimpleCommunicator,
+        petsc: &Petsc,
+        dir: &Path,
+        name: &str,
+        document: &str,
+        cell_type: CellType,
+        (n_global_nodes, node_offset, owned_coords): (usize, usize, &[[f64; 3]]),
+        (n_global_cells, cell_offset, owned_cells): (usize, usize, &[usize]),
+    ) -> Result<Writer> {
+        let h5_path = dir.join(format!("{name}.h5"));
+        let xdmf_path = dir.join(format!("{name}.xdmf"));
+        let doc: std::result::Result<Document, _> = serde_json::from_str(document);
+        let local = match &doc {
+            Ok(d) if d.name == name && !d.meshes.is_empty() => Ok(()),
+            Ok(d) => Err(format!(
+                "the checkpoint's index is of \"{}\" with {} meshes",
+                d.name,
+                d.meshes.len()
+            )),
+            Err(e) => Err(format!("the checkpoint's index cannot be read: {e}")),
+        }
+        .map_err(|msg| OutputError::Invalid {
+            path: h5_path.clone(),
+            msg,
+        });
+        agree(comm, &h5_path, "reading the index", fingerprint(document), local)?;
+        let doc = doc.expect("agreed above");
+        let (nodes, cells) = check_mesh(
+            comm,
+            &h5_path,
+            doc.meshes.len() - 1,
+            cell_type,
+            (n_global_nodes, node_offset, owned_coords),
+            (n_global_cells, cell_offset, owned_cells),
+        )?;
+        let comm = comm.duplicate();
+        let viewer = Viewer::hdf5_append(petsc, &h5_path)
+            .map_err(|source| h5_error(&h5_path, "reopening the file (MPI-IO)".into(), source));
+        let viewer = agree(&comm, &h5_path, "reopening the file", 0, viewer)?;
+        let writer = Writer {
+            comm,
+            h5_path,
+            xdmf_path,
+            viewer: Some(viewer),
+            doc,
+            cell_type,
+            nodes,
+            cells,
+            open: None,
+            poisoned: false,
+        };
+        writer.write_xdmf()?;
+        Ok(writer)
+    }
+
+    /// The index of the steps and meshes written so far (JSON), for a checkpoint: what
+    /// [`Writer::reopen`] continues from.
+    pub fn document(&self) -> String {
+        serde_json::to_string(&self.doc).expect("the index serialises (plain data)")
+    }
+
     /// Writes a new mesh to `/mesh_<k>` (k = 1, 2, ...) that the following steps refer to, e.g.
     /// after crack growth changed the topology. Arguments as in [`Writer::create`]. Must not be
     /// called inside a step.
@@ -687,7 +757,7 @@ impl Writer {
         let step = self.open.as_mut().expect("checked above");
         step.crack = Some(CrackRef {
             group,
-            topology_type: cell_type.xdmf_name(),
+            topology_type: cell_type.xdmf_name().to_string(),
             nodes_per_cell: npc,
             n_cells: total,
             fields,
@@ -908,7 +978,7 @@ impl Writer {
 
         self.doc.meshes.push(MeshRef {
             group: group_name,
-            topology_type: cell_type.xdmf_name(),
+            topology_type: cell_type.xdmf_name().to_string(),
             nodes_per_cell: npc,
             n_nodes: nodes.n_global,
             n_cells: cells.n_global,

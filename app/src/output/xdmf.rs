@@ -20,6 +20,7 @@
 //! Nothing here touches MPI or HDF5; rank 0 renders the document and writes it atomically with
 //! [`write_atomic`].
 
+use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::fs::{self, File};
 use std::io::Write as _;
@@ -30,12 +31,12 @@ use std::path::{Path, PathBuf};
 const TOPOLOGY_PRECISION: usize = std::mem::size_of::<petsc::Int>();
 
 /// A mesh stored in the HDF5 file (geometry and topology datasets under one group).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub(crate) struct MeshRef {
     /// HDF5 group path, e.g. `/mesh` or `/mesh_1`.
     pub group: String,
     /// XDMF topology type, e.g. `Tetrahedron_10`.
-    pub topology_type: &'static str,
+    pub topology_type: String,
     /// Nodes per cell.
     pub nodes_per_cell: usize,
     /// Global number of nodes.
@@ -45,7 +46,7 @@ pub(crate) struct MeshRef {
 }
 
 /// Where an attribute lives.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub(crate) enum Center {
     Node,
     Cell,
@@ -61,7 +62,7 @@ impl Center {
 }
 
 /// One attribute (field) of one step.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub(crate) struct FieldRef {
     pub name: String,
     pub center: Center,
@@ -72,12 +73,12 @@ pub(crate) struct FieldRef {
 
 /// The crack grid of one step: interface cells, each with its own nodes (cell `e` uses nodes
 /// `e * nodes_per_cell ..`), and their cell fields.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub(crate) struct CrackRef {
     /// HDF5 group holding `geometry`, `topology` and the fields, e.g. `/crack/step_3`.
     pub group: String,
     /// XDMF topology type, e.g. `Edge_3`.
-    pub topology_type: &'static str,
+    pub topology_type: String,
     /// Nodes per cell.
     pub nodes_per_cell: usize,
     /// Global number of cells (> 0).
@@ -87,7 +88,7 @@ pub(crate) struct CrackRef {
 }
 
 /// One completed output step.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub(crate) struct StepRef {
     pub index: usize,
     pub time: f64,
@@ -99,7 +100,7 @@ pub(crate) struct StepRef {
 }
 
 /// The whole XDMF document.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub(crate) struct Document {
     /// Name of the collection (the case name).
     pub name: String,
@@ -250,7 +251,7 @@ impl Document {
                 let (mesh, fields) = match &step.crack {
                     Some(c) => (
                         GridMesh {
-                            topology_type: c.topology_type,
+                            topology_type: &c.topology_type,
                             nodes_per_cell: c.nodes_per_cell,
                             n_cells: c.n_cells,
                             n_nodes: c.n_cells * c.nodes_per_cell,
@@ -260,7 +261,7 @@ impl Document {
                     ),
                     None => (
                         GridMesh {
-                            topology_type: first.topology_type,
+                            topology_type: &first.topology_type,
                             nodes_per_cell: first.nodes_per_cell,
                             n_cells: 0,
                             n_nodes: 0,
@@ -281,7 +282,7 @@ impl Document {
         for step in &self.steps {
             let mesh = &self.meshes[step.mesh];
             let grid = GridMesh {
-                topology_type: mesh.topology_type,
+                topology_type: &mesh.topology_type,
                 nodes_per_cell: mesh.nodes_per_cell,
                 n_cells: mesh.n_cells,
                 n_nodes: mesh.n_nodes,
@@ -355,7 +356,7 @@ mod tests {
             h5_file: "a&b.h5".into(),
             meshes: vec![MeshRef {
                 group: "/mesh".into(),
-                topology_type: "Triangle_6",
+                topology_type: "Triangle_6".into(),
                 nodes_per_cell: 6,
                 n_nodes: 9,
                 n_cells: 2,
@@ -409,7 +410,7 @@ mod tests {
         step1.time = 2.0;
         step1.crack = Some(CrackRef {
             group: "/crack/step_1".into(),
-            topology_type: "Edge_3",
+            topology_type: "Edge_3".into(),
             nodes_per_cell: 3,
             n_cells: 4,
             fields: vec![FieldRef {

@@ -1,0 +1,259 @@
+//! Checkpoints: the complete state of a run in one HDF5 file, `<out>/ckpt.h5`, from which
+//! `porofrac run case.toml --restart <out>/ckpt.h5` continues; and the signals (SIGINT,
+//! SIGTERM) that ask a run to write one and stop.
+//!
+//! # File
+//!
+//! | path              | content                                                          |
+//! |-------------------|------------------------------------------------------------------|
+//! | `/vectors/<name>` | distributed PETSc vectors (the state, the state one step back), in the run's global DOF numbering: a restart needs the same number of ranks |
+//! | `/arrays/<name>`  | replicated arrays of f64 written by rank 0 (per interface point, per interface element) |
+//! | `/run/state`      | the time loop's bookkeeping as JSON, one byte per entry (read it with `bytes(f['run/state'][:, 0].astype('u1'))`) |
+//!
+//! What the bookkeeping holds is the driver's business (`crate::biot`); it carries
+//! [`case_hash`] of the case file and its mesh file, so a checkpoint is not continued with
+//! another case or mesh.
+//!
+//! # Atomicity
+//!
+//! [`write`] writes `ckpt.h5.tmp`, closes it, has rank 0 fsync it, rename it over `ckpt.h5`
+//! and fsync the folder: the previous checkpoint stays whole until the new one is complete, so
+//! a run killed while writing restarts from the previous one.
+
+use crate::output::h5::{in_group, write_index_rows, write_rows};
+use crate::parallel::{agree, all_gather_f64, Fatal};
+use mpi::collective::SystemOperation;
+use mpi::topology::SimpleCommunicator;
+use mpi::traits::*;
+use petsc::{Petsc, Vector, Viewer};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+/// The checkpoint's file name in the output folder.
+pub const FILE: &str = "ckpt.h5";
+
+/// What a checkpoint holds (see the module documentation).
+pub struct Content<'a> {
+    /// The bookkeeping (JSON).
+    pub state: String,
+    /// Distributed vectors by name.
+    pub vectors: Vec<(&'static str, &'a Vector)>,
+    /// Replicated arrays by name (the same on every rank; rank 0's are written). Empty arrays
+    /// are not written (HDF5 datasets cannot be empty here): [`Reader::array`] reads them as
+    /// empty when asked for length 0.
+    pub arrays: Vec<(&'static str, &'a [f64])>,
+}
+
+/// Test hook: `POROFRAC_TEST_KILL_IN_CHECKPOINT=k` kills rank 0 with SIGKILL in the middle of
+/// writing its k-th checkpoint (1, 2, ...), after the vectors, before the file is closed.
+const KILL_IN_CHECKPOINT: &str = "POROFRAC_TEST_KILL_IN_CHECKPOINT";
+
+/// Writes `content` to `<out_dir>/ckpt.h5` atomically; `count` is this run's checkpoint number
+/// (1, 2, ...). Collective. Returns the checkpoint's path.
+pub fn write(
+    world: &SimpleCommunicator,
+    petsc: &Petsc,
+    out_dir: &Path,
+    content: &Content<'_>,
+    count: usize,
+) -> Result<PathBuf, Fatal> {
+    let (path, tmp) = (out_dir.join(FILE), out_dir.join(format!("{FILE}.tmp")));
+    let failed = |what: &str, e: &dyn std::fmt::Display| {
+        Fatal::runtime(format!(
+            "cannot write the checkpoint {} ({what}): {e}; the previous checkpoint, if any, is unchanged",
+            tmp.display()
+        ))
+    };
+    let rank0 = world.rank() == 0;
+    let mut viewer = agree(
+        world,
+        Viewer::hdf5_create(petsc, &tmp).map_err(|e| failed("creating", &e)),
+    )?;
+    let mut written = Ok(());
+    for (name, v) in &content.vectors {
+        if written.is_ok() {
+            written = in_group(&mut viewer, "/vectors", |w| w.write_vec(v, name));
+        }
+    }
+    if std::env::var(KILL_IN_CHECKPOINT).is_ok_and(|k| k == count.to_string()) && rank0 {
+        // the test hook (module constant): die here, the temporary file half written
+        let _ = signal_hook::low_level::raise(signal_hook::consts::SIGKILL);
+    }
+    for (name, a) in &content.arrays {
+        if written.is_ok() && !a.is_empty() {
+            let mine: &[f64] = if rank0 { a } else { &[] };
+            written = write_rows(&mut viewer, "/arrays", name, 1, mine);
+        }
+    }
+    if written.is_ok() {
+        let bytes: Vec<usize> = match rank0 {
+            true => content.state.bytes().map(usize::from).collect(),
+            false => Vec::new(),
+        };
+        written = write_index_rows(&mut viewer, "/run", "state", 1, &bytes);
+    }
+    let closed = written.and_then(|()| viewer.close());
+    agree(world, closed.map_err(|e| failed("HDF5", &e)))?;
+    let renamed = match rank0 {
+        true => std::fs::File::open(&tmp)
+            .and_then(|f| f.sync_all())
+            .and_then(|()| std::fs::rename(&tmp, &path))
+            .and_then(|()| std::fs::File::open(out_dir)?.sync_all())
+            .map_err(|e| failed("renaming it to ckpt.h5", &e)),
+        false => Ok(()),
+    };
+    agree(world, renamed)?;
+    Ok(path)
+}
+
+/// An open checkpoint file.
+pub struct Reader {
+    viewer: Viewer,
+    path: PathBuf,
+}
+
+impl Reader {
+    /// Opens the checkpoint `path` for reading. Collective.
+    pub fn open(world: &SimpleCommunicator, petsc: &Petsc, path: &Path) -> Result<Reader, Fatal> {
+        let exists = match path.is_file() {
+            true => Ok(()),
+            false => Err(Fatal::input(format!(
+                "--restart {}: no such checkpoint file",
+                path.display()
+            ))),
+        };
+        agree(world, exists)?;
+        let viewer = Viewer::hdf5_open_read(petsc, path).map_err(|e| {
+            Fatal::input(format!(
+                "--restart {}: not an HDF5 file: {e}",
+                path.display()
+            ))
+        });
+        Ok(Reader {
+            viewer: agree(world, viewer)?,
+            path: path.to_path_buf(),
+        })
+    }
+
+    /// The bookkeeping (JSON), on every rank. Collective.
+    pub fn state(&mut self, world: &SimpleCommunicator, petsc: &Petsc) -> Result<String, Fatal> {
+        let bytes = self.replicated(world, petsc, "/run", "state")?;
+        let bytes: Vec<u8> = bytes.iter().map(|&b| b as u8).collect();
+        String::from_utf8(bytes).map_err(|_| self.not_a_checkpoint("/run/state is not text"))
+    }
+
+    /// The replicated array `name` of length `len`, on every rank. Collective.
+    pub fn array(
+        &mut self,
+        world: &SimpleCommunicator,
+        petsc: &Petsc,
+        name: &str,
+        len: usize,
+    ) -> Result<Vec<f64>, Fatal> {
+        if len == 0 {
+            return Ok(Vec::new());
+        }
+        let a = self.replicated(world, petsc, "/arrays", name)?;
+        match a.len() == len {
+            true => Ok(a),
+            false => Err(self.not_a_checkpoint(&format!(
+                "/arrays/{name} has {} values, the state says {len}",
+                a.len()
+            ))),
+        }
+    }
+
+    /// Reads the vector `name` into `v`, which has the layout it was written with (its owned
+    /// entries; ghosts are the caller's to update). Collective.
+    pub fn vector_into(
+        &mut self,
+        world: &SimpleCommunicator,
+        petsc: &Petsc,
+        name: &str,
+        v: &mut Vector,
+    ) -> Result<(), Fatal> {
+        // loaded into a plain vector of the same layout, then copied (VecLoad would treat a
+        // ghosted vector as its local form)
+        let read = (|| {
+            let (n_local, n_global) = (v.local_size()?, v.global_size()?);
+            let mut plain = Vector::new_mpi(petsc, n_local, n_global)?;
+            in_group(&mut self.viewer, "/vectors", |r| r.read_vec_into(&mut plain, name))?;
+            let values = plain.with_array(|a| a.to_vec())?;
+            v.with_array_mut(|a| a.copy_from_slice(&values))
+        })();
+        let read = read.map_err(|e| self.not_a_checkpoint(&format!("/vectors/{name}: {e}")));
+        agree(world, read)
+    }
+
+    /// Dataset `name` gathered on every rank. Collective.
+    fn replicated(
+        &mut self,
+        world: &SimpleCommunicator,
+        petsc: &Petsc,
+        group: &str,
+        name: &str,
+    ) -> Result<Vec<f64>, Fatal> {
+        let read = in_group(&mut self.viewer, group, |r| r.read_vec(petsc, name))
+            .and_then(|v| v.with_array(|a| a.to_vec()))
+            .map_err(|e| self.not_a_checkpoint(&format!("{group}/{name}: {e}")));
+        let mine = agree(world, read)?;
+        Ok(all_gather_f64(world, &mine))
+    }
+
+    fn not_a_checkpoint(&self, what: &str) -> Fatal {
+        Fatal::input(format!(
+            "--restart {}: not a porofrac checkpoint ({what})",
+            self.path.display()
+        ))
+    }
+}
+
+/// A fingerprint of the run's inputs: FNV-1a (64 bit, hex) of the bytes of each file in turn.
+pub fn case_hash(files: &[&Path]) -> Result<String, Fatal> {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for f in files {
+        let bytes = std::fs::read(f)
+            .map_err(|e| Fatal::input(format!("cannot read {}: {e}", f.display())))?;
+        for b in bytes.iter().chain(&[0u8]) {
+            h ^= u64::from(*b);
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    Ok(format!("{h:016x}"))
+}
+
+/// SIGINT and SIGTERM: the first asks the run to write a checkpoint and stop at the end of the
+/// current step; a second one ends the process at once (exit 128 + the signal). SIGXFSZ (a file
+/// size limit reached) is caught too, so that the write fails with an error instead of killing
+/// the process.
+pub struct Signals {
+    stop: Arc<AtomicBool>,
+}
+
+impl Signals {
+    /// Installs the handlers (once per process).
+    pub fn install() -> Result<Signals, Fatal> {
+        use signal_hook::consts::{SIGINT, SIGTERM, SIGXFSZ};
+        let stop = Arc::new(AtomicBool::new(false));
+        let installed = (|| {
+            for sig in [SIGINT, SIGTERM] {
+                // the shutdown first: it acts only once the flag is set by a first signal
+                signal_hook::flag::register_conditional_shutdown(sig, 128 + sig, stop.clone())?;
+                signal_hook::flag::register(sig, stop.clone())?;
+            }
+            signal_hook::flag::register(SIGXFSZ, Arc::new(AtomicBool::new(false)))?;
+            Ok::<(), std::io::Error>(())
+        })();
+        installed.map_err(|e| Fatal::runtime(format!("cannot install the signal handlers: {e}")))?;
+        Ok(Signals { stop })
+    }
+
+    /// Whether any rank received SIGINT or SIGTERM. Collective.
+    pub fn stop_requested(&self, world: &SimpleCommunicator) -> bool {
+        let mine = i32::from(self.stop.load(Ordering::SeqCst));
+        let mut any = 0i32;
+        world.all_reduce_into(&mine, &mut any, SystemOperation::max());
+        any != 0
+    }
+}
