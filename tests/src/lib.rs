@@ -107,10 +107,17 @@ fn run_with_timeout(mut cmd: Command, timeout: Duration) -> Run {
 /// Runs `porofrac <args>` on `ranks` MPI ranks (`mpirun -n ranks --oversubscribe`), killing it
 /// after `timeout_s` seconds (a hang shows up as `code == None`).
 pub fn mpirun(ranks: usize, args: &[&str], timeout_s: u64) -> Run {
+    mpirun_env(ranks, args, &[], timeout_s)
+}
+
+/// [`mpirun`] with the environment variables `env` set for porofrac.
+pub fn mpirun_env(ranks: usize, args: &[&str], env: &[(&str, &str)], timeout_s: u64) -> Run {
     let mut cmd = Command::new("mpirun");
-    cmd.args(["-n", &ranks.to_string(), "--oversubscribe"])
-        .arg(porofrac())
-        .args(args);
+    cmd.args(["-n", &ranks.to_string(), "--oversubscribe"]);
+    for (k, v) in env {
+        cmd.args(["-x", &format!("{k}={v}")]);
+    }
+    cmd.arg(porofrac()).args(args);
     run_with_timeout(cmd, Duration::from_secs(timeout_s))
 }
 
