@@ -1163,7 +1163,7 @@ pub fn run(
             let json = reader.state(world, petsc)?;
             let state = RunState::parse(&json, path, &case_hash, nranks);
             let state = agree(world, state)?;
-            for batch in &state.splits {
+            for batch in &state.book.splits {
                 agree(world, mesh.split_facets(batch).map_err(Fatal::runtime))?;
             }
             Some((state, reader))
@@ -1244,10 +1244,8 @@ pub fn run(
             .collect();
         exposed = reader.array(world, petsc, "exposed", exposed.len())?;
     }
-    // Cracks nucleated away from the existing ones: time, place, normal stress (summary.json).
-    let mut nucleations: Vec<serde_json::Value> = Vec::new();
     // The tips the case starts with name the crack_length_<k> columns (k = 0, 1, ...).
-    let mut tips: Vec<usize> = sys
+    let tips: Vec<usize> = sys
         .disc
         .mesh
         .crack_tips()
@@ -1297,8 +1295,7 @@ pub fn run(
     }
     columns.extend(case.probes.iter().map(|p| p.name.clone()));
     // With adaptive steps the last column says why each step has its size.
-    let mut controller = time.adapt.map(|a| Controller::new(a, time.dt));
-    if controller.is_some() {
+    if time.adapt.is_some() {
         columns.push("dt_reason".into());
     }
     let mut history_csv = match &resumed {
@@ -1310,64 +1307,63 @@ pub fn run(
     }
 
     let nsteps = (time.t_end / time.dt - 1e-9).ceil() as usize;
-    let (mut newton_total, mut krylov_total) = (0usize, 0usize);
-    let mut progress = Progress::new(rank, quiet, controller.is_none().then_some(nsteps));
+    let mut progress = Progress::new(rank, quiet, time.adapt.is_none().then_some(nsteps));
     let mut last = SolverReport::default();
-    let mut residual_scale = 0.0f64;
-    let mut balance = MassBalance::default();
-    let mut energy = EnergyBalance::default();
-    let mut splits_per_step: Vec<usize> = Vec::new();
-    let mut capped_stations = 0usize;
-    let mut t_prev = 0.0;
-    // Each field's smallest and largest value so far, the range the step error is measured on.
-    let mut extremes = FieldExtremes::new(world, &sys, if case.physics.heat { 3 } else { 2 })?;
-    // Whether the mesh has split since the last output step.
-    let mut remeshed = false;
-    let mut step = 0usize;
-    // The facets split, batch by batch (a checkpoint's mesh is the case's with these splits).
-    let mut split_log: Vec<Vec<Vec<usize>>> = Vec::new();
     // `older` is the state one accepted step back and that step's dt (runs with cracks or
     // adaptive steps), read above on a restart with the rest of the bookkeeping.
-    if let Some((state, _)) = resumed.take() {
-        (t_prev, step, newton_total, krylov_total) =
-            (state.t, state.step, state.newton_total, state.krylov_total);
-        (residual_scale, split_log, tips, nucleations) =
-            (state.residual_scale, state.splits, state.tips, state.nucleations);
-        (balance, energy, splits_per_step, capped_stations) = (
-            state.mass,
-            state.energy,
-            state.splits_per_step,
-            state.capped_stations,
-        );
-        (controller, extremes, remeshed) = (state.controller, state.extremes, state.remeshed);
-        if rank == 0 && !quiet {
-            println!(
-                "porofrac: restarting at t = {t_prev:.6e} s after {step} steps from {}",
-                restart.map(Path::display).expect("resumed from a checkpoint")
-            );
+    let mut book = match resumed.take() {
+        Some((state, _)) => {
+            if rank == 0 && !quiet {
+                println!(
+                    "porofrac: restarting at t = {:.6e} s after {} steps from {}",
+                    state.book.t,
+                    state.book.step,
+                    restart
+                        .map(Path::display)
+                        .expect("resumed from a checkpoint")
+                );
+            }
+            state.book
         }
-    }
+        None => Bookkeeping {
+            t: 0.0,
+            step: 0,
+            newton_total: 0,
+            krylov_total: 0,
+            residual_scale: 0.0,
+            splits: Vec::new(),
+            tips,
+            controller: time.adapt.map(|a| Controller::new(a, time.dt)),
+            extremes: FieldExtremes::new(world, &sys, if case.physics.heat { 3 } else { 2 })?,
+            mass: MassBalance::default(),
+            energy: EnergyBalance::default(),
+            splits_per_step: Vec::new(),
+            capped_stations: 0,
+            nucleations: Vec::new(),
+            remeshed: false,
+        },
+    };
     let (mut checkpoints, mut last_checkpoint) = (0usize, Instant::now());
-    while t_prev < time.t_end * (1.0 - 1e-12) {
-        step += 1;
-        let t_before = t_prev;
+    while book.t < time.t_end * (1.0 - 1e-12) {
+        book.step += 1;
+        let t_before = book.t;
         // The station: the next multiple of dt, or with adaptive steps the controller's step,
         // landing on the next output time or t_end.
         let stop = time
             .output_times
             .iter()
             .copied()
-            .find(|&to| to > t_prev * (1.0 + 1e-12))
+            .find(|&to| to > book.t * (1.0 + 1e-12))
             .unwrap_or(time.t_end);
-        let (mut t_station, mut reason) = match &controller {
-            None => ((step as f64 * time.dt).min(time.t_end), Reason::Fixed),
+        let (mut t_station, mut reason) = match &book.controller {
+            None => ((book.step as f64 * time.dt).min(time.t_end), Reason::Fixed),
             Some(c) => {
-                let (dt, reason) = c.step_from(t_prev, stop);
+                let (dt, reason) = c.step_from(book.t, stop);
                 (
                     if reason == Reason::Output {
                         stop
                     } else {
-                        t_prev + dt
+                        book.t + dt
                     },
                     reason,
                 )
@@ -1376,16 +1372,16 @@ pub fn run(
         // The step in use: the station's, halved on each Newton failure, doubled back after each
         // success (never past the station).
         let mut cuts = 0usize;
-        let mut dt_sub = t_station - t_prev;
+        let mut dt_sub = t_station - book.t;
         // Splits and re-solves since the last accepted (sub-)step: a split made in an attempt
         // that then failed stays (the crack exists), and counts for the step that passes.
         let (mut resolves, mut splits) = (0usize, 0usize);
-        while t_prev < t_station * (1.0 - 1e-12) {
-            let dt = dt_sub.min(t_station - t_prev);
-            let t = if dt == t_station - t_prev {
+        while book.t < t_station * (1.0 - 1e-12) {
+            let dt = dt_sub.min(t_station - book.t);
+            let t = if dt == t_station - book.t {
                 t_station
             } else {
-                t_prev + dt
+                book.t + dt
             };
             let level = TimeStep::new(dt, time.theta).map_err(Fatal::input)?;
             let mut prev_x = sys.x.duplicate()?;
@@ -1414,13 +1410,13 @@ pub fn run(
                     want_unconstrained: need_residual || cracks.is_some() || case.physics.heat,
                 };
                 let (attempt, newton, krylov) =
-                    solve_station(&station, &mut sys, &mut residual_scale, |line| {
+                    solve_station(&station, &mut sys, &mut book.residual_scale, |line| {
                         if rank == 0 && !quiet {
                             println!("{line}");
                         }
                     })?;
-                newton_total += newton;
-                krylov_total += krylov;
+                book.newton_total += newton;
+                book.krylov_total += krylov;
                 station_newton += newton;
                 station_krylov += krylov;
                 if !attempt.converged {
@@ -1443,7 +1439,7 @@ pub fn run(
                     break attempt;
                 }
                 if resolves == cm.max_resolves {
-                    capped_stations += 1;
+                    book.capped_stations += 1;
                     if rank == 0 {
                         eprintln!(
                             "porofrac: warning: t = {t:.6e} s: {} tips still violate the tensile strength after {resolves} re-solves of the station (the cap); going on",
@@ -1464,7 +1460,7 @@ pub fn run(
                             at[0], at[1], n.normal_stress
                         );
                     }
-                    nucleations.push(serde_json::json!({
+                    book.nucleations.push(serde_json::json!({
                         "time": t,
                         "at": at,
                         "normal_stress": n.normal_stress,
@@ -1473,8 +1469,8 @@ pub fn run(
                 // Split, rebuild, and solve the station again from the state at t_n.
                 let mut mesh = sys.disc.mesh.clone();
                 let report = agree(world, mesh.split_facets(&split).map_err(Fatal::runtime))?;
-                split_log.push(split.clone());
-                for tip in tips.iter_mut() {
+                book.splits.push(split.clone());
+                for tip in book.tips.iter_mut() {
                     if let Some(e) = split.iter().find(|e| e.contains(tip)) {
                         *tip = if e[0] == *tip { e[1] } else { e[0] };
                     }
@@ -1520,27 +1516,28 @@ pub fn run(
                 }
                 let n_faces = new_sys.disc.mesh.crack_faces().len();
                 history.resize(n_faces * npts, cm.law.fresh_history());
-                exposed.resize(n_faces, t_prev);
+                exposed.resize(n_faces, book.t);
                 sys = new_sys;
                 prev_x = new_prev;
-                remeshed = true;
+                book.remeshed = true;
                 resolves += 1;
                 splits += split.len();
             };
             if !attempt.converged {
-                if let Some(c) = controller.as_mut() {
+                if let Some(c) = book.controller.as_mut() {
                     // The controller cuts the step (the station moves with it).
                     if c.diverged(dt).is_err() {
                         return Err(Fatal::runtime(format!(
-                            "t = {t_prev:.6e} s: Newton did not converge ({}) after {} iterations, |F| = {:.3e}, and the step {dt:.3e} s cannot be cut below dt_min = {:.3e} s",
+                            "t = {:.6e} s: Newton did not converge ({}) after {} iterations, |F| = {:.3e}, and the step {dt:.3e} s cannot be cut below dt_min = {:.3e} s",
+                            book.t,
                             attempt.report.reason,
                             attempt.newton,
                             attempt.report.residual_norm,
                             time.adapt.map_or(0.0, |a| a.dt_min)
                         )));
                     }
-                    let (dt_next, why) = c.step_from(t_prev, stop);
-                    (t_station, reason, dt_sub) = (t_prev + dt_next, why, dt_next);
+                    let (dt_next, why) = c.step_from(book.t, stop);
+                    (t_station, reason, dt_sub) = (book.t + dt_next, why, dt_next);
                     sys.x.copy_from(&prev_x)?;
                     sys.x.ghost_update()?;
                     if rank == 0 && !quiet {
@@ -1572,9 +1569,9 @@ pub fn run(
             }
             // With adaptive steps, the step's error decides: a rejected step is solved again,
             // shorter (never one where the crack grew: see crate::timestep).
-            if let Some(c) = controller.as_mut() {
+            if let Some(c) = book.controller.as_mut() {
                 let err = match &older {
-                    Some((old, dt_old)) => Some(extremes.step_error(
+                    Some((old, dt_old)) => Some(book.extremes.step_error(
                         world,
                         &sys,
                         (&prev_x, old),
@@ -1583,14 +1580,14 @@ pub fn run(
                     None => None,
                 };
                 if !c.converged(dt, err, splits > 0) {
-                    let (dt_next, why) = c.step_from(t_prev, stop);
+                    let (dt_next, why) = c.step_from(book.t, stop);
                     if rank == 0 && !quiet {
                         println!(
                             "porofrac: t = {t:.6e} s: step error {:.3} of the tolerance, solving again with dt = {dt_next:.3e} s",
                             err.unwrap_or(0.0)
                         );
                     }
-                    (t_station, reason, dt_sub) = (t_prev + dt_next, why, dt_next);
+                    (t_station, reason, dt_sub) = (book.t + dt_next, why, dt_next);
                     sys.x.copy_from(&prev_x)?;
                     sys.x.ghost_update()?;
                     continue;
@@ -1600,7 +1597,7 @@ pub fn run(
             let state = sys.state()?;
             if model.heat.is_some() {
                 let prev = LocalValues::new(&prev_x, &sys.ghosts)?;
-                energy.step(
+                book.energy.step(
                     world,
                     &model,
                     &sys,
@@ -1618,7 +1615,7 @@ pub fn run(
             if let Some(cm) = &cracks {
                 let prev = LocalValues::new(&prev_x, &sys.ghosts)?;
                 update_history(&sys, cm, &state, &mut history)?;
-                balance.step(
+                book.mass.step(
                     world,
                     &model,
                     &sys,
@@ -1629,7 +1626,7 @@ pub fn run(
                     &exposed,
                     attempt.unconstrained.as_deref(),
                 )?;
-                splits_per_step.push(splits);
+                book.splits_per_step.push(splits);
             }
             // Newton and Krylov iterations of the station, re-solves included.
             let mut row = vec![t, dt, station_newton as f64, station_krylov as f64];
@@ -1640,7 +1637,7 @@ pub fn run(
                     &sys,
                     &state,
                     injection_at,
-                    &tips,
+                    &book.tips,
                 )?);
                 row.extend([splits as f64, resolves as f64]);
             }
@@ -1652,11 +1649,15 @@ pub fn run(
                 attempt.unconstrained.as_deref(),
             ));
             let why = [reason.name()];
-            history_csv.row(world, &row, if controller.is_some() { &why } else { &[] })?;
+            history_csv.row(
+                world,
+                &row,
+                if book.controller.is_some() { &why } else { &[] },
+            )?;
             last = attempt.report;
-            t_prev = t;
-            extremes.update(world, &sys)?;
-            if cracks.is_some() || controller.is_some() {
+            book.t = t;
+            book.extremes.update(world, &sys)?;
+            if cracks.is_some() || book.controller.is_some() {
                 older = Some((prev_x, dt));
             }
             (resolves, splits) = (0, 0);
@@ -1666,7 +1667,9 @@ pub fn run(
             }
         }
         let t = t_station;
-        let is_output = time.output_every.is_some_and(|k| step.is_multiple_of(k))
+        let is_output = time
+            .output_every
+            .is_some_and(|k| book.step.is_multiple_of(k))
             || time
                 .output_times
                 .iter()
@@ -1674,18 +1677,25 @@ pub fn run(
             || t >= time.t_end * (1.0 - 1e-12);
         if is_output {
             // the output mesh follows the splits made since the last output
-            if remeshed {
+            if book.remeshed {
                 results.remesh(&sys.disc)?;
-                remeshed = false;
+                book.remeshed = false;
             }
             write_fields(world, &mut results, &model, &sys, &history, t)?;
         }
-        progress.step(step, t, t - t_before, newton_total, krylov_total, is_output);
+        progress.step(
+            book.step,
+            t,
+            t - t_before,
+            book.newton_total,
+            book.krylov_total,
+            is_output,
+        );
 
         // A checkpoint when one is due or a signal asked for it (then the run stops here).
         let stop = signals.stop_requested(world);
         let due = match case.output.checkpoint_every {
-            Some(CheckpointEvery::Steps(k)) => step.is_multiple_of(k),
+            Some(CheckpointEvery::Steps(k)) => book.step.is_multiple_of(k),
             Some(CheckpointEvery::WallClock(s)) => {
                 let mut due = u8::from(last_checkpoint.elapsed().as_secs_f64() >= s);
                 world.process_at_rank(0).broadcast_into(&mut due);
@@ -1697,24 +1707,10 @@ pub fn run(
             let state = RunState {
                 case_hash: case_hash.clone(),
                 ranks: nranks,
-                t,
-                step,
-                newton_total,
-                krylov_total,
-                residual_scale,
-                splits: split_log.clone(),
-                tips: tips.clone(),
                 older_dt: older.as_ref().map(|o| o.1),
-                controller: controller.clone(),
-                extremes: extremes.clone(),
-                mass: balance.clone(),
-                energy: energy.clone(),
-                splits_per_step: splits_per_step.clone(),
-                capped_stations,
-                nucleations: nucleations.clone(),
-                remeshed,
                 history_rows: history_csv.rows(),
                 output: results.document(),
+                book: &book,
             };
             checkpoints += 1;
             let path = state.save(
@@ -1731,7 +1727,8 @@ pub fn run(
                 results.close()?;
                 if rank == 0 {
                     eprintln!(
-                        "porofrac: stopped by a signal at t = {t:.6e} s after {step} steps; continue with: porofrac run {} --restart {}",
+                        "porofrac: stopped by a signal at t = {t:.6e} s after {} steps; continue with: porofrac run {} --restart {}",
+                        book.step,
                         case.path.display(),
                         path.display()
                     );
@@ -1743,6 +1740,12 @@ pub fn run(
     progress.finish();
     results.close()?;
     let n_global = sys.disc.dofs.n_global();
+    let Bookkeeping {
+        step,
+        newton_total,
+        krylov_total,
+        ..
+    } = book;
     if rank == 0 && !quiet {
         println!(
             "porofrac: {n_global} DOFs on {} ranks, {step} steps to t = {:.6e} s: {newton_total} Newton and {krylov_total} Krylov iterations ({} + {})",
@@ -1751,16 +1754,16 @@ pub fn run(
     }
     let fracture = cracks.as_ref().map(|_| {
         let mut distribution = BTreeMap::new();
-        for &s in &splits_per_step {
+        for &s in &book.splits_per_step {
             *distribution.entry(s.to_string()).or_insert(0usize) += 1;
         }
         serde_json::json!({
             "faces": sys.disc.mesh.crack_faces().len(),
-            "splits": splits_per_step.iter().sum::<usize>(),
+            "splits": book.splits_per_step.iter().sum::<usize>(),
             "steps_by_splits": distribution,
-            "stations_at_resolve_cap": capped_stations,
-            "nucleations": nucleations,
-            "mass_balance": balance.report(),
+            "stations_at_resolve_cap": book.capped_stations,
+            "nucleations": book.nucleations,
+            "mass_balance": book.mass.report(),
         })
     });
     let mesh = &sys.disc.mesh;
@@ -1781,19 +1784,15 @@ pub fn run(
         heat: model
             .heat
             .is_some()
-            .then(|| serde_json::json!({ "energy_balance": energy.report() })),
+            .then(|| serde_json::json!({ "energy_balance": book.energy.report() })),
         timings: vec![("time_loop".to_string(), start.elapsed().as_secs_f64())],
     }))
 }
 
-/// The time loop's bookkeeping in a checkpoint (`/run/state`, see [`crate::checkpoint`]); the
-/// state vectors and the per-interface arrays are beside it.
+/// The time loop's progress: what a checkpoint keeps of it besides the state vectors and the
+/// per-interface arrays.
 #[derive(Serialize, Deserialize)]
-struct RunState {
-    /// [`checkpoint::case_hash`] of the case file and its mesh file.
-    case_hash: String,
-    /// The number of ranks (the vectors are in their DOF numbering).
-    ranks: usize,
+struct Bookkeeping {
     /// The time reached (s) and the steps taken to it.
     t: f64,
     step: usize,
@@ -1801,34 +1800,50 @@ struct RunState {
     krylov_total: usize,
     /// The largest initial residual so far (Newton's tolerance is relative to it).
     residual_scale: f64,
-    /// The facets split, batch by batch, in the numbering of the mesh of their time.
+    /// The facets split, batch by batch, in the numbering of the mesh of their time (a
+    /// checkpoint's mesh is the case's with these splits made again).
     splits: Vec<Vec<Vec<usize>>>,
     /// The crack tips (vertices).
     tips: Vec<usize>,
-    /// The step (s) from the state one step back to the state (`/vectors/older`).
-    older_dt: Option<f64>,
+    /// The time step controller (adaptive steps).
     controller: Option<Controller>,
+    /// Each field's smallest and largest value so far, the range the step error is measured on.
     extremes: FieldExtremes,
     mass: MassBalance,
     energy: EnergyBalance,
     splits_per_step: Vec<usize>,
     capped_stations: usize,
+    /// Cracks nucleated away from the existing ones: time, place, normal stress (summary.json).
     nucleations: Vec<serde_json::Value>,
     /// Whether the mesh has split since the last output step.
     remeshed: bool,
+}
+
+/// A checkpoint's `/run/state` (see [`crate::checkpoint`]): the loop's [`Bookkeeping`] `B` (a
+/// reference when written) and what ties it to the run.
+#[derive(Serialize, Deserialize)]
+struct RunState<B> {
+    /// [`checkpoint::case_hash`] of the case file and its mesh file.
+    case_hash: String,
+    /// The number of ranks (the vectors are in their DOF numbering).
+    ranks: usize,
+    /// The step (s) from the state one step back to the state (`/vectors/older`).
+    older_dt: Option<f64>,
     /// The rows of history.csv written.
     history_rows: usize,
     /// The output index ([`Results::document`]).
     output: String,
+    book: B,
 }
 
-impl RunState {
+impl RunState<Bookkeeping> {
     /// The bookkeeping in `json`, read from the checkpoint `path`, checked against this run's
     /// inputs and number of ranks.
-    fn parse(json: &str, path: &Path, case_hash: &str, ranks: usize) -> Result<RunState, Fatal> {
+    fn parse(json: &str, path: &Path, case_hash: &str, ranks: usize) -> Result<Self, Fatal> {
         let at = path.display();
-        let state: RunState = serde_json::from_str(json)
-            .map_err(|e| Fatal::input(format!("--restart {at}: not a porofrac checkpoint ({e})")))?;
+        let state: Self = serde_json::from_str(json).map_err(|e| {
+            Fatal::input(format!("--restart {at}: not a porofrac checkpoint ({e})"))
+        })?;
         if state.case_hash != case_hash {
             return Err(Fatal::input(format!(
                 "--restart {at}: the checkpoint is of another case or mesh (its inputs hash to {}, this case and mesh to {case_hash})",
@@ -1843,7 +1858,9 @@ impl RunState {
         }
         Ok(state)
     }
+}
 
+impl RunState<&Bookkeeping> {
     /// Writes the checkpoint with the state `x`, the state one step back and the cohesive
     /// history and exposure times of the interface. Collective.
     fn save(
@@ -1862,7 +1879,11 @@ impl RunState {
         let content = checkpoint::Content {
             state: serde_json::to_string(self).map_err(Fatal::runtime)?,
             vectors,
-            arrays: vec![("d_max", &d_max), ("slip_plastic", &slip), ("exposed", exposed)],
+            arrays: vec![
+                ("d_max", &d_max),
+                ("slip_plastic", &slip),
+                ("exposed", exposed),
+            ],
         };
         checkpoint::write(world, petsc, out_dir, &content, count)
     }
@@ -2046,7 +2067,7 @@ fn taken_by_constraints(
 /// flux terms, the unconstrained residual of the constrained pressure rows, and the leak-off
 /// term. Their sum matches the injection up
 /// to the residual the Newton solve leaves on the free pressure rows.
-#[derive(Clone, Default, Serialize, Deserialize)]
+#[derive(Default, Serialize, Deserialize)]
 struct MassBalance {
     injected: f64,
     crack: f64,
@@ -2206,7 +2227,7 @@ impl MassBalance {
 
 /// The smallest and largest value of each field (u, p and T) so far, over all ranks and
 /// accepted steps: the range an adaptive step's error is measured on ([`crate::timestep`]).
-#[derive(Clone, Serialize, Deserialize)]
+#[derive(Serialize, Deserialize)]
 struct FieldExtremes {
     fields: usize,
     /// The smallest and largest value of each field.
@@ -2329,7 +2350,7 @@ impl porofrac_physics::assembly::VectorSink for RowSum<'_> {
 /// the opening at t_n: see `kernels::crack_heat`), up to the compression of the channel's fluid,
 /// the rock's storage at the crack nodes and the fluid stored in the matrix, whose enthalpy is left
 /// out (negligible in an impermeable rock).
-#[derive(Clone, Default, Serialize, Deserialize)]
+#[derive(Default, Serialize, Deserialize)]
 struct EnergyBalance {
     injected: f64,
     stored: f64,

@@ -178,7 +178,9 @@ impl Reader {
         let read = (|| {
             let (n_local, n_global) = (v.local_size()?, v.global_size()?);
             let mut plain = Vector::new_mpi(petsc, n_local, n_global)?;
-            in_group(&mut self.viewer, "/vectors", |r| r.read_vec_into(&mut plain, name))?;
+            in_group(&mut self.viewer, "/vectors", |r| {
+                r.read_vec_into(&mut plain, name)
+            })?;
             let values = plain.with_array(|a| a.to_vec())?;
             v.with_array_mut(|a| a.copy_from_slice(&values))
         })();
@@ -245,7 +247,8 @@ impl Signals {
             signal_hook::flag::register(SIGXFSZ, Arc::new(AtomicBool::new(false)))?;
             Ok::<(), std::io::Error>(())
         })();
-        installed.map_err(|e| Fatal::runtime(format!("cannot install the signal handlers: {e}")))?;
+        installed
+            .map_err(|e| Fatal::runtime(format!("cannot install the signal handlers: {e}")))?;
         Ok(Signals { stop })
     }
 

@@ -71,24 +71,26 @@ impl History {
             let cannot = |e: &dyn std::fmt::Display| {
                 Fatal::runtime(format!("cannot continue {}: {e}", path.display()))
             };
-            let kept = std::fs::read_to_string(&path).map_err(|e| cannot(&e)).and_then(|text| {
-                let mut lines = text.lines();
-                let header = lines.next().unwrap_or("");
-                if header != names.join(",") {
-                    return Err(cannot(&format!(
-                        "its columns are {header:?}, the run's {:?}",
-                        names.join(",")
-                    )));
-                }
-                let kept: Vec<&str> = std::iter::once(header).chain(lines.take(rows)).collect();
-                if kept.len() != rows + 1 {
-                    return Err(cannot(&format!(
-                        "it has {} rows, the checkpoint was taken after {rows}",
-                        kept.len() - 1
-                    )));
-                }
-                Ok(kept.join("\n") + "\n")
-            })?;
+            let kept = std::fs::read_to_string(&path)
+                .map_err(|e| cannot(&e))
+                .and_then(|text| {
+                    let mut lines = text.lines();
+                    let header = lines.next().unwrap_or("");
+                    if header != names.join(",") {
+                        return Err(cannot(&format!(
+                            "its columns are {header:?}, the run's {:?}",
+                            names.join(",")
+                        )));
+                    }
+                    let kept: Vec<&str> = std::iter::once(header).chain(lines.take(rows)).collect();
+                    if kept.len() != rows + 1 {
+                        return Err(cannot(&format!(
+                            "it has {} rows, the checkpoint was taken after {rows}",
+                            kept.len() - 1
+                        )));
+                    }
+                    Ok(kept.join("\n") + "\n")
+                })?;
             let tmp = out_dir.join("history.csv.tmp");
             std::fs::write(&tmp, kept)
                 .and_then(|()| std::fs::rename(&tmp, &path))

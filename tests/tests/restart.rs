@@ -106,7 +106,7 @@ fn assert_same_outputs(a: &Path, b: &Path) {
 fn checkpoint_time(ckpt: &Path) -> f64 {
     let code = "import h5py, sys, json\n\
         f = h5py.File(sys.argv[1], 'r')\n\
-        print(json.loads(bytes(f['run/state'][:, 0].astype('u1')))['t'])";
+        print(json.loads(bytes(f['run/state'][:, 0].astype('u1')))['book']['t'])";
     let r = command(PYTHON, &["-c", code, ckpt.to_str().unwrap()], 60).ok();
     r.stdout.trim().parse().unwrap()
 }
@@ -156,14 +156,23 @@ fn a_run_stopped_by_sigterm_and_restarted_matches_an_uninterrupted_run_bit_for_b
         // (no summary: the run is not finished)
         assert!(!out.join("summary.json").exists());
 
-        let restarted = run(ranks, &case, &out, &["--restart", ckpt.to_str().unwrap()], &[]);
+        let restarted = run(
+            ranks,
+            &case,
+            &out,
+            &["--restart", ckpt.to_str().unwrap()],
+            &[],
+        );
         assert_eq!(restarted.code, Some(0), "{}", restarted.stderr);
         assert_same_outputs(&uninterrupted(ranks).join("out"), &out);
         // cracks grew before the stop and after the restart (measured: 13 and 6 splits at
         // t = 0.6 s on 2 ranks)
         let (before, after) = splits_around(&out, t);
         eprintln!("{ranks} ranks: stopped at t = {t} s, {before} splits before, {after} after");
-        assert!(before > 0.0 && after > 0.0, "{before} splits before, {after} after");
+        assert!(
+            before > 0.0 && after > 0.0,
+            "{before} splits before, {after} after"
+        );
         assert!(summary(&out)["fracture"]["splits"].as_f64().unwrap() == before + after);
     }
 }
@@ -182,9 +191,16 @@ fn a_run_killed_while_writing_a_checkpoint_restarts_from_the_previous_one() {
         &[("POROFRAC_TEST_KILL_IN_CHECKPOINT", "2")],
     );
     assert_ne!(killed.code, Some(0), "the run was not killed");
-    assert!(out.join("ckpt.h5.tmp").exists(), "no half-written checkpoint");
+    assert!(
+        out.join("ckpt.h5.tmp").exists(),
+        "no half-written checkpoint"
+    );
     let ckpt = out.join("ckpt.h5");
-    assert_eq!(checkpoint_time(&ckpt), 0.30000000000000004, "not the first checkpoint");
+    assert_eq!(
+        checkpoint_time(&ckpt),
+        0.30000000000000004,
+        "not the first checkpoint"
+    );
     let restarted = run(1, &case, &out, &["--restart", ckpt.to_str().unwrap()], &[]);
     assert_eq!(restarted.code, Some(0), "{}", restarted.stderr);
     assert_same_outputs(&uninterrupted(1).join("out"), &out);
@@ -220,7 +236,13 @@ fn a_checkpoint_of_another_case_or_number_of_ranks_is_refused() {
         "not an HDF5 file",
     );
     let missing = out.join("none.h5");
-    let r = run(1, &case, &out, &["--restart", missing.to_str().unwrap()], &[]);
+    let r = run(
+        1,
+        &case,
+        &out,
+        &["--restart", missing.to_str().unwrap()],
+        &[],
+    );
     assert_eq!(r.code, Some(2), "{}", r.stderr);
     assert!(r.stderr.contains("no such checkpoint file"), "{}", r.stderr);
 }

@@ -541,7 +541,13 @@ impl Writer {
             path: h5_path.clone(),
             msg,
         });
-        agree(comm, &h5_path, "reading the index", fingerprint(document), local)?;
+        agree(
+            comm,
+            &h5_path,
+            "reading the index",
+            fingerprint(document),
+            local,
+        )?;
         let doc = doc.expect("agreed above");
         let (nodes, cells) = check_mesh(
             comm,
