@@ -309,6 +309,14 @@ impl Mesh {
         crate::msh::read_msh(path.as_ref())
     }
 
+    /// Parses the content of a gmsh msh 4.1 file (ascii or binary) already in memory, as
+    /// [`Mesh::read_msh`] does after reading the file; `name` is the file the bytes came
+    /// from and only names it in error messages. Any input gives a mesh or an error,
+    /// never a panic.
+    pub fn parse_msh(bytes: &[u8], name: impl AsRef<Path>) -> Result<Mesh> {
+        crate::msh::parse_msh(bytes, name.as_ref())
+    }
+
     /// The group with this name; if several groups of different dimensions share the
     /// name, the one of highest dimension.
     pub fn group(&self, name: &str) -> Option<&Group> {

@@ -17,6 +17,11 @@ pub(crate) fn read_msh(path: &Path) -> Result<Mesh> {
         path: path.to_path_buf(),
         io,
     })?;
+    parse_msh(&bytes, path)
+}
+
+/// The mesh in `bytes`, the content of the msh file `path` (which only names it in errors).
+pub(crate) fn parse_msh(bytes: &[u8], path: &Path) -> Result<Mesh> {
     let format = |what: String| MeshError::Format {
         path: path.to_path_buf(),
         what,
@@ -25,11 +30,11 @@ pub(crate) fn read_msh(path: &Path) -> Result<Mesh> {
         path: path.to_path_buf(),
         what,
     };
-    let header = check_header(&bytes).map_err(format)?;
+    let header = check_header(bytes).map_err(format)?;
     let msh =
-        mshio::parse_msh_bytes(&bytes).map_err(|e| format(short_mshio_error(&e.to_string())))?;
-    let names = physical_names(&bytes).map_err(format)?;
-    let tags = node_tags(&bytes, &header).map_err(format)?;
+        mshio::parse_msh_bytes(bytes).map_err(|e| format(short_mshio_error(&e.to_string())))?;
+    let names = physical_names(bytes).map_err(format)?;
+    let tags = node_tags(bytes, &header).map_err(format)?;
     build(&msh, &names, &tags).map_err(content)
 }
 
