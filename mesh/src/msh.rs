@@ -31,6 +31,7 @@ pub(crate) fn parse_msh(bytes: &[u8], path: &Path) -> Result<Mesh> {
         what,
     };
     let header = check_header(bytes).map_err(format)?;
+    check_section_counts(bytes, &header).map_err(format)?;
     let msh =
         mshio::parse_msh_bytes(bytes).map_err(|e| format(short_mshio_error(&e.to_string())))?;
     let names = physical_names(bytes).map_err(format)?;
@@ -93,6 +94,55 @@ fn check_header(bytes: &[u8]) -> std::result::Result<Header, String> {
         size_t,
         little_endian,
     })
+}
+
+/// Rejects a `$Nodes` or `$Elements` section whose header announces 0 nodes or elements.
+///
+/// mshio 0.4.2 computes `numNodes - 1` and `numElements - 1` from these headers, which
+/// overflows on a count of 0 (a panic in builds with overflow checks, such as debug builds).
+/// Every place where mshio can see such a section start is checked: the tag at the start of
+/// the bytes or after whitespace, followed by a line break.
+fn check_section_counts(bytes: &[u8], h: &Header) -> std::result::Result<(), String> {
+    const SECTIONS: [(&[u8], &str); 2] = [
+        (
+            b"$Nodes",
+            "$Nodes: the section header announces 0 nodes (expected: numEntityBlocks numNodes \
+             minNodeTag maxNodeTag, with numNodes >= 1)",
+        ),
+        (
+            b"$Elements",
+            "$Elements: the section header announces 0 elements (expected: numEntityBlocks \
+             numElements minElementTag maxElementTag, with numElements >= 1)",
+        ),
+    ];
+    for (tag, message) in SECTIONS {
+        let mut from = 0;
+        while let Some(p) = bytes[from..].windows(tag.len()).position(|w| w == tag) {
+            let p = from + p;
+            from = p + 1;
+            if p > 0 && !b" \t\r\n".contains(&bytes[p - 1]) {
+                continue;
+            }
+            let after = &bytes[p + tag.len()..];
+            let br = if after.starts_with(b"\n") {
+                1
+            } else if after.starts_with(b"\r\n") {
+                2
+            } else {
+                continue;
+            };
+            let mut r = Reader {
+                bytes,
+                pos: p + tag.len() + br,
+                h: *h,
+            };
+            // a header that does not read is left to mshio's messages
+            if r.size_t().is_ok() && matches!(r.size_t(), Ok(0)) {
+                return Err(message.to_string());
+            }
+        }
+    }
+    Ok(())
 }
 
 /// mshio's error text ends with a hex dump of the rest of the file: keep the message.
@@ -190,7 +240,8 @@ fn node_tags(bytes: &[u8], h: &Header) -> std::result::Result<Vec<Vec<u64>>, Str
     let _num_nodes = r.size_t()?;
     let _min = r.size_t()?;
     let _max = r.size_t()?;
-    let mut out = Vec::with_capacity(nblocks as usize);
+    // counts come from the file: reserve no more than its size
+    let mut out = Vec::with_capacity((nblocks as usize).min(bytes.len()));
     for b in 0..nblocks {
         let entity_dim = r.int()?;
         let _entity_tag = r.int()?;
@@ -202,7 +253,7 @@ fn node_tags(bytes: &[u8], h: &Header) -> std::result::Result<Vec<Vec<u64>>, Str
             ));
         }
         let n = r.size_t()? as usize;
-        let mut tags = Vec::with_capacity(n);
+        let mut tags = Vec::with_capacity(n.min(bytes.len()));
         for _ in 0..n {
             tags.push(r.size_t()?);
         }
