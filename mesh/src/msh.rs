@@ -355,8 +355,12 @@ impl TagMap {
                 pos: Vec::new(),
             });
         };
-        let span = (max - min) as usize + 1;
-        if span <= 2 * tags.len() + 1024 {
+        // tags span the whole u64 range at most: a span that overflows is sparse
+        let span = usize::try_from(max - min)
+            .ok()
+            .and_then(|s| s.checked_add(1))
+            .filter(|&s| s <= 2 * tags.len() + 1024);
+        if let Some(span) = span {
             let mut pos = vec![usize::MAX; span];
             for (i, &t) in tags.iter().enumerate() {
                 let slot = &mut pos[(t - min) as usize];

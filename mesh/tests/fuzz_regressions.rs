@@ -80,3 +80,18 @@ fn every_regression_input_is_handled() {
     }
     assert!(n >= 3, "{n} inputs in {}", dir.display());
 }
+
+/// Node tags 0 and u64::MAX in one `$Nodes` block: the tag span `max - min + 1` overflowed
+/// (a panic with overflow checks; an index out of bounds without). Found reading the tag map
+/// while writing the `msh` target, confirmed with its binary. Such tags now go to the sparse
+/// map, and the file reads (its one line element spans both nodes).
+#[test]
+fn node_tags_spanning_u64() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../fuzz/regressions/msh/node-tags-span-u64.msh");
+    let m = Mesh::read_msh(&path).unwrap();
+    assert_eq!(m.dim, 1);
+    assert_eq!(m.cells.len(), 1);
+    // nodes compacted by increasing tag: tag 0 first
+    assert_eq!(m.coords, vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]);
+}
