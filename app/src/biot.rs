@@ -340,6 +340,9 @@ struct Attempt {
     unconstrained: Option<Vec<f64>>,
     /// |F| at the first guess, without any pseudo-time term (mixed units, as SNES sees it).
     initial_norm: f64,
+    /// The owned entries of the residual at the last iterate of a failed solve (as SNES sees
+    /// it), when it can be evaluated there.
+    failed_residual: Option<Vec<f64>>,
 }
 
 /// What the crack terms read of the interface elements.
@@ -636,6 +639,9 @@ fn solve_step(
             for (&d, &gv) in fixed.iter().zip(&fixed_values) {
                 fa[d - start] = xa[d - start] - gv;
             }
+            if rank == 0 && !fa.is_empty() && crate::faults::nan_residual(t) {
+                fa[0] = f64::NAN;
+            }
         })
         .map_err(|x| e(&x))
     };
@@ -789,12 +795,19 @@ fn solve_step(
     } else {
         None
     };
+    let failed_residual = match converged {
+        false => residual(x, &mut f0)
+            .ok()
+            .and_then(|()| f0.with_array(|a| a.to_vec()).ok()),
+        true => None,
+    };
     Ok(Attempt {
         converged,
         newton,
         report,
         unconstrained,
         initial_norm,
+        failed_residual,
     })
 }
 
@@ -1153,10 +1166,7 @@ pub fn run(
     let with_preconditioner = solver::schur_from_preconditioning_matrix()?;
     // A restart: the checkpoint's bookkeeping, checked against this case, its mesh and the
     // number of ranks, and its splits made again, in order (the same numbering as before).
-    let case_hash = agree(
-        world,
-        checkpoint::case_hash(&[case.path.as_path(), case.mesh.file.as_path()]),
-    )?;
+    let case_hash = agree(world, checkpoint::case_hash(&case.path, &case.mesh.file))?;
     let mut resumed = match restart {
         Some(path) => {
             let mut reader = checkpoint::Reader::open(world, petsc, path)?;
@@ -1323,7 +1333,14 @@ pub fn run(
                         .expect("resumed from a checkpoint")
                 );
             }
-            state.book
+            // the case's [time] may have changed (a restart is not refused for it)
+            let mut book = state.book;
+            book.controller = match (book.controller.take(), time.adapt) {
+                (Some(c), Some(a)) => Some(c.with_settings(a)),
+                (None, Some(a)) => Some(Controller::new(a, time.dt)),
+                (_, None) => None,
+            };
+            book
         }
         None => Bookkeeping {
             t: 0.0,
@@ -1344,6 +1361,24 @@ pub fn run(
         },
     };
     let (mut checkpoints, mut last_checkpoint) = (0usize, Instant::now());
+    // A checkpoint of the state `x` (and `older`) with the bookkeeping as it stands, the rows of
+    // history.csv and the output index. Collective.
+    let save_checkpoint = |book: &Bookkeeping,
+                           (x, older): (&Vector, &Option<(Vector, f64)>),
+                           (history_rows, output): (usize, String),
+                           interface: (&[CohesiveHistory], &[f64]),
+                           count: usize| {
+        let state = RunState {
+            case_hash: case_hash.clone(),
+            ranks: nranks,
+            older_dt: older.as_ref().map(|o| o.1),
+            history_rows,
+            output,
+            book,
+        };
+        let vectors = (x, older.as_ref().map(|o| &o.0));
+        state.save(world, petsc, out_dir, vectors, interface, count)
+    };
     while book.t < time.t_end * (1.0 - 1e-12) {
         book.step += 1;
         let t_before = book.t;
@@ -1376,6 +1411,8 @@ pub fn run(
         // Splits and re-solves since the last accepted (sub-)step: a split made in an attempt
         // that then failed stays (the crack exists), and counts for the step that passes.
         let (mut resolves, mut splits) = (0usize, 0usize);
+        // Set when the run cannot go on (then the state is the last accepted one).
+        let mut stalled: Option<String> = None;
         while book.t < t_station * (1.0 - 1e-12) {
             let dt = dt_sub.min(t_station - book.t);
             let t = if dt == t_station - book.t {
@@ -1524,17 +1561,23 @@ pub fn run(
                 splits += split.len();
             };
             if !attempt.converged {
+                // A run that cannot go on: what failed and where, and a checkpoint of the last
+                // accepted state to continue from (exit 3).
+                let give_up = |why: String| {
+                    format!(
+                        "t = {t:.6e} s: {why}: {}",
+                        newton_failure(world, &sys, &attempt)
+                    )
+                };
                 if let Some(c) = book.controller.as_mut() {
                     // The controller cuts the step (the station moves with it).
                     if c.diverged(dt).is_err() {
-                        return Err(Fatal::runtime(format!(
-                            "t = {:.6e} s: Newton did not converge ({}) after {} iterations, |F| = {:.3e}, and the step {dt:.3e} s cannot be cut below dt_min = {:.3e} s",
-                            book.t,
-                            attempt.report.reason,
-                            attempt.newton,
-                            attempt.report.residual_norm,
-                            time.adapt.map_or(0.0, |a| a.dt_min)
+                        let dt_min = time.adapt.map_or(0.0, |a| a.dt_min);
+                        stalled = Some(give_up(format!(
+                            "the step {dt:.3e} s cannot be cut below dt_min = {dt_min:.3e} s"
                         )));
+                        sys.x.copy_from(&prev_x)?;
+                        break;
                     }
                     let (dt_next, why) = c.step_from(book.t, stop);
                     (t_station, reason, dt_sub) = (book.t + dt_next, why, dt_next);
@@ -1551,10 +1594,9 @@ pub fn run(
                 cuts += 1;
                 dt_sub = dt / 2.0;
                 if cuts > 8 {
-                    return Err(Fatal::runtime(format!(
-                        "t = {t:.6e} s: Newton did not converge ({}) after {} iterations, |F| = {:.3e}, with dt cut 8 times to {dt:.3e} s",
-                        attempt.report.reason, attempt.newton, attempt.report.residual_norm
-                    )));
+                    stalled = Some(give_up(format!("dt was cut 8 times to {dt:.3e} s")));
+                    sys.x.copy_from(&prev_x)?;
+                    break;
                 }
                 sys.x.copy_from(&prev_x)?;
                 sys.x.ghost_update()?;
@@ -1666,6 +1708,26 @@ pub fn run(
                 dt_sub *= 2.0;
             }
         }
+        if let Some(msg) = stalled {
+            sys.x.ghost_update()?;
+            checkpoints += 1;
+            let path = save_checkpoint(
+                &book,
+                (&sys.x, &older),
+                (history_csv.rows(), results.document()),
+                (&history, &exposed),
+                checkpoints,
+            )?;
+            progress.finish();
+            results.close()?;
+            return Err(Fatal::stalled(format!(
+                "{msg}. The state at t = {:.6e} s is in {}: porofrac run {} --restart {} continues from it (after changing [time] or [solver] if needed)",
+                book.t,
+                path.display(),
+                case.path.display(),
+                path.display()
+            )));
+        }
         let t = t_station;
         let is_output = time
             .output_every
@@ -1704,20 +1766,11 @@ pub fn run(
             None => false,
         };
         if (stop || due) && t < time.t_end * (1.0 - 1e-12) {
-            let state = RunState {
-                case_hash: case_hash.clone(),
-                ranks: nranks,
-                older_dt: older.as_ref().map(|o| o.1),
-                history_rows: history_csv.rows(),
-                output: results.document(),
-                book: &book,
-            };
             checkpoints += 1;
-            let path = state.save(
-                world,
-                petsc,
-                out_dir,
-                (&sys.x, older.as_ref().map(|o| &o.0)),
+            let path = save_checkpoint(
+                &book,
+                (&sys.x, &older),
+                (history_csv.rows(), results.document()),
                 (&history, &exposed),
                 checkpoints,
             )?;
@@ -1887,6 +1940,53 @@ impl RunState<&Bookkeeping> {
         };
         checkpoint::write(world, petsc, out_dir, &content, count)
     }
+}
+
+/// What Newton's failed `attempt` left: its reason, iterations and |F|, and where the residual
+/// of the last iterate is largest (NaN counts as largest): the field and the node's place.
+/// Collective.
+fn newton_failure(world: &SimpleCommunicator, sys: &System, attempt: &Attempt) -> String {
+    let outcome = format!(
+        "Newton did not converge ({}) after {} iterations, |F| = {:.3e}",
+        attempt.report.reason, attempt.newton, attempt.report.residual_norm
+    );
+    let (dofs, mesh, rank) = (&sys.disc.dofs, &sys.disc.mesh, sys.disc.rank);
+    let start = dofs.owned_range(rank).start;
+    // (|F|, field, x, y, z, F) of this rank's largest entry
+    let mut mine = [-1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    if let Some(f) = &attempt.failed_residual {
+        for &n in dofs.owned_nodes(rank) {
+            for (fi, field) in dofs.fields().iter().enumerate() {
+                for c in 0..field.ncomp {
+                    let Some(d) = dofs.dof(fi, n, c) else {
+                        continue;
+                    };
+                    let v = f[d - start];
+                    let size = if v.is_nan() { f64::INFINITY } else { v.abs() };
+                    if size > mine[0] {
+                        let x = mesh.coords[n];
+                        mine = [size, fi as f64, x[0], x[1], x[2], v];
+                    }
+                }
+            }
+        }
+    }
+    let all = crate::parallel::all_gather_f64(world, &mine);
+    let worst = all.chunks_exact(6).fold(mine, |w, r| {
+        if r[0] > w[0] {
+            [r[0], r[1], r[2], r[3], r[4], r[5]]
+        } else {
+            w
+        }
+    });
+    if worst[0] < 0.0 {
+        return outcome;
+    }
+    let field = &dofs.fields()[worst[1] as usize].name;
+    format!(
+        "{outcome}; the largest residual, {:.3e}, is in the {field} balance at ({:.4e}, {:.4e}, {:.4e}) m",
+        worst[5], worst[2], worst[3], worst[4]
+    )
 }
 
 /// The u, p (and T, with heat) fields of `sys` for the physics crate.

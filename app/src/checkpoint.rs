@@ -45,10 +45,6 @@ pub struct Content<'a> {
     pub arrays: Vec<(&'static str, &'a [f64])>,
 }
 
-/// Test hook: `POROFRAC_TEST_KILL_IN_CHECKPOINT=k` kills rank 0 with SIGKILL in the middle of
-/// writing its k-th checkpoint (1, 2, ...), after the vectors, before the file is closed.
-const KILL_IN_CHECKPOINT: &str = "POROFRAC_TEST_KILL_IN_CHECKPOINT";
-
 /// Writes `content` to `<out_dir>/ckpt.h5` atomically; `count` is this run's checkpoint number
 /// (1, 2, ...). Collective. Returns the checkpoint's path.
 pub fn write(
@@ -76,8 +72,8 @@ pub fn write(
             written = in_group(&mut viewer, "/vectors", |w| w.write_vec(v, name));
         }
     }
-    if std::env::var(KILL_IN_CHECKPOINT).is_ok_and(|k| k == count.to_string()) && rank0 {
-        // the test hook (module constant): die here, the temporary file half written
+    if crate::faults::kill_in_checkpoint(count, world.rank()) {
+        // the test hook: die here, the temporary file half written
         let _ = signal_hook::low_level::raise(signal_hook::consts::SIGKILL);
     }
     for (name, a) in &content.arrays {
@@ -211,16 +207,24 @@ impl Reader {
     }
 }
 
-/// A fingerprint of the run's inputs: FNV-1a (64 bit, hex) of the bytes of each file in turn.
-pub fn case_hash(files: &[&Path]) -> Result<String, Fatal> {
+/// A fingerprint of the model a run solves: FNV-1a (64 bit, hex) of the case file without its
+/// `[time]`, `[solver]` and `[output]` tables (a restart may change how the run goes on: t_end,
+/// dt_min, solver options, checkpoints), as TOML, then of the bytes of the mesh file.
+pub fn case_hash(case_file: &Path, mesh_file: &Path) -> Result<String, Fatal> {
+    let cannot = |f: &Path, e: &dyn std::fmt::Display| {
+        Fatal::input(format!("cannot read {}: {e}", f.display()))
+    };
+    let text = std::fs::read_to_string(case_file).map_err(|e| cannot(case_file, &e))?;
+    let mut table: toml::Table = text.parse().map_err(|e| cannot(case_file, &e))?;
+    for key in ["time", "solver", "output"] {
+        table.remove(key);
+    }
+    let model = toml::to_string(&table).map_err(|e| cannot(case_file, &e))?;
+    let mesh = std::fs::read(mesh_file).map_err(|e| cannot(mesh_file, &e))?;
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for f in files {
-        let bytes = std::fs::read(f)
-            .map_err(|e| Fatal::input(format!("cannot read {}: {e}", f.display())))?;
-        for b in bytes.iter().chain(&[0u8]) {
-            h ^= u64::from(*b);
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
+    for b in model.bytes().chain([0]).chain(mesh) {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
     }
     Ok(format!("{h:016x}"))
 }

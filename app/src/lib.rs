@@ -9,6 +9,7 @@ pub mod crack;
 pub mod discretization;
 pub mod elasticity;
 pub mod exact;
+pub mod faults;
 pub mod heat;
 pub mod history;
 pub mod output;

@@ -11,8 +11,11 @@ use std::fmt;
 
 /// Exit code for bad input: configuration, mesh, group names, material values.
 pub const EXIT_INPUT: i32 = 2;
-/// Exit code for a failure while running: PETSc errors, solver divergence, output errors.
+/// Exit code for a failure while running: PETSc errors, output errors.
 pub const EXIT_RUNTIME: i32 = 1;
+/// Exit code for a run that cannot go on: the solver fails even at the smallest time step (a
+/// checkpoint of the last accepted state is written first).
+pub const EXIT_STALLED: i32 = 3;
 
 /// An error that ends the run, with the exit code it maps to.
 #[derive(Debug)]
@@ -28,6 +31,14 @@ impl Fatal {
     pub fn input(msg: impl fmt::Display) -> Self {
         Fatal {
             code: EXIT_INPUT,
+            message: Some(msg.to_string()),
+        }
+    }
+
+    /// A run that cannot go on (exit 3).
+    pub fn stalled(msg: impl fmt::Display) -> Self {
+        Fatal {
+            code: EXIT_STALLED,
             message: Some(msg.to_string()),
         }
     }

@@ -95,6 +95,16 @@ pub struct BelowMinimum {
 }
 
 impl Controller {
+    /// The controller with the settings `adapt` from now on (a restart whose case changed
+    /// them): the next step is kept within the new limits.
+    pub fn with_settings(self, adapt: Adapt) -> Controller {
+        Controller {
+            adapt,
+            dt: self.dt.clamp(adapt.dt_min, adapt.dt_max),
+            ..self
+        }
+    }
+
     /// A controller starting with the step `dt` (s).
     pub fn new(adapt: Adapt, dt: f64) -> Controller {
         Controller {

@@ -1,0 +1,97 @@
+//! Requirement (issue 6, guards): a NaN in a residual (injected by the test hook of
+//! app/src/faults.rs) ends the step as a divergence that is retried with a shorter step, not a
+//! crash; a run that cannot go on (the step would fall below
+//! dt_min) writes a final checkpoint and a diagnostic naming the time, the field and the place of
+//! the largest residual, and exits 3, its outputs readable.
+//!
+//! The case is cases/terzaghi with adaptive steps, shortened to 83.47 s (T_v = 0.01).
+
+use porofrac_tests::*;
+
+/// cases/terzaghi, adaptive, to 83.47 s, with `more` edits.
+fn variant(more: &[(&str, &str)]) -> (tempfile::TempDir, std::path::PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let mut edits = vec![
+        ("t_end = \"8347 s\"", "t_end = \"83.47 s\""),
+        (
+            "output_times = [\"4.1735 s\", \"83.47 s\", \"834.7 s\", \"4173.5 s\", \"8347 s\"]",
+            "output_times = [\"4.1735 s\", \"83.47 s\"]",
+        ),
+    ];
+    edits.extend_from_slice(more);
+    let file = case_variant("terzaghi", dir.path(), &edits);
+    (dir, file)
+}
+
+fn run(file: &std::path::Path, out: &std::path::Path, env: &[(&str, &str)]) -> Run {
+    let args = [
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    mpirun_env(2, &args, env, 300)
+}
+
+#[test]
+fn a_nan_in_a_residual_is_a_divergence_and_the_step_is_solved_again_shorter() {
+    let (dir, file) = variant(&[("theta = 1.0", "theta = 1.0\nadapt = true\ntolerance = 2e-3")]);
+    let out = dir.path().join("out");
+    // the residuals of the first station (t = dt = 4.1735 s) get a NaN
+    let r = run(&file, &out, &[("POROFRAC_TEST_NAN_RESIDUAL_AT", "4.1735")]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    // (porofrac marks a residual with a NaN or Inf as outside the domain of F: SNES stops with
+    // DIVERGED_FUNCTION_DOMAIN, and the step is cut)
+    let cut = "Newton diverged (DIVERGED_FUNCTION_DOMAIN), cutting dt to 2.087e0 s";
+    assert!(r.stdout.contains(cut), "{}", r.stdout);
+    let h = History::read(&out);
+    assert_eq!(h.text("dt_reason")[0], "divergence");
+    assert!((h.column("dt")[0] - 4.1735 / 2.0).abs() < 1e-12);
+    assert!((h.column("time").last().unwrap() - 83.47).abs() < 1e-9);
+}
+
+#[test]
+fn a_run_that_cannot_go_on_writes_a_checkpoint_and_a_diagnostic_and_exits_3() {
+    // A linear solver that never converges (one GMRES iteration, no preconditioner): every
+    // step fails, and after 4.17 -> 2.09 -> 1.04 s the step would fall below dt_min = 1 s.
+    let (dir, file) = variant(&[
+        (
+            "theta = 1.0",
+            "theta = 1.0\nadapt = true\ntolerance = 2e-3\ndt_min = \"1 s\"",
+        ),
+        (
+            "preset = \"direct\"",
+            "preset = \"direct\"\n[solver.petsc]\nksp_type = \"gmres\"\npc_type = \"none\"\nksp_max_it = 1",
+        ),
+    ]);
+    let out = dir.path().join("out");
+    let r = run(&file, &out, &[]);
+    assert_eq!(r.code, Some(3), "{}", r.stderr);
+    for what in [
+        "t = 1.043375e0 s: the step 1.043e0 s cannot be cut below dt_min = 1.000e0 s",
+        "Newton did not converge (DIVERGED_LINEAR_SOLVE)",
+        "the largest residual",
+        "balance at (",
+        "The state at t = 0.000000e0 s is in",
+        "--restart",
+    ] {
+        assert!(r.stderr.contains(what), "no {what:?} in {}", r.stderr);
+    }
+    // one error message, from one rank
+    assert_eq!(
+        r.stderr.matches("porofrac: error").count(),
+        1,
+        "{}",
+        r.stderr
+    );
+    assert!(out.join("ckpt.h5").exists());
+    // the outputs written before stay readable: the initial state
+    let code =
+        "import h5py, sys; f = h5py.File(sys.argv[1], 'r'); print(len(f['step_0/pressure']))";
+    let h5 = out.join("terzaghi.h5");
+    let n = command(PYTHON, &["-c", code, h5.to_str().unwrap()], 60).ok();
+    assert!(n.stdout.trim().parse::<usize>().unwrap() > 0);
+    assert!(std::fs::read_to_string(out.join("terzaghi.xdmf"))
+        .unwrap()
+        .contains("step_0"));
+}
