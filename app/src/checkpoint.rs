@@ -21,7 +21,7 @@
 //! a run killed while writing restarts from the previous one.
 
 use crate::output::h5::{in_group, write_index_rows, write_rows};
-use crate::parallel::{agree, all_gather_f64, Fatal};
+use crate::parallel::{abort_on_collective_io_failure, agree, all_gather_f64, Fatal};
 use mpi::collective::SystemOperation;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
@@ -90,7 +90,12 @@ pub fn write(
         written = write_index_rows(&mut viewer, "/run", "state", 1, &bytes);
     }
     let closed = written.and_then(|()| viewer.close());
-    agree(world, closed.map_err(|e| failed("HDF5", &e)))?;
+    let closed = closed.map_err(|e| failed("HDF5", &e));
+    let message = closed
+        .as_ref()
+        .map_err(|f| f.message.clone().unwrap_or_default());
+    abort_on_collective_io_failure(world, &message);
+    agree(world, closed)?;
     let renamed = match rank0 {
         true => std::fs::File::open(&tmp)
             .and_then(|f| f.sync_all())

@@ -80,6 +80,21 @@ pub fn agree<T>(world: &SimpleCommunicator, result: Result<T, Fatal>) -> Result<
     Err(Fatal { code, message })
 }
 
+/// After a collective I/O call (parallel HDF5) failed on this rank: print the error and end the
+/// whole job (MPI_Abort, exit 1). No agreement is possible then: the other ranks may still be
+/// inside the call's own collective steps (parallel HDF5 has rank 0 fill a new dataset's storage
+/// alone and then meets the others in a barrier), where [`agree`] would wait forever. On one
+/// rank too: HDF5 would crash closing the broken file in MPI_Finalize.
+pub fn abort_on_collective_io_failure<T, E: fmt::Display>(
+    world: &SimpleCommunicator,
+    local: &Result<T, E>,
+) {
+    if let Err(e) = local {
+        eprintln!("porofrac: error: {e}");
+        world.abort(EXIT_RUNTIME);
+    }
+}
+
 /// Makes a panic on any rank end the whole job at once (MPI_Abort) instead of leaving the other
 /// ranks waiting in a collective call. The panic message is still printed.
 pub fn abort_all_ranks_on_panic() {

@@ -5,7 +5,7 @@
 use crate::discretization::Discretization;
 pub use crate::output::CrackGrid;
 use crate::output::{CellType, OutputError, Writer};
-use crate::parallel::{Fatal, EXIT_RUNTIME};
+use crate::parallel::Fatal;
 use mpi::collective::SystemOperation;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
@@ -276,23 +276,12 @@ impl<'a> Results<'a> {
 
     /// Flushes and closes the files. Collective.
     pub fn close(self) -> Result<(), Fatal> {
-        let Results { world, writer, .. } = self;
-        let result = writer.close();
-        result.map_err(|e| abort_if_broken(world, e, false))
+        self.writer.close().map_err(Fatal::runtime)
     }
 
+    /// An output error as a run's error (a failed HDF5 call has ended the job already: see
+    /// [`crate::output`]).
     fn check(&self, result: Result<(), OutputError>) -> Result<(), Fatal> {
-        result.map_err(|e| abort_if_broken(self.world, e, self.writer.is_broken()))
+        result.map_err(Fatal::runtime)
     }
-}
-
-/// An HDF5 write that failed part-way leaves the ranks' HDF5 states inconsistent: closing the file,
-/// or even MPI_Finalize, can then deadlock inside HDF5. Such a failure ends the job at once (the
-/// files written before stay readable: the .xdmf lists only completed steps).
-fn abort_if_broken(world: &SimpleCommunicator, e: OutputError, broken: bool) -> Fatal {
-    if broken && world.size() > 1 {
-        eprintln!("porofrac: error: {e}");
-        world.abort(EXIT_RUNTIME);
-    }
-    Fatal::runtime(e)
 }

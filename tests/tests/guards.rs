@@ -95,3 +95,90 @@ fn a_run_that_cannot_go_on_writes_a_checkpoint_and_a_diagnostic_and_exits_3() {
         .unwrap()
         .contains("step_0"));
 }
+
+/// A small tmpfs mounted on a temporary folder (this needs root, as CI and the dev machines
+/// run), unmounted on drop.
+struct SmallDisk {
+    dir: tempfile::TempDir,
+}
+
+impl SmallDisk {
+    fn new(size: &str) -> SmallDisk {
+        let dir = tempfile::tempdir().unwrap();
+        let at = dir.path().to_str().unwrap();
+        let r = command(
+            "mount",
+            &["-t", "tmpfs", "-o", &format!("size={size}"), "tmpfs", at],
+            30,
+        );
+        assert_eq!(
+            r.code,
+            Some(0),
+            "cannot mount a tmpfs (root needed): {}",
+            r.stderr
+        );
+        SmallDisk { dir }
+    }
+}
+
+impl Drop for SmallDisk {
+    fn drop(&mut self) {
+        command("umount", &[self.dir.path().to_str().unwrap()], 30);
+    }
+}
+
+#[test]
+fn a_run_whose_output_disk_fills_stops_with_a_message_and_its_outputs_stay_readable() {
+    let (_dir, file) = variant(&[
+        ("t_end = \"83.47 s\"", "t_end = \"8347 s\""),
+        (
+            "output_times = [\"4.1735 s\", \"83.47 s\"]",
+            "output_times = [\"4.1735 s\", \"83.47 s\", \"834.7 s\", \"4173.5 s\", \"8347 s\"]",
+        ),
+        ("theta = 1.0", "theta = 1.0\nadapt = true\ntolerance = 2e-3"),
+    ]);
+    for ranks in [1, 2] {
+        // 256 kB: the mesh and two of the six output steps fit (the full .h5 has 438 kB)
+        let disk = SmallDisk::new("256k");
+        let out = disk.dir.path().join("out");
+        let args = [
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ];
+        let r = mpirun(ranks, &args, 120);
+        // an error naming the file and the likely cause, from one rank, and no hang
+        assert_eq!(r.code, Some(1), "{ranks} ranks: {}", r.stderr);
+        let h5 = out.join("terzaghi.h5");
+        for what in [
+            "porofrac: error: HDF5 error in",
+            "terzaghi.h5",
+            "file system full",
+        ] {
+            assert!(
+                r.stderr.contains(what),
+                "{ranks} ranks: no {what:?} in {}",
+                r.stderr
+            );
+        }
+        // every step the .xdmf lists reads back whole
+        let code = "import h5py, sys, re\n\
+            xdmf = open(sys.argv[2]).read()\n\
+            f = h5py.File(sys.argv[1], 'r')\n\
+            refs = re.findall(r'terzaghi.h5:(/step_[0-9]+/[a-z_]+)', xdmf)\n\
+            assert all(f[r][()].size > 0 for r in refs)\n\
+            print(len(set(r.split('/')[1] for r in refs)))";
+        let xdmf = out.join("terzaghi.xdmf");
+        let read = command(
+            PYTHON,
+            &["-c", code, h5.to_str().unwrap(), xdmf.to_str().unwrap()],
+            60,
+        );
+        assert_eq!(read.code, Some(0), "{ranks} ranks: {}", read.stderr);
+        let steps: usize = read.stdout.trim().parse().unwrap();
+        eprintln!("{ranks} ranks: {steps} complete steps before the disk filled");
+        assert!((1..6).contains(&steps), "{steps} steps listed");
+    }
+}

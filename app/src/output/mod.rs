@@ -59,12 +59,14 @@
 //! # Errors
 //!
 //! Every [`OutputError`] names the file and what failed. A failed `.xdmf` rewrite (e.g. disk
-//! full) leaves the previous `.xdmf` in place and the writer usable. A failed HDF5 operation is
-//! reported on every rank (the failing rank's own error, [`OutputError::OtherRank`] elsewhere)
-//! and breaks the writer ([`Writer::is_broken`]): parallel HDF5 cannot close such a file
-//! consistently, so the viewer is leaked and HDF5 would deadlock in `MPI_Finalize`. A
-//! multi-rank run should then report the error and call `MPI_Abort` (`world.abort(1)`), as
-//! `app/examples/output_mpi.rs` does.
+//! full) leaves the previous `.xdmf` in place and the writer usable. A failed HDF5 operation
+//! breaks the writer ([`Writer::is_broken`]): parallel HDF5 cannot close such a file
+//! consistently, so the viewer is leaked and HDF5 would deadlock or crash in `MPI_Finalize`.
+//! The failing rank therefore prints the error and ends the job (`MPI_Abort`, exit 1) at once:
+//! the other ranks may be waiting inside the failed call's collective steps (a new dataset's
+//! storage is filled by rank 0 alone, then all ranks meet in a barrier), where no agreement can
+//! reach them. Each step is flushed at [`Writer::end_step`], so the `.h5` and the
+//! `.xdmf` keep the steps completed before the failure.
 //!
 //! # Topology changes
 //!
@@ -859,8 +861,11 @@ impl Writer {
         }
     }
 
-    /// [`agree`] on the outcome of an HDF5 operation; any failure poisons the writer.
+    /// [`agree`] on the outcome of an HDF5 operation. A rank whose collective HDF5 call failed
+    /// ends the job at once (see [`crate::parallel::abort_on_collective_io_failure`]); `poisoned`
+    /// stays for the writer's own checks.
     fn agree_h5<T>(&mut self, what: &str, local: Result<T>) -> Result<T> {
+        crate::parallel::abort_on_collective_io_failure(&self.comm, &local);
         let agreed = agree(&self.comm, &self.h5_path, what, 0, local);
         self.poisoned |= agreed.is_err();
         agreed
