@@ -1562,6 +1562,8 @@ struct RawOutput {
 enum StepsOrTime {
     Steps(i64),
     Time(String),
+    /// Anything else (reported as expecting one of the two).
+    Other(serde::de::IgnoredAny),
 }
 
 /// `[exact]`.
@@ -2049,6 +2051,7 @@ impl Doc<'_> {
                 },
                 _ => Err(expected()),
             },
+            StepsOrTime::Other(_) => Err(expected()),
         }
     }
 

@@ -1928,3 +1928,23 @@ fn in_situ_stress_gradient() {
     let uniform = tilted.replace("pore_pressure_gradient = \"10 kPa/m\"\n", "");
     load(&uniform).unwrap();
 }
+
+/// Requirement (issue 6): `[output] checkpoint_every` is a number of steps or a wall-clock time
+/// with its unit; anything else is an error naming the line and the key.
+#[test]
+fn checkpoint_every_is_steps_or_a_wall_clock_time() {
+    let with = |value: &str| format!("{BIOT}\n[output]\ncheckpoint_every = {value}\n");
+    let every = |value: &str| load(&with(value)).unwrap().output.checkpoint_every;
+    assert_eq!(every("20"), Some(CheckpointEvery::Steps(20)));
+    assert_eq!(every("\"30 min\""), Some(CheckpointEvery::WallClock(1800.0)));
+    assert_eq!(load(BIOT).unwrap().output.checkpoint_every, None);
+    for bad in ["0", "-3", "\"30\"", "\"3 m\"", "\"0 s\"", "1.5"] {
+        let text = with(bad);
+        expect_error(
+            &text,
+            line_of(&text, "checkpoint_every"),
+            "[output] checkpoint_every",
+            &["a number of steps >= 1 or a wall-clock time such as \"30 min\""],
+        );
+    }
+}
