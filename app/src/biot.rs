@@ -1621,7 +1621,7 @@ pub fn run(
                     )?),
                     None => None,
                 };
-                if !c.converged(dt, err, splits > 0) {
+                if !c.converged(dt, err, splits > 0, attempt.newton) {
                     let (dt_next, why) = c.step_from(book.t, stop);
                     if rank == 0 && !quiet {
                         println!(

@@ -133,6 +133,8 @@
 //! dt_max = "10 min"          # adapt: largest step (default t_end / 10)
 //! growth = 2.0               # adapt: largest growth of the step, > 1 (default 2)
 //! cut = 0.5                  # adapt: factor on the step after a failed solve, in (0, 1)
+//! newton_target = 10         # adapt: more Newton iterations in a step shrink the next one
+//!                            # by target / iterations (default 10)
 //! [[probe]]                  # optional, any model: a history.csv column
 //! name = "p_centre"          # unique; letters, digits, '_', '-'
 //! field = "pressure"         # "pressure" (biot only), "temperature" (heat only),
@@ -1514,6 +1516,8 @@ struct RawTime {
     growth: Option<Spanned<Quantity>>,
     /// adapt: factor on the step after a failed solve (in (0, 1), default 0.5).
     cut: Option<Spanned<Quantity>>,
+    /// adapt: Newton iterations per step above which the next step shrinks (default 10).
+    newton_target: Option<Spanned<i64>>,
 }
 
 /// `[[probe]]`.
@@ -3507,9 +3511,16 @@ impl Doc<'_> {
             ("cut", &t.cut),
         ];
         if !t.adapt.as_ref().is_some_and(|a| *a.get_ref()) {
-            if let Some((k, q)) = keys.iter().find_map(|(k, q)| q.as_ref().map(|q| (k, q))) {
+            let target = t
+                .newton_target
+                .as_ref()
+                .map(|n| ("newton_target", n.span()));
+            let given = keys
+                .iter()
+                .find_map(|(k, q)| q.as_ref().map(|q| (*k, q.span())));
+            if let Some((k, span)) = given.or(target) {
                 return Err(self.err(
-                    &q.span(),
+                    &span,
                     &format!("[time] {k}"),
                     format!("{k} belongs to adaptive time stepping: set [time] adapt = true"),
                 ));
@@ -3570,12 +3581,29 @@ impl Doc<'_> {
                 format!("cut must lie in (0, 1), got {}", self.lit(&at(&t.cut))),
             );
         }
+        let newton_target = match &t.newton_target {
+            None => 10,
+            Some(n) => match usize::try_from(*n.get_ref()) {
+                Ok(n) if n >= 1 => n,
+                _ => {
+                    return Err(self.err(
+                        &n.span(),
+                        "[time] newton_target",
+                        format!(
+                            "expected a number of iterations >= 1, got {}",
+                            self.lit(&n.span())
+                        ),
+                    ))
+                }
+            },
+        };
         Ok(Some(crate::timestep::Adapt {
             tolerance,
             dt_min,
             dt_max,
             growth,
             cut,
+            newton_target,
         }))
     }
 

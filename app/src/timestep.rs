@@ -30,6 +30,9 @@ pub struct Adapt {
     pub growth: f64,
     /// Factor on the step after a failed solve (in (0, 1)).
     pub cut: f64,
+    /// Newton iterations per step above which the next step shrinks by target / iterations
+    /// (at most by `cut`) instead of following the error (>= 1).
+    pub newton_target: usize,
 }
 
 /// Why a step has its size (history.csv `dt_reason`).
@@ -53,6 +56,8 @@ pub enum Reason {
     Divergence,
     /// After a station where the crack grew (its error only shapes the next step).
     Splits,
+    /// Held back by a step that needed more Newton iterations than the target.
+    Iterations,
 }
 
 impl Reason {
@@ -68,6 +73,7 @@ impl Reason {
             Reason::Rejected => "rejected",
             Reason::Divergence => "divergence",
             Reason::Splits => "splits",
+            Reason::Iterations => "iterations",
         }
     }
 }
@@ -132,13 +138,19 @@ impl Controller {
         }
     }
 
-    /// A step of `dt` (s) converged with error `err` (1: at the tolerance; `None` when there is
-    /// no estimate yet, the first step), `splits` when the crack grew in it. Returns whether the
-    /// step is accepted; either way the next step is set.
-    pub fn converged(&mut self, dt: f64, err: Option<f64>, splits: bool) -> bool {
+    /// A step of `dt` (s) converged in `newton` iterations with error `err` (1: at the
+    /// tolerance; `None` when there is no estimate yet, the first step), `splits` when the crack
+    /// grew in it. Returns whether the step is accepted; either way the next step is set.
+    pub fn converged(&mut self, dt: f64, err: Option<f64>, splits: bool, newton: usize) -> bool {
         let a = self.adapt;
+        // More Newton iterations than the target: the next step shrinks by target / iterations.
+        let hard =
+            (newton > a.newton_target).then(|| (a.newton_target as f64 / newton as f64).max(a.cut));
         let Some(err) = err else {
-            self.set(dt * a.growth, Reason::Growth);
+            match hard {
+                Some(f) => self.set(dt * f, Reason::Iterations),
+                None => self.set(dt * a.growth, Reason::Growth),
+            }
             return true;
         };
         let err = err.max(1e-10);
@@ -153,10 +165,10 @@ impl Controller {
             None => SAFETY * err.powf(-1.0 / ORDER),
         };
         self.err_prev = Some(err);
-        let (factor, reason) = if factor >= a.growth {
-            (a.growth, Reason::Growth)
-        } else {
-            (factor.max(a.cut), Reason::Error)
+        let (factor, reason) = match hard {
+            Some(f) if f < factor => (f, Reason::Iterations),
+            _ if factor >= a.growth => (a.growth, Reason::Growth),
+            _ => (factor.max(a.cut), Reason::Error),
         };
         self.set(dt * factor, if splits { Reason::Splits } else { reason });
         true
@@ -206,18 +218,19 @@ mod tests {
         dt_max: 100.0,
         growth: 2.0,
         cut: 0.25,
+        newton_target: 10,
     };
 
     #[test]
     fn small_errors_grow_the_step_by_at_most_the_growth_factor() {
         let mut c = Controller::new(A, 1.0);
-        assert!(c.converged(1.0, None, false));
+        assert!(c.converged(1.0, None, false, 1));
         assert_eq!(c.step_from(0.0, 1e9), (2.0, Reason::Growth));
         // err = 1e-6: the controller would multiply by ~100; growth caps it at 2.
-        assert!(c.converged(2.0, Some(1e-6), false));
+        assert!(c.converged(2.0, Some(1e-6), false, 1));
         assert_eq!(c.step_from(0.0, 1e9), (4.0, Reason::Growth));
         // err = 0.5 with err_prev = 1e-6: 0.9 0.5^-0.35 (1e-6)^0.2 = 0.07: cut to 0.25 at most.
-        assert!(c.converged(4.0, Some(0.5), false));
+        assert!(c.converged(4.0, Some(0.5), false, 1));
         let (dt, reason) = c.step_from(0.0, 1e9);
         assert_eq!(reason, Reason::Error);
         assert!((dt - 4.0 * 0.25).abs() < 1e-12, "{dt}");
@@ -227,8 +240,8 @@ mod tests {
     fn the_step_at_the_tolerance_shrinks_by_the_safety_factor() {
         // err = 1 twice: 0.9 * 1 * 1 = 0.9.
         let mut c = Controller::new(A, 1.0);
-        assert!(c.converged(1.0, Some(1.0), false));
-        assert!(c.converged(1.0, Some(1.0), false));
+        assert!(c.converged(1.0, Some(1.0), false, 1));
+        assert!(c.converged(1.0, Some(1.0), false, 1));
         let (dt, reason) = c.step_from(0.0, 1e9);
         assert!((dt - 0.9).abs() < 1e-12 && reason == Reason::Error, "{dt}");
     }
@@ -237,18 +250,33 @@ mod tests {
     fn a_large_error_is_rejected_unless_the_crack_grew() {
         let mut c = Controller::new(A, 1.0);
         // err = 16: 0.9 / 4 = 0.225, below the cut 0.25: retry at 0.25.
-        assert!(!c.converged(1.0, Some(16.0), false));
+        assert!(!c.converged(1.0, Some(16.0), false, 1));
         assert_eq!(c.step_from(0.0, 1e9), (0.25, Reason::Rejected));
         // The same error in a station with splits is accepted; the next step still shrinks.
         let mut c = Controller::new(A, 1.0);
-        assert!(c.converged(1.0, Some(16.0), true));
+        assert!(c.converged(1.0, Some(16.0), true, 1));
         assert_eq!(c.step_from(0.0, 1e9), (0.25, Reason::Splits));
+    }
+
+    #[test]
+    fn a_step_that_took_many_newton_iterations_holds_the_next_back() {
+        // 20 iterations for a target of 10: the next step is half as long, whatever the error.
+        let mut c = Controller::new(A, 1.0);
+        assert!(c.converged(1.0, None, false, 20));
+        assert_eq!(c.step_from(0.0, 1e9), (0.5, Reason::Iterations));
+        assert!(c.converged(0.5, Some(1e-6), false, 20));
+        assert_eq!(c.step_from(0.0, 1e9), (0.25, Reason::Iterations));
+        // 100 iterations: at most the cut (0.25); 10 iterations: the error decides again.
+        assert!(c.converged(0.25, Some(1e-6), false, 100));
+        assert_eq!(c.step_from(0.0, 1e9), (0.0625, Reason::Iterations));
+        assert!(c.converged(0.0625, Some(1e-6), false, 10));
+        assert_eq!(c.step_from(0.0, 1e9), (0.125, Reason::Growth));
     }
 
     #[test]
     fn limits_and_output_times() {
         let mut c = Controller::new(A, 80.0);
-        assert!(c.converged(80.0, None, false));
+        assert!(c.converged(80.0, None, false, 1));
         assert_eq!(c.step_from(0.0, 1e9), (100.0, Reason::Maximum));
         // Land on the output time at 150 from 60 (90 left, within 1.1 steps): stretched to it.
         let (dt, reason) = c.step_from(60.0, 150.0);

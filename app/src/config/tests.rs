@@ -1936,7 +1936,10 @@ fn checkpoint_every_is_steps_or_a_wall_clock_time() {
     let with = |value: &str| format!("{BIOT}\n[output]\ncheckpoint_every = {value}\n");
     let every = |value: &str| load(&with(value)).unwrap().output.checkpoint_every;
     assert_eq!(every("20"), Some(CheckpointEvery::Steps(20)));
-    assert_eq!(every("\"30 min\""), Some(CheckpointEvery::WallClock(1800.0)));
+    assert_eq!(
+        every("\"30 min\""),
+        Some(CheckpointEvery::WallClock(1800.0))
+    );
     assert_eq!(load(BIOT).unwrap().output.checkpoint_every, None);
     for bad in ["0", "-3", "\"30\"", "\"3 m\"", "\"0 s\"", "1.5"] {
         let text = with(bad);
