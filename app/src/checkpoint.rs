@@ -243,12 +243,14 @@ pub struct Signals {
 }
 
 impl Signals {
-    /// Installs the handlers (once per process).
-    pub fn install() -> Result<Signals, Fatal> {
+    /// Installs the handlers (once per process); SIGINT and SIGTERM only with `stop` (a run
+    /// that checks [`Signals::stop_requested`]; the others end on the first signal as usual).
+    pub fn install(stop: bool) -> Result<Signals, Fatal> {
+        let catch_stop = stop;
         use signal_hook::consts::{SIGINT, SIGTERM, SIGXFSZ};
         let stop = Arc::new(AtomicBool::new(false));
         let installed = (|| {
-            for sig in [SIGINT, SIGTERM] {
+            for sig in [SIGINT, SIGTERM].into_iter().filter(|_| catch_stop) {
                 // the shutdown first: it acts only once the flag is set by a first signal
                 signal_hook::flag::register_conditional_shutdown(sig, 128 + sig, stop.clone())?;
                 signal_hook::flag::register(sig, stop.clone())?;

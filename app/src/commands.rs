@@ -68,10 +68,12 @@ pub fn run(
     // porofrac handles SIGINT and SIGTERM itself (a checkpoint, then exit 0), not PETSc.
     let mut args = vec!["porofrac".to_string(), "-no_signal_handler".to_string()];
     args.extend(petsc_args.iter().cloned());
-    let signals = agree(world, Signals::install())?;
+
     let petsc = agree(world, Petsc::init(world, &args).map_err(Fatal::runtime))?;
     let (case, mesh, out_dir) = load_case_and_mesh(world, case_file, out)?;
     let t_mesh = start.elapsed().as_secs_f64();
+    // SIGINT/SIGTERM: a checkpoint, then exit 0 (time-dependent runs; a static one just ends)
+    let signals = agree(world, Signals::install(case.physics.model == Model::Biot))?;
     if restart.is_some() && case.physics.model != Model::Biot {
         return Err(Fatal::input(format!(
             "--restart: {} is a static case (model = \"elasticity\"): there is nothing to continue",

@@ -1,4 +1,4 @@
-//! Requirement (issue 6, checkpoint/restart): a run stopped by SIGTERM half way writes a
+//! Requirement (issue 6, checkpoint/restart): a run stopped by SIGINT or SIGTERM half way writes a
 //! checkpoint and exits 0 with a message; restarted with `--restart out/ckpt.h5`, it gives on 1
 //! and on 2 ranks the same fields as an uninterrupted run, bit for bit (every HDF5 dataset of
 //! the time series, and history.csv), including cracks grown before and after the restart. A run
@@ -124,11 +124,12 @@ fn splits_around(out: &Path, t: f64) -> (f64, f64) {
 }
 
 #[test]
-fn a_run_stopped_by_sigterm_and_restarted_matches_an_uninterrupted_run_bit_for_bit() {
-    for ranks in [1, 2] {
+fn a_run_stopped_by_a_signal_and_restarted_matches_an_uninterrupted_run_bit_for_bit() {
+    // SIGINT (Ctrl-C) on 1 rank, SIGTERM (a batch system's) on 2
+    for (ranks, signal) in [(1, "-INT"), (2, "-TERM")] {
         let dir = tempfile::tempdir().unwrap();
         let (case, out) = (variant(dir.path(), ""), dir.path().join("out"));
-        // SIGTERM to every rank (as a batch system sends it) once 5 steps are in history.csv
+        // the signal to every rank once 5 steps are in history.csv
         let pattern = format!("^{} run {}", porofrac().display(), case.display());
         let history = out.join("history.csv");
         let signaller = std::thread::spawn(move || {
@@ -136,7 +137,7 @@ fn a_run_stopped_by_sigterm_and_restarted_matches_an_uninterrupted_run_bit_for_b
             while start.elapsed() < Duration::from_secs(120) {
                 let rows = std::fs::read_to_string(&history).map_or(0, |t| t.lines().count());
                 if rows > 5 {
-                    return command("pkill", &["-TERM", "-f", &pattern], 10).code;
+                    return command("pkill", &[signal, "-f", &pattern], 10).code;
                 }
                 std::thread::sleep(Duration::from_millis(10));
             }
