@@ -182,3 +182,71 @@ fn a_run_whose_output_disk_fills_stops_with_a_message_and_its_outputs_stay_reada
         assert!((1..6).contains(&steps), "{steps} steps listed");
     }
 }
+
+/// Makes a folder immutable (`chattr +i`: no file can be created or renamed in it, even by
+/// root; ext4, as on CI and the dev machines) until dropped.
+struct Immutable<'a>(&'a std::path::Path);
+
+impl Immutable<'_> {
+    fn set(&self) {
+        let r = command("chattr", &["+i", self.0.to_str().unwrap()], 10);
+        assert_eq!(r.code, Some(0), "chattr +i: {}", r.stderr);
+    }
+}
+
+impl Drop for Immutable<'_> {
+    fn drop(&mut self) {
+        command("chattr", &["-i", self.0.to_str().unwrap()], 10);
+    }
+}
+
+#[test]
+fn a_run_whose_output_folder_becomes_unwritable_stops_with_a_message_and_keeps_its_outputs() {
+    // fixed steps of 4.17 s to 8347 s, outputs at steps 1, 20, 200, 1000 and 2000
+    let (dir, file) = variant(&[
+        ("t_end = \"83.47 s\"", "t_end = \"8347 s\""),
+        (
+            "output_times = [\"4.1735 s\", \"83.47 s\"]",
+            "output_times = [\"4.1735 s\", \"83.47 s\", \"834.7 s\", \"4173.5 s\", \"8347 s\"]",
+        ),
+    ]);
+    let out = dir.path().join("out");
+    let xdmf = out.join("terzaghi.xdmf");
+    let lock = Immutable(&out);
+    // once the .xdmf lists step 2 (t = 83.47 s), the folder becomes immutable: the next index
+    // (step 3, 180 steps later) cannot be written
+    let args = [
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ];
+    let r = std::thread::scope(|s| {
+        let run = s.spawn(|| mpirun(2, &args, 120));
+        let start = std::time::Instant::now();
+        while !std::fs::read_to_string(&xdmf).is_ok_and(|x| x.contains("\"step_2\"")) {
+            assert!(
+                start.elapsed().as_secs() < 120,
+                "the run never wrote step 2"
+            );
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        lock.set();
+        run.join().unwrap()
+    });
+    eprintln!("{}", r.stderr);
+    assert_eq!(r.code, Some(1), "{}", r.stderr);
+    assert!(r.stderr.contains("terzaghi.xdmf"), "{}", r.stderr);
+    // the index of the steps before stays, and each of its steps reads back
+    let index = std::fs::read_to_string(&xdmf).unwrap();
+    assert!(
+        index.contains("\"step_2\"") && !index.contains("\"step_4\""),
+        "{index}"
+    );
+    let code = "import h5py, sys; f = h5py.File(sys.argv[1], 'r'); \
+        print(min(len(f['step_%d/pressure' % k]) for k in range(3)))";
+    let h5 = out.join("terzaghi.h5");
+    let n = command(PYTHON, &["-c", code, h5.to_str().unwrap()], 60).ok();
+    assert!(n.stdout.trim().parse::<usize>().unwrap() > 0);
+}
