@@ -1709,6 +1709,8 @@ pub fn run(
             }
         }
         if let Some(msg) = stalled {
+            // the station was not reached: a restart tries it again
+            book.step -= 1;
             sys.x.ghost_update()?;
             checkpoints += 1;
             let path = save_checkpoint(
@@ -1755,7 +1757,7 @@ pub fn run(
         );
 
         // A checkpoint when one is due or a signal asked for it (then the run stops here).
-        let stop = signals.stop_requested(world);
+        let signalled = signals.stop_requested(world);
         let due = match case.output.checkpoint_every {
             Some(CheckpointEvery::Steps(k)) => book.step.is_multiple_of(k),
             Some(CheckpointEvery::WallClock(s)) => {
@@ -1765,7 +1767,7 @@ pub fn run(
             }
             None => false,
         };
-        if (stop || due) && t < time.t_end * (1.0 - 1e-12) {
+        if (signalled || due) && t < time.t_end * (1.0 - 1e-12) {
             checkpoints += 1;
             let path = save_checkpoint(
                 &book,
@@ -1775,7 +1777,7 @@ pub fn run(
                 checkpoints,
             )?;
             last_checkpoint = Instant::now();
-            if stop {
+            if signalled {
                 progress.finish();
                 results.close()?;
                 if rank == 0 {

@@ -1,5 +1,5 @@
-//! Checkpoints: the complete state of a run in one HDF5 file, `<out>/ckpt.h5`, from which
-//! `porofrac run case.toml --restart <out>/ckpt.h5` continues; and the signals (SIGINT,
+//! Checkpoints: the complete state of a run in one HDF5 file, `<out>/checkpoint.h5`, from which
+//! `porofrac run case.toml --restart <out>/checkpoint.h5` continues; and the signals (SIGINT,
 //! SIGTERM) that ask a run to write one and stop.
 //!
 //! # File
@@ -16,7 +16,7 @@
 //!
 //! # Atomicity
 //!
-//! [`write`] writes `ckpt.h5.tmp`, closes it, has rank 0 fsync it, rename it over `ckpt.h5`
+//! [`write`] writes `checkpoint.h5.tmp`, closes it, has rank 0 fsync it, rename it over `checkpoint.h5`
 //! and fsync the folder: the previous checkpoint stays whole until the new one is complete, so
 //! a run killed while writing restarts from the previous one.
 
@@ -31,7 +31,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 /// The checkpoint's file name in the output folder.
-pub const FILE: &str = "ckpt.h5";
+pub const FILE: &str = "checkpoint.h5";
 
 /// What a checkpoint holds (see the module documentation).
 pub struct Content<'a> {
@@ -45,7 +45,7 @@ pub struct Content<'a> {
     pub arrays: Vec<(&'static str, &'a [f64])>,
 }
 
-/// Writes `content` to `<out_dir>/ckpt.h5` atomically; `count` is this run's checkpoint number
+/// Writes `content` to `<out_dir>/checkpoint.h5` atomically; `count` is this run's checkpoint number
 /// (1, 2, ...). Collective. Returns the checkpoint's path.
 pub fn write(
     world: &SimpleCommunicator,
@@ -101,7 +101,7 @@ pub fn write(
             .and_then(|f| f.sync_all())
             .and_then(|()| std::fs::rename(&tmp, &path))
             .and_then(|()| std::fs::File::open(out_dir)?.sync_all())
-            .map_err(|e| failed("renaming it to ckpt.h5", &e)),
+            .map_err(|e| failed("renaming it to checkpoint.h5", &e)),
         false => Ok(()),
     };
     agree(world, renamed)?;

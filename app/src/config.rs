@@ -152,8 +152,8 @@
 //! ksp_rtol = 1e-10
 //! [output]
 //! dir = "out"                # default: out/<case name> in the current directory
-//! checkpoint_every = 20      # write <out>/ckpt.h5 every 20 steps, or "30 min" of wall-clock
-//!                            # time (biot; `porofrac run case.toml --restart out/ckpt.h5`)
+//! checkpoint_every = 20      # write <out>/checkpoint.h5 every 20 steps, or "30 min" of wall-clock
+//!                            # time (biot; `porofrac run case.toml --restart out/checkpoint.h5`)
 //! [exact]                    # optional reference solution
 //! kind = "lame"
 //! inner_radius = "1 m"

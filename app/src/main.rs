@@ -22,7 +22,7 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// Continue the run from this checkpoint (written by `[output] checkpoint_every` or on
-        /// SIGINT/SIGTERM as <out>/ckpt.h5), on as many ranks as wrote it.
+        /// SIGINT/SIGTERM as <out>/checkpoint.h5), on as many ranks as wrote it.
         #[arg(long, value_name = "CKPT")]
         restart: Option<PathBuf>,
         /// Print nothing on stdout: no progress bar or log lines, no messages (errors still go

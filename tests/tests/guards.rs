@@ -84,7 +84,7 @@ fn a_run_that_cannot_go_on_writes_a_checkpoint_and_a_diagnostic_and_exits_3() {
         "{}",
         r.stderr
     );
-    assert!(out.join("ckpt.h5").exists());
+    assert!(out.join("checkpoint.h5").exists());
     // the outputs written before stay readable: the initial state
     let code =
         "import h5py, sys; f = h5py.File(sys.argv[1], 'r'); print(len(f['step_0/pressure']))";

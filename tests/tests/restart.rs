@@ -1,5 +1,5 @@
 //! Requirement (issue 6, checkpoint/restart): a run stopped by SIGINT or SIGTERM half way writes a
-//! checkpoint and exits 0 with a message; restarted with `--restart out/ckpt.h5`, it gives on 1
+//! checkpoint and exits 0 with a message; restarted with `--restart out/checkpoint.h5`, it gives on 1
 //! and on 2 ranks the same fields as an uninterrupted run, bit for bit (every HDF5 dataset of
 //! the time series, and history.csv), including cracks grown before and after the restart. A run
 //! killed (SIGKILL) while writing a checkpoint restarts from the previous one. A checkpoint of
@@ -151,7 +151,7 @@ fn a_run_stopped_by_a_signal_and_restarted_matches_an_uninterrupted_run_bit_for_
             "{}",
             stopped.stderr
         );
-        let ckpt = out.join("ckpt.h5");
+        let ckpt = out.join("checkpoint.h5");
         let t = checkpoint_time(&ckpt);
         assert!(t > 0.3 && t < 1.2 - 1e-9, "stopped at t = {t} s");
         // (no summary: the run is not finished)
@@ -193,10 +193,10 @@ fn a_run_killed_while_writing_a_checkpoint_restarts_from_the_previous_one() {
     );
     assert_ne!(killed.code, Some(0), "the run was not killed");
     assert!(
-        out.join("ckpt.h5.tmp").exists(),
+        out.join("checkpoint.h5.tmp").exists(),
         "no half-written checkpoint"
     );
-    let ckpt = out.join("ckpt.h5");
+    let ckpt = out.join("checkpoint.h5");
     assert_eq!(
         checkpoint_time(&ckpt),
         0.30000000000000004,
@@ -214,7 +214,7 @@ fn a_checkpoint_of_another_case_or_number_of_ranks_is_refused() {
     let out = dir.path().join("out");
     let first = run(1, &case, &out, &[], &[]);
     assert_eq!(first.code, Some(0), "{}", first.stderr);
-    let ckpt = out.join("ckpt.h5");
+    let ckpt = out.join("checkpoint.h5");
     let restart = ["--restart", ckpt.to_str().unwrap()];
     let refused = |r: Run, what: &str| {
         assert_eq!(r.code, Some(2), "{what}: {}", r.stderr);
