@@ -94,6 +94,29 @@ fn a_run_that_cannot_go_on_writes_a_checkpoint_and_a_diagnostic_and_exits_3() {
     assert!(std::fs::read_to_string(out.join("terzaghi.xdmf"))
         .unwrap()
         .contains("step_0"));
+    // With the linear solver mended ([solver] may change on a restart), the run goes on from
+    // the checkpoint to the end.
+    let text = std::fs::read_to_string(&file).unwrap();
+    let mended = text.replace(
+        "[solver.petsc]\nksp_type = \"gmres\"\npc_type = \"none\"\nksp_max_it = 1",
+        "",
+    );
+    assert_ne!(text, mended);
+    std::fs::write(&file, mended).unwrap();
+    let ckpt = out.join("checkpoint.h5");
+    let args = [
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--restart",
+        ckpt.to_str().unwrap(),
+        "--quiet",
+    ];
+    let resumed = mpirun(2, &args, 300);
+    assert_eq!(resumed.code, Some(0), "{}", resumed.stderr);
+    let h = History::read(&out);
+    assert!((h.column("time").last().unwrap() - 83.47).abs() < 1e-9);
 }
 
 /// A small tmpfs mounted on a temporary folder (this needs root, as CI and the dev machines
