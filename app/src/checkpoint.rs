@@ -10,15 +10,16 @@
 //! | `/arrays/<name>`  | replicated arrays of f64 written by rank 0 (per interface point, per interface element) |
 //! | `/run/state`      | the time loop's bookkeeping as JSON, one byte per entry (read it with `bytes(f['run/state'][:, 0].astype('u1'))`) |
 //!
-//! What the bookkeeping holds is the driver's business (`crate::biot`); it carries
-//! [`case_hash`] of the case file and its mesh file, so a checkpoint is not continued with
-//! another case or mesh.
+//! What the bookkeeping holds is the driver's business (`crate::biot`); it carries the
+//! [`case_hash`] of the case (without the tables a restart may change) and of its mesh file, so
+//! a checkpoint is not continued with another case or mesh.
 //!
 //! # Atomicity
 //!
-//! [`write`] writes `checkpoint.h5.tmp`, closes it, has rank 0 fsync it, rename it over `checkpoint.h5`
-//! and fsync the folder: the previous checkpoint stays whole until the new one is complete, so
-//! a run killed while writing restarts from the previous one.
+//! [`write`] writes `checkpoint.h5.tmp`, closes it, has rank 0 fsync it, rename it over
+//! `checkpoint.h5` and fsync the folder: the previous checkpoint stays whole until the new one is
+//! complete, so a run killed while writing restarts from the previous one. A failed HDF5 write
+//! ends the job ([`crate::parallel::abort_on_collective_io_failure`]).
 
 use crate::output::h5::{in_group, write_index_rows, write_rows};
 use crate::parallel::{abort_on_collective_io_failure, agree, all_gather_f64, Fatal};
@@ -45,8 +46,8 @@ pub struct Content<'a> {
     pub arrays: Vec<(&'static str, &'a [f64])>,
 }
 
-/// Writes `content` to `<out_dir>/checkpoint.h5` atomically; `count` is this run's checkpoint number
-/// (1, 2, ...). Collective. Returns the checkpoint's path.
+/// Writes `content` to `<out_dir>/checkpoint.h5` atomically; `count` is this run's checkpoint
+/// number (1, 2, ...). Collective. Returns the checkpoint's path.
 pub fn write(
     world: &SimpleCommunicator,
     petsc: &Petsc,
@@ -95,7 +96,7 @@ pub fn write(
         .as_ref()
         .map_err(|f| f.message.clone().unwrap_or_default());
     abort_on_collective_io_failure(world, &message);
-    agree(world, closed)?;
+    closed?;
     let renamed = match rank0 {
         true => std::fs::File::open(&tmp)
             .and_then(|f| f.sync_all())
