@@ -210,11 +210,14 @@ fn a_run_killed_while_writing_a_checkpoint_restarts_from_the_previous_one() {
 #[test]
 fn a_checkpoint_of_another_case_or_number_of_ranks_is_refused() {
     let dir = tempfile::tempdir().unwrap();
-    let case = variant(dir.path(), "\n[output]\ncheckpoint_every = 2\n");
+    // (a wall-clock period shorter than any step: a checkpoint after every step)
+    let case = variant(dir.path(), "\n[output]\ncheckpoint_every = \"1 ms\"\n");
     let out = dir.path().join("out");
     let first = run(1, &case, &out, &[], &[]);
     assert_eq!(first.code, Some(0), "{}", first.stderr);
     let ckpt = out.join("checkpoint.h5");
+    // the last checkpoint: after the last step before t_end
+    assert!((checkpoint_time(&ckpt) - 1.1).abs() < 1e-9);
     let restart = ["--restart", ckpt.to_str().unwrap()];
     let refused = |r: Run, what: &str| {
         assert_eq!(r.code, Some(2), "{what}: {}", r.stderr);
