@@ -23,14 +23,21 @@ fn variant(more: &[(&str, &str)]) -> (tempfile::TempDir, std::path::PathBuf) {
     (dir, file)
 }
 
-fn run(file: &std::path::Path, out: &std::path::Path, env: &[(&str, &str)]) -> Run {
-    let args = [
+/// `porofrac run <file> --out <out> [more]` on `ranks` ranks with the environment `env`.
+fn run(
+    ranks: usize,
+    (file, out): (&std::path::Path, &std::path::Path),
+    more: &[&str],
+    env: &[(&str, &str)],
+) -> Run {
+    let mut args = vec![
         "run",
         file.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
     ];
-    mpirun_env(2, &args, env, 300)
+    args.extend_from_slice(more);
+    mpirun_env(ranks, &args, env, 300)
 }
 
 #[test]
@@ -38,7 +45,12 @@ fn a_nan_in_a_residual_is_a_divergence_and_the_step_is_solved_again_shorter() {
     let (dir, file) = variant(&[("theta = 1.0", "theta = 1.0\nadapt = true\ntolerance = 2e-3")]);
     let out = dir.path().join("out");
     // the residuals of the first station (t = dt = 4.1735 s) get a NaN
-    let r = run(&file, &out, &[("POROFRAC_TEST_NAN_RESIDUAL_AT", "4.1735")]);
+    let r = run(
+        2,
+        (&file, &out),
+        &[],
+        &[("POROFRAC_TEST_NAN_RESIDUAL_AT", "4.1735")],
+    );
     assert_eq!(r.code, Some(0), "{}", r.stderr);
     // (porofrac marks a residual with a NaN or Inf as outside the domain of F: SNES stops with
     // DIVERGED_FUNCTION_DOMAIN, and the step is cut)
@@ -65,7 +77,7 @@ fn a_run_that_cannot_go_on_writes_a_checkpoint_and_a_diagnostic_and_exits_3() {
         ),
     ]);
     let out = dir.path().join("out");
-    let r = run(&file, &out, &[]);
+    let r = run(2, (&file, &out), &[], &[]);
     assert_eq!(r.code, Some(3), "{}", r.stderr);
     for what in [
         "t = 1.043375e0 s: the step 1.043e0 s cannot be cut below dt_min = 1.000e0 s",
@@ -104,16 +116,8 @@ fn a_run_that_cannot_go_on_writes_a_checkpoint_and_a_diagnostic_and_exits_3() {
     assert_ne!(text, mended);
     std::fs::write(&file, mended).unwrap();
     let ckpt = out.join("checkpoint.h5");
-    let args = [
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--restart",
-        ckpt.to_str().unwrap(),
-        "--quiet",
-    ];
-    let resumed = mpirun(2, &args, 300);
+    let more = ["--restart", ckpt.to_str().unwrap(), "--quiet"];
+    let resumed = run(2, (&file, &out), &more, &[]);
     assert_eq!(resumed.code, Some(0), "{}", resumed.stderr);
     let h = History::read(&out);
     assert!((h.column("time").last().unwrap() - 83.47).abs() < 1e-9);
@@ -164,14 +168,7 @@ fn a_run_whose_output_disk_fills_stops_with_a_message_and_its_outputs_stay_reada
         // 256 kB: the mesh and two of the six output steps fit (the full .h5 has 438 kB)
         let disk = SmallDisk::new("256k");
         let out = disk.dir.path().join("out");
-        let args = [
-            "run",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--quiet",
-        ];
-        let r = mpirun(ranks, &args, 120);
+        let r = run(ranks, (&file, &out), &["--quiet"], &[]);
         // an error naming the file and the likely cause, from one rank, and no hang
         assert_eq!(r.code, Some(1), "{ranks} ranks: {}", r.stderr);
         let h5 = out.join("terzaghi.h5");
@@ -238,15 +235,8 @@ fn a_run_whose_output_folder_becomes_unwritable_stops_with_a_message_and_keeps_i
     let lock = Immutable(&out);
     // once the .xdmf lists step 2 (t = 83.47 s), the folder becomes immutable: the next index
     // (step 3, 180 steps later) cannot be written
-    let args = [
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ];
     let r = std::thread::scope(|s| {
-        let run = s.spawn(|| mpirun(2, &args, 120));
+        let job = s.spawn(|| run(2, (&file, &out), &["--quiet"], &[]));
         let start = std::time::Instant::now();
         while !std::fs::read_to_string(&xdmf).is_ok_and(|x| x.contains("\"step_2\"")) {
             assert!(
@@ -256,7 +246,7 @@ fn a_run_whose_output_folder_becomes_unwritable_stops_with_a_message_and_keeps_i
             std::thread::sleep(std::time::Duration::from_millis(5));
         }
         lock.set();
-        run.join().unwrap()
+        job.join().unwrap()
     });
     eprintln!("{}", r.stderr);
     assert_eq!(r.code, Some(1), "{}", r.stderr);
