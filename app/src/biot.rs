@@ -1362,23 +1362,24 @@ pub fn run(
     };
     let (mut checkpoints, mut last_checkpoint) = (0usize, Instant::now());
     // A checkpoint of the state `x` (and `older`) with the bookkeeping as it stands, the rows of
-    // history.csv and the output index. Collective.
-    let save_checkpoint = |book: &Bookkeeping,
-                           (x, older): (&Vector, &Option<(Vector, f64)>),
-                           (history_rows, output): (usize, String),
-                           interface: (&[CohesiveHistory], &[f64]),
-                           count: usize| {
-        let state = RunState {
-            case_hash: case_hash.clone(),
-            ranks: nranks,
-            older_dt: older.as_ref().map(|o| o.1),
-            history_rows,
-            output,
-            book,
+    // history.csv and the output index; counts this run's checkpoints. Collective.
+    let mut save_checkpoint =
+        |book: &Bookkeeping,
+         (x, older): (&Vector, &Option<(Vector, f64)>),
+         (history_rows, output): (usize, String),
+         interface: (&[CohesiveHistory], &[f64])| {
+            checkpoints += 1;
+            let state = RunState {
+                case_hash: case_hash.clone(),
+                ranks: nranks,
+                older_dt: older.as_ref().map(|o| o.1),
+                history_rows,
+                output,
+                book,
+            };
+            let vectors = (x, older.as_ref().map(|o| &o.0));
+            state.save(world, petsc, out_dir, vectors, interface, checkpoints)
         };
-        let vectors = (x, older.as_ref().map(|o| &o.0));
-        state.save(world, petsc, out_dir, vectors, interface, count)
-    };
     while book.t < time.t_end * (1.0 - 1e-12) {
         book.step += 1;
         let t_before = book.t;
@@ -1712,13 +1713,11 @@ pub fn run(
             // the station was not reached: a restart tries it again
             book.step -= 1;
             sys.x.ghost_update()?;
-            checkpoints += 1;
             let path = save_checkpoint(
                 &book,
                 (&sys.x, &older),
                 (history_csv.rows(), results.document()),
                 (&history, &exposed),
-                checkpoints,
             )?;
             progress.finish();
             results.close()?;
@@ -1768,13 +1767,11 @@ pub fn run(
             None => false,
         };
         if (signalled || due) && t < time.t_end * (1.0 - 1e-12) {
-            checkpoints += 1;
             let path = save_checkpoint(
                 &book,
                 (&sys.x, &older),
                 (history_csv.rows(), results.document()),
                 (&history, &exposed),
-                checkpoints,
             )?;
             last_checkpoint = Instant::now();
             if signalled {

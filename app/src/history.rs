@@ -29,8 +29,7 @@ impl History {
         extra: &[String],
     ) -> Result<Self, Fatal> {
         let path = out_dir.join("history.csv");
-        let mut names: Vec<&str> = LEADING.to_vec();
-        names.extend(extra.iter().map(String::as_str));
+        let names = column_names(extra);
         let file = if world.rank() == 0 {
             let opened = File::create(&path).and_then(|f| {
                 let mut w = BufWriter::new(f);
@@ -65,8 +64,7 @@ impl History {
         rows: usize,
     ) -> Result<Self, Fatal> {
         let path = out_dir.join("history.csv");
-        let mut names: Vec<&str> = LEADING.to_vec();
-        names.extend(extra.iter().map(String::as_str));
+        let names = column_names(extra);
         let file = if world.rank() == 0 {
             let cannot = |e: &dyn std::fmt::Display| {
                 Fatal::runtime(format!("cannot continue {}: {e}", path.display()))
@@ -138,4 +136,13 @@ impl History {
         self.rows += 1;
         agree(world, written)
     }
+}
+
+/// The leading columns, then `extra`.
+fn column_names(extra: &[String]) -> Vec<&str> {
+    LEADING
+        .iter()
+        .copied()
+        .chain(extra.iter().map(String::as_str))
+        .collect()
 }
