@@ -125,19 +125,37 @@ fn pulled_in(
     (h.column("time"), h.column("top_fy"), out)
 }
 
-/// Requirement (plots): a fracture case's view.py (cases/dam-icold-2d/view.py) renders the run
-/// in `out` under `xvfb-run -a pvbatch`: a PNG of the deformed mesh with its crack grid, with more
-/// than a few colours in it (not a blank page).
-fn assert_view_renders(out: &std::path::Path) {
-    let view = root().join("cases/dam-icold-2d/view.py");
-    let (xdmf, png) = (out.join("pull.xdmf"), out.join("view.png"));
-    let r = pvbatch(&view, &[xdmf.to_str().unwrap(), png.to_str().unwrap()]);
-    assert_eq!(r.code, Some(0), "view.py: {}{}", r.stdout, r.stderr);
-    assert!(r.stdout.contains("view.py: wrote"), "{}", r.stdout);
-    let bytes = std::fs::read(&png).unwrap();
-    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
-    // a blank 1200 x 800 page compresses to a few kB; the mesh, its colours and the bars add more
-    assert!(bytes.len() > 20_000, "view.png: {} bytes", bytes.len());
+/// Requirement (plots): every fracture case's view.py (cases/<case>/view.py, each the shared
+/// cases/crack_view.py with the case's colour and framing) renders the run in `out` under
+/// `xvfb-run -a pvbatch`: a PNG of the deformed mesh with its crack grid, with more than a few
+/// colours in it (not a blank page).
+fn assert_views_render(out: &std::path::Path) {
+    let xdmf = out.join("pull.xdmf");
+    let mut cases: Vec<_> = std::fs::read_dir(root().join("cases"))
+        .unwrap()
+        .map(|e| e.unwrap().path().join("view.py"))
+        .filter(|v| v.exists())
+        .collect();
+    cases.sort();
+    assert!(cases.len() >= 6, "view.py scripts: {cases:?}");
+    for view in cases {
+        let case = view
+            .parent()
+            .unwrap()
+            .file_name()
+            .unwrap()
+            .to_str()
+            .unwrap();
+        let png = out.join(format!("{case}.png"));
+        let r = pvbatch(&view, &[xdmf.to_str().unwrap(), png.to_str().unwrap()]);
+        assert_eq!(r.code, Some(0), "{case}/view.py: {}{}", r.stdout, r.stderr);
+        assert!(r.stdout.contains("view.py: wrote"), "{case}: {}", r.stdout);
+        let bytes = std::fs::read(&png).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{case}");
+        // a blank 1200 x 800 page compresses to a few kB; the mesh, its colours and the bars add
+        // more
+        assert!(bytes.len() > 20_000, "{case}.png: {} bytes", bytes.len());
+    }
 }
 
 #[test]
@@ -151,7 +169,7 @@ fn a_joint_pulled_open_in_mode_i_has_its_own_strength_and_dissipates_its_fractur
         let tmp = tempfile::TempDir::new().unwrap();
         let (t, pull, out) = pulled_in(&tmp, edits);
         if state == "weak" {
-            assert_view_renders(&out);
+            assert_views_render(&out);
         }
         // the top's displacement (m)
         let u: Vec<f64> = t.iter().map(|t| 0.5e-3 * (t / 50.0).min(1.0)).collect();

@@ -1,0 +1,17 @@
+#!/usr/bin/env pvbatch
+"""Render a stepwise run (a hydraulic fracture under constant injection into a permeable rock) with
+ParaView: the deformed mesh coloured by the pore pressure, the crack grid coloured by its
+opening.
+
+    xvfb-run -a pvbatch cases/stepwise/view.py OUT/stepwise.xdmf [PNG] [--color C] [--zoom F]
+
+Options and defaults: ../crack_view.py.
+"""
+
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from crack_view import run  # noqa: E402
+
+run(color="pressure", zoom=3)
