@@ -260,27 +260,33 @@ pub fn check_paraview(xdmf: &Path, args: &[&str]) -> Run {
 }
 
 /// Runs the ParaView Python script `script` with `args` in pvbatch under a virtual X display
-/// (300 s timeout). A run that exits non-zero without a failed check (no `FAIL` in what it
-/// printed) lost its X display (concurrent `xvfb-run -a` can race for one, and the server may
-/// not start in time on a loaded machine) and is run again, twice at most.
+/// (`xvfb-run`, 300 s timeout), as `xvfb-run -a pvbatch` would. The display number is this
+/// process's own (its pid and a counter) rather than xvfb-run's `-a` pick, the first free one,
+/// which concurrent tests race for ("bad X server connection"). A run that exits non-zero
+/// without a failed check (no `FAIL` in what it printed) lost its display all the same and is
+/// run again on another, three times at most.
 pub fn pvbatch(script: &Path, args: &[&str]) -> Run {
-    let mut all = vec!["-a", "pvbatch", script.to_str().unwrap()];
-    all.extend_from_slice(args);
-    let mut r = command("xvfb-run", &all, 300);
-    for _ in 0..2 {
-        let failed_check = r.stdout.contains("FAIL") || r.stderr.contains("FAIL");
-        if r.code == Some(0) || failed_check {
-            break;
+    static CALLS: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
+    for attempt in 0.. {
+        let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        // displays 200 ..= 29_999: clear of the 99 upwards that `xvfb-run -a` takes
+        let display = 200 + (std::process::id().wrapping_mul(64).wrapping_add(call)) % 29_800;
+        let server = format!("--server-num={display}");
+        let mut all = vec![server.as_str(), "pvbatch", script.to_str().unwrap()];
+        all.extend_from_slice(args);
+        let run = command("xvfb-run", &all, 300);
+        let failed_check = run.stdout.contains("FAIL") || run.stderr.contains("FAIL");
+        if run.code == Some(0) || failed_check || attempt == 3 {
+            return run;
         }
         println!(
-            "pvbatch {} exited {:?} without a failed check; retrying\n{}",
+            "pvbatch {} exited {:?} on display :{display} without a failed check; retrying\n{}",
             script.display(),
-            r.code,
-            r.stderr
+            run.code,
+            run.stderr
         );
-        r = command("xvfb-run", &all, 300);
     }
-    r
+    unreachable!("the last attempt returns")
 }
 
 /// Runs a command (no MPI) with a timeout.
