@@ -134,3 +134,125 @@ fn a_failed_newton_across_the_partition_is_a_clean_stop() {
     );
     assert!(out.join("checkpoint.h5").exists());
 }
+
+/// The reservoir to 60 m in a day, then 1 m per quarter-day step (the level table of the case's
+/// four water conditions, each edit replacing one).
+const RISE: &str = "[[0, 0], [\"1 d\", 0.75], [\"6 d\", 1.0]]";
+
+/// The water of the upstream face and the floor as a load only: no pore pressure there, so no
+/// water gets into the crack or the ground (a dry crack).
+fn dry_edits() -> Vec<(String, String)> {
+    ["upstream", "floor"]
+        .map(|g| {
+            let bc = format!(
+                "[[bc]]\ngroup = \"{g}\"\ntype = \"pore_pressure\"\nhydrostatic = {{ level = \"80 m\", density = \"1000 kg/m^3\" }}\nfunction = {{ type = \"table\", points = {TABLE} }}\n"
+            );
+            (bc, String::new())
+        })
+        .to_vec()
+}
+
+/// The coarse dam with the reservoir rising by `RISE` to `t_end` on `ranks` ranks, wet or dry.
+fn cracking(ranks: usize, t_end: &str, dry: bool) -> History {
+    let t_end = format!("t_end = \"{t_end}\"");
+    let mut edits: Vec<(String, String)> = if dry { dry_edits() } else { Vec::new() };
+    let conditions = if dry { 2 } else { 4 };
+    edits.extend((0..conditions).map(|_| (TABLE.to_string(), RISE.to_string())));
+    edits.push(("t_end = \"20 d\"".into(), t_end));
+    edits.push(("output_every = 4".into(), "output_every = 1".into()));
+    let edits: Vec<(&str, &str)> = edits
+        .iter()
+        .map(|(a, b)| (a.as_str(), b.as_str()))
+        .collect();
+    let run = run_case("dam-icold-2d", &edits, ranks, &["--quiet"]);
+    History::read(&run.out)
+}
+
+/// The first level (m) at which the joint's softened length exceeds its value at the first
+/// output (after the gravity stage, the heel's corner point has softened in shear under the
+/// dam's weight alone, with no opening): where the crack starts to run along the joint.
+fn critical_level(h: &History) -> Option<f64> {
+    let cracked = h.column("cracked_length");
+    let levels = h.column("reservoir_level");
+    (cracked.iter().zip(&levels))
+        .find(|(&c, _)| c > cracked[0])
+        .map(|(_, &l)| l)
+}
+
+/// Requirement (cases/dam-icold-2d, cracking; the coarse mesh, 1 m cells along the joint, the
+/// reservoir to 60 m in a day and then 1 m per quarter-day step; the full run is the README's):
+/// - the crack starts at the heel: the heel's opening (CMOD) is past the end of the joint law's
+///   elastic branch (d0 = 2.3e-7 m) before the softened length grows, and it stays on the
+///   joint (the split length is the joint's 60 m at every output);
+/// - CMOD and the softened (cracked) length grow monotonically with the level, wet (to 75 m)
+///   and dry (to 78 m);
+/// - with water in the crack, the crack's pressure at the mouth is the reservoir's there,
+///   rho_w g h, to 1e-6 at every output (the pore pressure of the upstream face's node);
+/// - the critical level (the softened length starts to grow) is lower with water in the crack
+///   (measured: 74 m wet, 76 m dry on this mesh), and at every level from 67 m on the wet
+///   crack opens more;
+/// - the same answer on 1, 2 and 3 ranks: the same softened lengths, and CMOD, crest
+///   displacement and base reactions within 1e-6 of the 1-rank run's (LU solves: round-off).
+#[test]
+fn the_dam_cracks_from_the_heel_earlier_with_water_in_the_crack_on_1_2_and_3_ranks() {
+    // the wet run ends before the heel's first point separates (76 m: see the README)
+    let wet: Vec<History> = [1, 2, 3].map(|n| cracking(n, "4.75 d", false)).into();
+    let dry = cracking(2, "5.5 d", true);
+    let d0 = 2.0 * 150.0 / 1.3e6 * 1e-3;
+    for (what, h) in [("wet", &wet[0]), ("dry", &dry)] {
+        let (levels, cmod) = (h.column("reservoir_level"), h.column("mouth_opening"));
+        let cracked = h.column("cracked_length");
+        assert!(
+            h.column("crack_length").iter().all(|&l| l == 60.0),
+            "{what}"
+        );
+        for k in 1..levels.len() {
+            assert!(levels[k] > levels[k - 1], "{what}: {levels:?}");
+            assert!(cmod[k] >= cmod[k - 1], "{what}: CMOD {cmod:?}");
+            assert!(cracked[k] >= cracked[k - 1], "{what}: {cracked:?}");
+        }
+        let first_growth = cracked.iter().position(|&c| c > cracked[0]);
+        let first_growth = first_growth.unwrap_or_else(|| panic!("{what}: {cracked:?}"));
+        assert!(cmod[first_growth - 1] > d0, "{what}: CMOD {cmod:?}");
+        eprintln!(
+            "{what}: critical level {:?} m, CMOD at 75 m {:e} m",
+            critical_level(h),
+            cmod[levels.iter().position(|&l| l == 75.0).unwrap()]
+        );
+    }
+    let (h, d) = (&wet[0], &dry);
+    let (wet_level, dry_level) = (critical_level(h).unwrap(), critical_level(d).unwrap());
+    assert!(
+        wet_level < dry_level,
+        "wet {wet_level} m, dry {dry_level} m"
+    );
+    for (k, &level) in h.column("reservoir_level").iter().enumerate() {
+        let p = h.column("mouth_pressure")[k];
+        assert!(
+            (p - RHO_W_G * level).abs() < 1e-6 * RHO_W_G * level,
+            "h = {level} m: mouth pressure {p:e} Pa"
+        );
+        if level >= 67.0 {
+            assert!(h.column("mouth_opening")[k] > d.column("mouth_opening")[k]);
+        }
+    }
+    for (n, other) in wet.iter().enumerate().skip(1) {
+        assert_eq!(
+            other.column("cracked_length"),
+            h.column("cracked_length"),
+            "{} ranks",
+            n + 1
+        );
+        for col in ["mouth_opening", "crest_ux", "base_fx", "base_fy"] {
+            let (a, b) = (h.column(col), other.column(col));
+            let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for (x, y) in a.iter().zip(&b) {
+                assert!(
+                    (x - y).abs() <= 1e-6 * scale,
+                    "{col} on {} ranks: {x} vs {y}",
+                    n + 1
+                );
+            }
+        }
+    }
+}
