@@ -3,7 +3,7 @@ pvbatch): the deformed mesh coloured by a stress measure or the pore pressure, t
 it coloured by its opening.
 
     xvfb-run -a pvbatch cases/<case>/view.py OUT/<case>.xdmf [PNG] \\
-        [--time T] [--color von_mises|stress_xx|stress_yy|pressure] [--warp FACTOR] [--zoom F]
+        [--time T] [--color von_mises|stress_xx|stress_yy|stress_zz|stress_xy|pressure] [--warp FACTOR] [--zoom F]
 
 PNG defaults to OUT/<case>.png; the time to the last output step; the colour and the zoom to the
 case's view.py's choice. The warp factor defaults to what makes the largest displacement 3 % of
@@ -72,7 +72,6 @@ def producer(grid):
 
 # stress components in the output's 3 x 3 tensor (row major)
 COMPONENTS = {"stress_xx": "0", "stress_yy": "4", "stress_zz": "8", "stress_xy": "1"}
-UNITS = {"pressure": "Pa", "von_mises": "Pa", "damage": "-"}
 
 
 def frame(grids, zoom):
@@ -132,8 +131,7 @@ def run(color="von_mises", zoom=0.0):
     shown.RescaleTransferFunctionToDataRange(True, False)
     shown.SetScalarBarVisibility(view, True)
     GetColorTransferFunction(lut_name).ApplyPreset("Cool to Warm", True)
-    unit = UNITS.get(args.color, "Pa")
-    GetScalarBar(GetColorTransferFunction(lut_name), view).Title = f"{args.color} ({unit})"
+    GetScalarBar(GetColorTransferFunction(lut_name), view).Title = f"{args.color} (Pa)"
 
     if "crack" in grids and grids["crack"].GetNumberOfCells() > 0:
         crack = producer(grids["crack"])
