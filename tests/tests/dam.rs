@@ -168,15 +168,13 @@ fn cracking(ranks: usize, t_end: &str, dry: bool) -> History {
     History::read(&run.out)
 }
 
-/// The first level (m) at which the joint's softened length exceeds its value at the first
-/// output (after the gravity stage, the heel's corner point has softened in shear under the
-/// dam's weight alone, with no opening): where the crack starts to run along the joint.
-fn critical_level(h: &History) -> Option<f64> {
+/// The first output at which the joint's softened length exceeds its value at the first output
+/// (after the gravity stage, the heel's corner point has softened in shear under the dam's
+/// weight alone, with no opening): where the crack starts to run along the joint. Its level is
+/// the critical level.
+fn first_growth(h: &History) -> Option<usize> {
     let cracked = h.column("cracked_length");
-    let levels = h.column("reservoir_level");
-    (cracked.iter().zip(&levels))
-        .find(|(&c, _)| c > cracked[0])
-        .map(|(_, &l)| l)
+    cracked.iter().position(|&c| c > cracked[0])
 }
 
 /// Requirement (cases/dam-icold-2d, cracking; the coarse mesh, 1 m cells along the joint, the
@@ -199,6 +197,8 @@ fn the_dam_cracks_from_the_heel_earlier_with_water_in_the_crack_on_1_2_and_3_ran
     let wet: Vec<History> = [1, 2, 3].map(|n| cracking(n, "4.75 d", false)).into();
     let dry = cracking(2, "5.5 d", true);
     let d0 = 2.0 * 150.0 / 1.3e6 * 1e-3;
+    // the critical levels, wet and dry (m)
+    let mut critical = Vec::new();
     for (what, h) in [("wet", &wet[0]), ("dry", &dry)] {
         let (levels, cmod) = (h.column("reservoir_level"), h.column("mouth_opening"));
         let cracked = h.column("cracked_length");
@@ -211,17 +211,17 @@ fn the_dam_cracks_from_the_heel_earlier_with_water_in_the_crack_on_1_2_and_3_ran
             assert!(cmod[k] >= cmod[k - 1], "{what}: CMOD {cmod:?}");
             assert!(cracked[k] >= cracked[k - 1], "{what}: {cracked:?}");
         }
-        let first_growth = cracked.iter().position(|&c| c > cracked[0]);
-        let first_growth = first_growth.unwrap_or_else(|| panic!("{what}: {cracked:?}"));
-        assert!(cmod[first_growth - 1] > d0, "{what}: CMOD {cmod:?}");
+        let k = first_growth(h).unwrap_or_else(|| panic!("{what}: {cracked:?}"));
+        assert!(cmod[k - 1] > d0, "{what}: CMOD {cmod:?}");
         eprintln!(
-            "{what}: critical level {:?} m, CMOD at 75 m {:e} m",
-            critical_level(h),
+            "{what}: critical level {} m, CMOD at 75 m {:e} m",
+            levels[k],
             cmod[levels.iter().position(|&l| l == 75.0).unwrap()]
         );
+        critical.push(levels[k]);
     }
     let (h, d) = (&wet[0], &dry);
-    let (wet_level, dry_level) = (critical_level(h).unwrap(), critical_level(d).unwrap());
+    let (wet_level, dry_level) = (critical[0], critical[1]);
     assert!(
         wet_level < dry_level,
         "wet {wet_level} m, dry {dry_level} m"
