@@ -34,6 +34,9 @@ pub(super) struct RawFracture {
     /// Residual hydraulic aperture w_r of the crack channel, m, > 0 (default 1e-3 d_c; model
     /// biot).
     residual_aperture: Option<Spanned<Quantity>>,
+    /// The time zeta of the cohesive law's viscous regularization, s, >= 0 (default 0; model
+    /// biot).
+    viscous_regularization: Option<Spanned<Quantity>>,
     /// Most split-and-re-solve rounds in one time station, >= 1 (default 100; model biot).
     max_resolves: Option<Spanned<i64>>,
     /// The crack mouth, m: where history.csv reads the mouth pressure and opening (model biot;
@@ -74,6 +77,10 @@ pub struct Fracture {
     /// opening at which a face counts as wetted for the leak-off. `None`: 1e-3 d_c, with the
     /// cohesive law's critical opening d_c = 2 G_f / sigma_t.
     pub residual_aperture: Option<f64>,
+    /// The time zeta (s) of the viscous regularization of the cohesive law (Gao and Bower 2004):
+    /// a traction zeta (sigma_t/d_c) d(delta)/dt resisting the rate of the jump delta; 0: none.
+    /// A step shorter than zeta converges through the softening where a point would snap open.
+    pub viscous_regularization: f64,
     /// The most split-and-re-solve rounds in one time station (model biot), >= 1: a station
     /// whose tips still violate the criterion after this many re-solves goes on with a warning
     /// (default 100).
@@ -167,6 +174,17 @@ impl Doc<'_> {
                 .as_ref()
                 .map(|q| self.positive(q, units::LENGTH, "[fracture] residual_aperture"))
                 .transpose()?,
+            viscous_regularization: match &f.viscous_regularization {
+                Some(z) if model != Model::Biot => {
+                    return Err(self.err(
+                        &z.span(),
+                        "[fracture] viscous_regularization",
+                        "it resists the rate of the opening, and only model = \"biot\" steps \
+                         in time: viscous_regularization is for model = \"biot\"",
+                    ))
+                }
+                z => at_least(z, units::TIME, "[fracture] viscous_regularization", 0.0)?,
+            },
             max_resolves: match &f.max_resolves {
                 None => 100,
                 Some(n) if model != Model::Biot => {

@@ -28,6 +28,8 @@ pub(super) struct RawInterface {
     cohesion: Option<Spanned<Quantity>>,
     /// Residual hydraulic aperture w_r, m, > 0 (default 1e-3 d_c of this law).
     residual_aperture: Option<Spanned<Quantity>>,
+    /// The viscous regularization's time zeta, s, >= 0 (default [fracture]'s).
+    viscous_regularization: Option<Spanned<Quantity>>,
 }
 
 /// How an interface starts (`state`).
@@ -73,6 +75,8 @@ pub struct CohesiveProperties {
     pub cohesion: f64,
     /// Residual hydraulic aperture w_r, m; `None`: 1e-3 d_c of this law.
     pub residual_aperture: Option<f64>,
+    /// The time zeta (s) of the viscous regularization ([`Fracture::viscous_regularization`]).
+    pub viscous_regularization: f64,
 }
 
 impl CohesiveProperties {
@@ -85,6 +89,7 @@ impl CohesiveProperties {
             friction: f.friction,
             cohesion: 0.0,
             residual_aperture: f.residual_aperture,
+            viscous_regularization: f.viscous_regularization,
         }
     }
 }
@@ -193,6 +198,12 @@ impl Doc<'_> {
                         .as_ref()
                         .map(|q| self.positive(q, units::LENGTH, "[[interface]] residual_aperture"))
                         .transpose()?,
+                    viscous_regularization: or(
+                        &i.viscous_regularization,
+                        ("viscous_regularization", units::TIME),
+                        f.viscous_regularization,
+                        false,
+                    )?,
                 },
             });
         }

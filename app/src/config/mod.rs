@@ -130,6 +130,10 @@
 //! leakoff_coefficient = "1e-5 m/s^(1/2)"  # model biot: Carter C_L, >= 0 (default 0)
 //! residual_aperture = "10 um"  # model biot: hydraulic aperture floor w_r of the crack channel,
 //!                            # m, in (0, d_c) (default 1e-3 d_c): conductivity max(w, w_r)^3/(12 mu_w)
+//! viscous_regularization = "1 min"  # model biot: zeta, s, >= 0 (default 0): a traction
+//!                            # zeta (sigma_t/d_c) d(delta)/dt resisting the jump's rate (Gao and
+//!                            # Bower 2004), so that short steps converge where the softening would
+//!                            # snap a point open; keep zeta small against the loading's time scale
 //! max_resolves = 100         # model biot: the most split-and-re-solve rounds in one time station,
 //!                            # integer >= 1 (default 100); a station still violating the
 //!                            # criterion after them goes on, with a warning
@@ -149,6 +153,7 @@
 //! friction = 0.6             # Coulomb coefficient of the closed state (default [fracture]'s)
 //! cohesion = "0.5 MPa"       # cohesion of the closed state, Pa, >= 0 (default 0), lost with damage
 //! residual_aperture = "10 um"  # w_r, m (default 1e-3 d_c of this law)
+//! viscous_regularization = "1 min"  # zeta, s (default [fracture]'s)
 //! [time]                     # required for model biot, an error for elasticity
 //! t_end = "2 h"              # s, > 0
 //! dt = "1 min"               # s, > 0

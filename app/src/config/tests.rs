@@ -2010,8 +2010,9 @@ fn biot_fracture(extra: &str) -> String {
 fn interface_tables() {
     use super::InterfaceStart;
     let text = biot_fracture(
-        "friction = 0.5\n\n[[interface]]\ngroup = \"joint\"\ntensile_strength = \"1.3 MPa\"\n\
-         fracture_energy = \"150 J/m^2\"\ncohesion = \"0.2 MPa\"\n\n\
+        "friction = 0.5\nviscous_regularization = \"30 s\"\n\n[[interface]]\ngroup = \"joint\"\n\
+         tensile_strength = \"1.3 MPa\"\nfracture_energy = \"150 J/m^2\"\ncohesion = \"0.2 MPa\"\n\
+         viscous_regularization = \"1 min\"\n\n\
          [[interface]]\ngroup = \"fault\"\nstate = \"open\"\nresidual_aperture = \"1e-5 m\"\n",
     );
     let case = load(&text).unwrap_or_else(|e| panic!("{e}"));
@@ -2034,6 +2035,7 @@ fn interface_tables() {
         ),
         (2e5, 0.5, 1.0)
     );
+    assert_eq!(joint.law.viscous_regularization, 60.0);
     assert_eq!(joint.loc.line, line_of(&text, "\"joint\""));
     // the rest from [fracture]
     assert_eq!(
@@ -2048,6 +2050,7 @@ fn interface_tables() {
         (fault.law.cohesion, fault.law.residual_aperture),
         (0.0, Some(1e-5))
     );
+    assert_eq!(fault.law.viscous_regularization, 30.0);
 
     let groups = |joint_dim: usize| -> Vec<(String, usize)> {
         [
@@ -2124,8 +2127,9 @@ fn solver_and_crack_limits_default_and_resolve() {
 }
 
 /// Requirement: an out-of-range, non-integer or misplaced limit is an error naming the line and
-/// the key: max_cuts >= 0, relaxation_steps >= 1, max_resolves >= 1; max_cuts only with fixed
-/// steps, relaxation_steps only with `[fracture]`, all three only under model biot.
+/// the key: max_cuts >= 0, relaxation_steps >= 1, max_resolves >= 1, viscous_regularization a
+/// time >= 0; max_cuts only with fixed steps, relaxation_steps only with `[fracture]`, all four
+/// only under model biot.
 #[test]
 fn solver_and_crack_limits_are_checked() {
     let check = |text: &str, needle: &str, key: &str, fragments: &[&str]| {
@@ -2153,6 +2157,20 @@ fn solver_and_crack_limits_are_checked() {
         "max_resolves",
         "[fracture] max_resolves",
         &["expected a number of re-solves >= 1, got 0"],
+    );
+    let text = biot_fracture("viscous_regularization = \"-1 s\"\n");
+    check(
+        &text,
+        "viscous_regularization",
+        "[fracture] viscous_regularization",
+        &["expected a number >= 0"],
+    );
+    let text = biot_fracture("viscous_regularization = \"1 m\"\n");
+    check(
+        &text,
+        "viscous_regularization",
+        "[fracture] viscous_regularization",
+        &["a time"],
     );
     let text = biot_fracture("max_resolves = 2.5\n");
     check(
@@ -2197,6 +2215,13 @@ fn solver_and_crack_limits_are_checked() {
         &text,
         "max_resolves",
         "[fracture] max_resolves",
+        &["model = \"biot\""],
+    );
+    let text = text.replace("max_resolves = 5", "viscous_regularization = \"1 s\"");
+    check(
+        &text,
+        "viscous_regularization",
+        "[fracture] viscous_regularization",
         &["model = \"biot\""],
     );
 }

@@ -13,7 +13,8 @@ use porofrac_physics::materials::{
     CohesiveLaw, CohesiveParameters, FluidLaw, Poroelastic, Thermal,
 };
 use porofrac_physics::terms::{
-    ByFace, CarterLeakOff, ChannelFlow, ChannelHeat, ChannelStorage, CohesiveTraction, FluidOnLips,
+    ByFace, CarterLeakOff, ChannelFlow, ChannelHeat, ChannelStorage, CohesiveTraction,
+    CohesiveViscosity, FluidOnLips,
 };
 use std::collections::BTreeSet;
 
@@ -79,6 +80,8 @@ pub struct FaceMaterial {
     pub law: CohesiveLaw,
     /// Residual hydraulic aperture w_r (m): the channel conducts as if open by at least w_r.
     pub min_aperture: f64,
+    /// The viscous regularization's eta = zeta sigma_t/d_c (Pa s/m); 0: none.
+    pub damping: f64,
     /// Fluid bulk modulus K_w in the channel (Pa).
     pub fluid_modulus: f64,
     /// Fluid viscosity mu_w in the channel (Pa s; at the initial temperature with `fluid`).
@@ -120,6 +123,7 @@ impl FaceMaterial {
             )));
         }
         Ok(FaceMaterial {
+            damping: spec.law.viscous_regularization * law.tensile_strength() / d_c,
             law,
             min_aperture,
             fluid_modulus: bulk.poro.fluid_modulus(),
@@ -172,6 +176,7 @@ pub struct CrackModel {
 /// The interface terms of a [`CrackModel`] at one time station.
 pub struct CrackTerms<'a> {
     cohesive: ByFace<'a, CohesiveTraction<'a>>,
+    viscous: Option<ByFace<'a, CohesiveViscosity>>,
     storage: ByFace<'a, ChannelStorage>,
     flow: ByFace<'a, ChannelFlow<'a>>,
     leakoff: Option<CarterLeakOff<'a>>,
@@ -200,6 +205,9 @@ impl CrackTerms<'_> {
     pub fn list(&self) -> Vec<&dyn InterfaceTerm> {
         let mut terms: Vec<&dyn InterfaceTerm> =
             vec![&self.cohesive, &FluidOnLips, &self.storage, &self.flow];
+        if let Some(v) = &self.viscous {
+            terms.push(v);
+        }
         if let Some(l) = &self.leakoff {
             terms.push(l);
         }
@@ -369,6 +377,16 @@ impl CrackModel {
                     .collect(),
                 material,
             },
+            viscous: self
+                .materials
+                .iter()
+                .any(|m| m.damping > 0.0)
+                .then(|| ByFace {
+                    terms: (self.materials.iter())
+                        .map(|m| CohesiveViscosity { eta: m.damping })
+                        .collect(),
+                    material,
+                }),
             storage: ByFace {
                 terms: (self.materials.iter())
                     .map(|m| ChannelStorage {
@@ -512,9 +530,11 @@ mod tests {
     use super::*;
     use porofrac_physics::assembly::{InterfacePoint, InterfaceResidual, InterfaceState, TimeStep};
 
-    /// A face material with the contact penalty `k_n` (Pa/m) and the fluid K_w (Pa), mu_w (Pa s).
-    fn face(k_n: f64, fluid_modulus: f64, viscosity: f64) -> FaceMaterial {
+    /// A face material with the contact penalty `k_n` (Pa/m), the fluid K_w (Pa), mu_w (Pa s)
+    /// and the viscous regularization eta (Pa s/m).
+    fn face(k_n: f64, fluid_modulus: f64, viscosity: f64, damping: f64) -> FaceMaterial {
         FaceMaterial {
+            damping,
             law: super::super::test_law(k_n, 0.0),
             min_aperture: 1e-7,
             fluid_modulus,
@@ -556,16 +576,18 @@ mod tests {
         r
     }
 
-    /// Requirement (cracks between materials): each face takes the contact penalty and the
-    /// channel fluid of its own material. Two faces, of materials 1 and 0 (the second stiffer,
-    /// with a stiffer and more viscous fluid), compared with the hand computation of each term.
+    /// Requirement (cracks between materials): each face takes the contact penalty, the
+    /// channel fluid and the viscous regularization of its own material. Two faces, of materials
+    /// 1 and 0 (the second stiffer, with a stiffer and more viscous fluid and a viscous
+    /// regularization where the first has none), compared with the hand computation of each
+    /// term.
     #[test]
     fn each_face_takes_the_penalty_and_the_fluid_of_its_material() {
-        let materials = [(1e13, 2e9, 1e-3), (4e13, 8e9, 5e-3)];
+        let materials = [(1e13, 2e9, 1e-3, 0.0), (4e13, 8e9, 5e-3, 3e11)];
         let model = CrackModel {
             materials: materials
                 .iter()
-                .map(|&(k, kw, mu)| face(k, kw, mu))
+                .map(|&(k, kw, mu, eta)| face(k, kw, mu, eta))
                 .collect(),
             bonded: vec![false; 2],
             material_of_cell: vec![],
@@ -583,22 +605,24 @@ mod tests {
         let history = [fresh; 2];
         let terms = model.terms(1.0, &history, (&exposed, &material));
         for (f, &m) in material.iter().enumerate() {
-            let (k_n, k_w, mu) = materials[m];
-            // Closed (w = -1e-9 m, p = 0): the contact traction k_n w.
+            let (k_n, k_w, mu, eta) = materials[m];
+            // Closed (w = -1e-9 m, p = 0): the contact traction k_n w and the viscous
+            // eta (w - w_n)/dt.
             let closed = residual(&terms, f, (0.0, -1e-9), 0.0);
-            let t_n = k_n * -1e-9;
+            let t_n = (k_n + eta) * -1e-9;
             assert!(
                 (closed.traction[0] - t_n).abs() <= 1e-12 * t_n.abs(),
                 "{closed:?}"
             );
             // Open past d_c = 2e-4 m (no cohesion) at p = 1 MPa: the storage
             // (w - w_n)/dt + w/K_w (p - p_n)/dt, the cubic-law flux w^3/(12 mu) dp/ds and the
-            // lip pressure -p.
+            // lip pressure -p with the viscous eta (w - w_n)/dt.
             let (w_n, w, p) = (1e-3, 1.5e-3, 1e6);
             let open = residual(&terms, f, (w_n, w), p);
             let f0 = (w - w_n) + w / k_w * p;
             let f1 = w.powi(3) / (12.0 * mu) * -1e5;
-            for (got, hand) in [(open.f0, f0), (open.f1[0], f1), (open.traction[0], -p)] {
+            let t_n = eta * (w - w_n) - p;
+            for (got, hand) in [(open.f0, f0), (open.f1[0], f1), (open.traction[0], t_n)] {
                 assert!(
                     (got - hand).abs() <= 1e-12 * hand.abs(),
                     "face {f}: {got} vs {hand}"

@@ -69,6 +69,35 @@ impl InterfaceTerm for CohesiveTraction<'_> {
     }
 }
 
+/// Viscous regularization of the cohesive law (Gao and Bower 2004): a traction
+/// eta (delta - delta_n)/dt (Pa) resisting the rate of every component of the local jump, with
+/// eta = zeta sigma_t/d_c for a regularization time zeta (s). Its tangent eta/dt outweighs the
+/// softening's -sigma_t/d_c once dt < zeta, so that a step cut short enough converges where the
+/// softening would snap a point open; at a jump rate v it adds zeta (v/d_c) sigma_t, negligible
+/// when the jump changes slowly against d_c/zeta. Adds nothing in a stationary assembly.
+#[derive(Copy, Clone, Debug)]
+pub struct CohesiveViscosity {
+    /// eta (Pa s/m).
+    pub eta: f64,
+}
+
+impl InterfaceTerm for CohesiveViscosity {
+    fn residual(&self, p: &InterfacePoint, r: &mut InterfaceResidual) {
+        if let Some((prev, step)) = p.previous {
+            for i in 0..3 {
+                r.traction[i] += self.eta * (p.now.jump[i] - prev.jump[i]) / step.dt();
+            }
+        }
+    }
+    fn jacobian(&self, p: &InterfacePoint, j: &mut InterfaceJacobian) {
+        if let Some((_, step)) = p.previous {
+            for i in 0..3 {
+                j.traction_jump[i][i] += self.eta / step.dt();
+            }
+        }
+    }
+}
+
 /// A fluid pressure on both lips, t_n = -p (Pa): prescribed by `pressure(x)`.
 pub struct LipPressure<F> {
     pressure: F,
@@ -380,11 +409,13 @@ mod tests {
         .unwrap()
     }
 
-    /// Every crack term: `law` from `history`, the lip pressure, the channel's storage and
-    /// cubic-law flow (1 mPa s, or the viscosity of `fluid`), Carter leak-off wetted from
-    /// w = 5e-5 m on a face split at 0.5 s (the station at 1 s), and the channel's heat.
+    /// Every crack term: `law` from `history`, its viscous regularization (eta = 3e11 Pa s/m),
+    /// the lip pressure, the channel's storage and cubic-law flow (1 mPa s, or the viscosity of
+    /// `fluid`), Carter leak-off wetted from w = 5e-5 m on a face split at 0.5 s (the station at
+    /// 1 s), and the channel's heat.
     struct AllTerms<'a> {
         cohesive: CohesiveTraction<'a>,
+        viscous: CohesiveViscosity,
         storage: ChannelStorage,
         flow: ChannelFlow<'a>,
         leakoff: CarterLeakOff<'a>,
@@ -404,6 +435,7 @@ mod tests {
             };
             AllTerms {
                 cohesive: CohesiveTraction::new(law, history),
+                viscous: CohesiveViscosity { eta: 3e11 },
                 storage: ChannelStorage { fluid_modulus: 2e9 },
                 flow,
                 leakoff: CarterLeakOff {
@@ -420,10 +452,11 @@ mod tests {
             }
         }
 
-        fn list(&self) -> [&dyn InterfaceTerm; 6] {
+        fn list(&self) -> [&dyn InterfaceTerm; 7] {
             let s = self;
             [
                 &s.cohesive,
+                &s.viscous,
                 &FluidOnLips,
                 &s.storage,
                 &s.flow,
@@ -433,9 +466,10 @@ mod tests {
         }
     }
 
-    /// The crack terms together (cohesive softening, fluid on the lips, storage, cubic-law
-    /// flow, Carter leak-off partly wetted, the channel's heat) on one tilted line3 element, with
-    /// u, p and T: the assembled Jacobian is the derivative of the assembled residual.
+    /// The crack terms together (cohesive softening and its viscous regularization, fluid on the
+    /// lips, storage, cubic-law flow, Carter leak-off partly wetted, the channel's heat) on one
+    /// tilted line3 element, with u, p and T: the assembled Jacobian is the derivative of the
+    /// assembled residual.
     #[test]
     fn crack_terms_jacobian_matches_finite_differences() {
         check_crack_terms_jacobian(None);

@@ -39,9 +39,10 @@
 //!
 //! # Cracks (interface elements)
 //!
-//! [`CohesiveTraction`] (the cohesive law with its per-point history, contact and friction),
-//! [`LipPressure`] (a prescribed fluid pressure pushing the lips apart) or [`FluidOnLips`] (the
-//! pore-pressure field pushing them), and the crack channel's [`ChannelStorage`],
+//! [`CohesiveTraction`] (the cohesive law with its per-point history, contact and friction) and
+//! its optional [`CohesiveViscosity`] (viscous regularization), [`LipPressure`] (a prescribed
+//! fluid pressure pushing the lips apart) or [`FluidOnLips`] (the pore-pressure field pushing
+//! them), and the crack channel's [`ChannelStorage`],
 //! [`ChannelFlow`] (cubic law), [`CarterLeakOff`] and [`ChannelHeat`], for
 //! [`crate::assembly::assemble_interface_residual`] / `assemble_interface_jacobian`.
 //!
@@ -76,8 +77,8 @@ mod traction;
 pub use biot_coupling::BiotCoupling;
 pub use body_force::BodyForce;
 pub use crack::{
-    ByFace, CarterLeakOff, ChannelFlow, ChannelHeat, ChannelStorage, CohesiveTraction, FluidOnLips,
-    LipPressure,
+    ByFace, CarterLeakOff, ChannelFlow, ChannelHeat, ChannelStorage, CohesiveTraction,
+    CohesiveViscosity, FluidOnLips, LipPressure,
 };
 pub use darcy::Darcy;
 pub use elasticity::{cell_stress, Elasticity};
