@@ -12,7 +12,8 @@
 //!   (1.4 % here).
 //! - The work of the pull, the integral of the force over the top's displacement, is the joint's
 //!   G_f times its area once the joint has separated (within 2 %: the trapezoid rule over the
-//!   steps of the softening, the stiff first branch's 0.1 %; measured 0.06 %).
+//!   steps of the softening, the stiff first branch's 0.1 %; measured 0.06 %), and so is the
+//!   energy history.csv says the intact joint's law dissipated (`dissipated_energy`).
 //!
 //! The joint starts in each of the three states: `intact` (interface elements from the start,
 //! bonded by the law's stiff first branch), `weak` (a nucleation group: it splits where the
@@ -194,6 +195,25 @@ fn a_joint_pulled_open_in_mode_i_has_its_own_strength_and_dissipates_its_fractur
             g_f * width
         );
         eprintln!("{state}: peak {peak:.4e} N/m, work {work:.3} J/m");
+        if state == "intact" {
+            // the intact interface's dissipated_energy column: once separated, the law's work
+            // to separation (G_f less the first branch's sigma_t d0 / 2) times the area, to
+            // round-off, and the pull's work within the trapezoid rule's 2 %
+            let dissipated = *History::read(&out)
+                .column("dissipated_energy")
+                .last()
+                .unwrap();
+            let d0 = 2.0 * g_f / sigma_t * 1e-3;
+            let separation = (g_f - sigma_t * d0 / 2.0) * width;
+            assert!(
+                (dissipated - separation).abs() < 1e-9 * separation,
+                "dissipated {dissipated} J/m, separation work {separation} J/m"
+            );
+            assert!(
+                (dissipated - work).abs() < 0.02 * work,
+                "{dissipated} {work}"
+            );
+        }
     }
 
     let (_, open) = pulled(&[

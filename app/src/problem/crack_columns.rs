@@ -164,7 +164,12 @@ fn open_lengths(
 /// length, where the cohesive law has softened (the effective opening past the stiff first
 /// branch, the cohesive crack's tip), and the separated length, where it is traction-free (the
 /// opening past the critical opening). Each face counts its length times the fraction of its
-/// points that qualify (m, summed over the faces, one lip).
+/// points that qualify (m, summed over the faces, one lip). And the energy the cohesive laws of
+/// the intact interfaces have dissipated since the start ([`CohesiveLaw::dissipated`] over
+/// their points, as assembled; J/m, per unit thickness): what compares with G_f times their
+/// separated length.
+///
+/// [`CohesiveLaw::dissipated`]: porofrac_physics::materials::CohesiveLaw::dissipated
 pub struct CohesiveLengths;
 
 impl Observer for CohesiveLengths {
@@ -172,16 +177,21 @@ impl Observer for CohesiveLengths {
         vec![
             Column::new("cracked_length", "m"),
             Column::new("separated_length", "m"),
+            Column::new("dissipated_energy", "J/m"),
         ]
     }
     fn observe(&mut self, s: &Accepted<'_, '_>) -> Result<Vec<Cell>, Fatal> {
         let cm = s.model.cracks.expect("a run with cracks");
         let mesh = &s.sys.disc.mesh;
-        let mut local = [0.0f64; 2];
+        let mut local = [0.0f64; 3];
         visit_lips(s.sys, s.model.dim, s.state, None, |p| {
             let k = p.face * p.n_points + p.q;
-            let law = &cm.materials[s.faces.material[p.face]].law;
+            let material = s.faces.material[p.face];
+            let law = &cm.materials[material].law;
             let h = crate::fracture::Law::advance(law, p.now.jump, &s.faces.history[k]);
+            if cm.bonded[material] {
+                local[2] += p.jxw * law.dissipated(&h);
+            }
             let n: Vec<usize> = mesh.lip_nodes(p.face, 0).collect();
             let share = distance(&mesh.coords[n[0]], &mesh.coords[n[1]]) / p.n_points as f64;
             if h.d_max > law.initial_opening() {
@@ -191,7 +201,7 @@ impl Observer for CohesiveLengths {
                 local[1] += share;
             }
         })?;
-        let mut total = [0.0f64; 2];
+        let mut total = [0.0f64; 3];
         s.world
             .all_reduce_into(&local[..], &mut total[..], SystemOperation::sum());
         Ok(total.map(Cell::Number).to_vec())

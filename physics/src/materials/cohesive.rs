@@ -166,6 +166,19 @@ impl CohesiveLaw {
     pub fn separation_work(&self) -> f64 {
         0.5 * self.d_c * self.peak_traction()
     }
+    /// Energy per unit area the law has dissipated at the history `h` (J/m^2): the work of a
+    /// loading along the secant to d0 and the envelope to d_max, less the elastic energy the
+    /// secant to the origin gives back on unloading, (T(d0) d - T(d) d0) / 2 with
+    /// d = min(d_max, d_c): 0 intact, [`CohesiveLaw::separation_work`] once separated. With the
+    /// effective opening it holds in mixed mode too (the traction's work is T(d) dd).
+    pub fn dissipated(&self, h: &CohesiveHistory) -> f64 {
+        let d0 = self.d0;
+        let d = h.d_max.max(d0).min(self.d_c);
+        if d.is_nan() {
+            return 0.0;
+        }
+        0.5 * (self.peak_traction() * d - self.envelope(d) * d0)
+    }
     /// History of a new (intact) interface point: d_max = d0, no plastic slip.
     pub fn fresh_history(&self) -> CohesiveHistory {
         CohesiveHistory {
@@ -274,6 +287,13 @@ mod tests {
             slip_plastic: [0.0; 2],
         };
         assert_eq!(law.damage(&nan), 0.0);
+        // dissipated: none intact, all of the separation's work once separated, and halfway
+        // (T0 d - T(d) d0)/2 = (0.999e6 x 1.001e-4 - 0.4995e6 x 2e-7)/2 J/m^2
+        assert_eq!(law.dissipated(&h), 0.0);
+        assert!(rel(law.dissipated(&broken), law.separation_work()) < 1e-14);
+        let half = (0.999e6 * 1.001e-4 - 0.4995e6 * 2e-7) / 2.0;
+        assert!(rel(law.dissipated(&mid), half) < 1e-12);
+        assert_eq!(law.dissipated(&nan), 0.0);
         // An explicit d0.
         let mut p = params();
         p.initial_opening = Some(1e-6);
