@@ -21,26 +21,44 @@ use porofrac_tests::*;
 
 const RHO_W_G: f64 = 1000.0 * 9.81;
 
+/// The case's level table (of its four water conditions: each edit replaces one).
+const TABLE: &str = "[[0, 0], [\"1 d\", 0.75], [\"6 d\", 1.0], [\"8 d\", 1.025]]";
+
+/// The case's `[time]` table (adaptive steps), from its header to its output times.
+fn time_table() -> String {
+    let case = std::fs::read_to_string(root().join("cases/dam-icold-2d/case.toml")).unwrap();
+    let start = case.find("[time]\n").expect("a [time] table");
+    let end = start + case[start..].find("output_times").expect("output times");
+    let line_end = end + case[end..].find('\n').unwrap();
+    case[start..=line_end].to_string()
+}
+
+/// The edits of the case's level table into `to` and of its adaptive steps into fixed steps
+/// of `dt` to `t_end`, each written out.
+fn fixed_steps(to: &str, (t_end, dt): (&str, &str)) -> Vec<(String, String)> {
+    let mut edits = vec![(TABLE.to_string(), to.to_string()); 4];
+    let time = format!("[time]\nt_end = \"{t_end}\"\ndt = \"{dt}\"\noutput_every = 1\n");
+    edits.push((time_table(), time));
+    edits
+}
+
+/// `edits` as the test helpers take them.
+fn borrowed(edits: &[(String, String)]) -> Vec<(&str, &str)> {
+    edits
+        .iter()
+        .map(|(a, b)| (a.as_str(), b.as_str()))
+        .collect()
+}
+
 #[test]
 fn the_uncracked_dam_carries_its_weight_and_the_thrust_as_beam_theory_says() {
-    let run = run_case(
-        "dam-icold-2d",
-        &[
-            (
-                "tensile_strength = \"1.3 MPa\"",
-                "tensile_strength = \"100 MPa\"",
-            ),
-            (
-                "fracture_energy = \"150 J/m^2\"",
-                "fracture_energy = \"1e6 J/m^2\"",
-            ),
-            ("t_end = \"20 d\"", "t_end = \"4 d\""),
-            ("dt = \"0.25 d\"", "dt = \"1 d\""),
-            ("output_every = 4", "output_every = 1"),
-        ],
-        2,
-        &[],
-    );
+    // the reservoir to the crest in 4 days, one step a day
+    let mut edits = fixed_steps("[[0, 0], [\"4 d\", 1.0]]", ("4 d", "1 d"));
+    edits.extend([
+        ("\"1.3 MPa\"".into(), "\"100 MPa\"".into()),
+        ("\"150 J/m^2\"".into(), "\"1e6 J/m^2\"".into()),
+    ]);
+    let run = run_case("dam-icold-2d", &borrowed(&edits), 2, &[]);
     let h = History::read(&run.out);
     let weight = 2400.0 * 9.81 * (8.0 * 80.0 + 0.5 * 52.0 * 68.0);
     let levels = h.column("reservoir_level");
@@ -101,28 +119,19 @@ fn the_uncracked_dam_carries_its_weight_and_the_thrust_as_beam_theory_says() {
 /// rank), ends with exit 3 and the message naming the place of the largest residual, never a
 /// panic. The dam with the reservoir raised to 72 m in one step and no pseudo-time or dt cuts to
 /// fall back on (a known difficulty of the wet heel: see cases/dam-icold-2d/README.md).
-const TABLE: &str = "[[0, 0], [\"4 d\", 1.0], [\"20 d\", 1.2]]";
 const FAST: &str = "[[0, 0], [\"0.25 d\", 0.9], [\"4 d\", 1.1]]";
 
 #[test]
 fn a_failed_newton_across_the_partition_is_a_clean_stop() {
-    let (_dir, out, run) = run_variant(
-        "dam-icold-2d",
-        &[
-            // the level table of the four water conditions (each edit replaces one)
-            (TABLE, FAST),
-            (TABLE, FAST),
-            (TABLE, FAST),
-            (TABLE, FAST),
-            ("t_end = \"20 d\"", "t_end = \"0.25 d\""),
-            (
-                "preset = \"direct\"",
-                "preset = \"direct\"\nrelaxation_steps = 1\nmax_cuts = 0",
-            ),
-        ],
-        2,
-        &["--quiet"],
-    );
+    let mut edits = fixed_steps(FAST, ("0.25 d", "0.25 d"));
+    edits.extend([
+        (
+            "relaxation_steps = 1".into(),
+            "relaxation_steps = 1\nmax_cuts = 0".into(),
+        ),
+        ("viscous_regularization = \"20 s\"".into(), String::new()),
+    ]);
+    let (_dir, out, run) = run_variant("dam-icold-2d", &borrowed(&edits), 2, &["--quiet"]);
     assert_eq!(run.code, Some(3), "{}", run.stderr);
     for bad in ["panicked", "MPI_ABORT"] {
         assert!(!run.stderr.contains(bad), "{}", run.stderr);
@@ -139,32 +148,25 @@ fn a_failed_newton_across_the_partition_is_a_clean_stop() {
 /// four water conditions, each edit replacing one).
 const RISE: &str = "[[0, 0], [\"1 d\", 0.75], [\"6 d\", 1.0]]";
 
-/// The water of the upstream face and the floor as a load only: no pore pressure there, so no
-/// water gets into the crack or the ground (a dry crack).
+/// The water of the upstream face and the floor as a load only: the pore pressure there is the
+/// air's, 0, so that no water gets into the crack or the ground and the crack, open to the air
+/// at the heel, stays at p = 0 (a dry crack). Edits of the case after [`fixed_steps`] to `RISE`.
 fn dry_edits() -> Vec<(String, String)> {
-    ["upstream", "floor"]
-        .map(|g| {
-            let bc = format!(
-                "[[bc]]\ngroup = \"{g}\"\ntype = \"pore_pressure\"\nhydrostatic = {{ level = \"80 m\", density = \"1000 kg/m^3\" }}\nfunction = {{ type = \"table\", points = {TABLE} }}\n"
-            );
-            (bc, String::new())
-        })
-        .to_vec()
+    let wet = format!(
+        "type = \"pore_pressure\"\nhydrostatic = {{ level = \"80 m\", density = \"1000 kg/m^3\" }}\nfunction = {{ type = \"table\", points = {RISE} }}"
+    );
+    let dry = "type = \"pore_pressure\"\nvalue = 0.0".to_string();
+    vec![(wet, dry); 2]
 }
 
-/// The coarse dam with the reservoir rising by `RISE` to `t_end` on `ranks` ranks, wet or dry.
+/// The coarse dam with the reservoir rising by `RISE` in fixed quarter-day steps to `t_end` on
+/// `ranks` ranks, wet or dry.
 fn cracking(ranks: usize, t_end: &str, dry: bool) -> History {
-    let t_end = format!("t_end = \"{t_end}\"");
-    let mut edits: Vec<(String, String)> = if dry { dry_edits() } else { Vec::new() };
-    let conditions = if dry { 2 } else { 4 };
-    edits.extend((0..conditions).map(|_| (TABLE.to_string(), RISE.to_string())));
-    edits.push(("t_end = \"20 d\"".into(), t_end));
-    edits.push(("output_every = 4".into(), "output_every = 1".into()));
-    let edits: Vec<(&str, &str)> = edits
-        .iter()
-        .map(|(a, b)| (a.as_str(), b.as_str()))
-        .collect();
-    let run = run_case("dam-icold-2d", &edits, ranks, &["--quiet"]);
+    let mut edits = fixed_steps(RISE, (t_end, "0.25 d"));
+    if dry {
+        edits.extend(dry_edits());
+    }
+    let run = run_case("dam-icold-2d", &borrowed(&edits), ranks, &["--quiet"]);
     History::read(&run.out)
 }
 
@@ -254,5 +256,108 @@ fn the_dam_cracks_from_the_heel_earlier_with_water_in_the_crack_on_1_2_and_3_ran
                 );
             }
         }
+    }
+}
+
+/// The case on 2 ranks (its adaptive steps) to 5.4 d (77.6 m), with the joint's viscous
+/// regularization `zeta` (s).
+fn jumping(zeta: f64) -> History {
+    let time = time_table();
+    let output = &time[time.find("output_times").unwrap()..];
+    let short = time
+        .replace("t_end = \"8 d\"", "t_end = \"5.4 d\"")
+        .replace(output, "output_times = [\"5 d\", \"5.4 d\"]\n");
+    let edits = [
+        (time, short),
+        (
+            "viscous_regularization = \"20 s\"".into(),
+            format!("viscous_regularization = \"{zeta} s\""),
+        ),
+    ];
+    let run = run_case("dam-icold-2d", &borrowed(&edits), 2, &["--quiet"]);
+    History::read(&run.out)
+}
+
+/// Requirement (cases/dam-icold-2d, the wet crack's jump; the coarse mesh, the case's adaptive
+/// steps, 2 ranks, to 77.6 m): the crack runs along the joint in a jump, and what it comes to
+/// does not depend on the viscous regularization that carries the solver through the jump.
+/// - The crack softens its first 3 m over 2.3 m of rise from the critical level (74 to 76.3 m),
+///   then runs from 3 m to 18 m within less than 0.6 m of rise (measured 0.23 m with zeta =
+///   20 s, 0.47 m with 60 s), the steps cut to about zeta to follow it.
+/// - It stays on the joint, the softened length never decreases, and the crack's pressure at
+///   the mouth is rho_w g h to 1e-6 at every step; CMOD grows with the level up to the jump.
+/// - After the jump, the state is the same with zeta = 20 s and 60 s: at 77.6 m the softened
+///   lengths within one element (1 m; measured 27.0 and 26.7 m), CMOD within 3 % (measured
+///   6.15e-4 and 6.21e-4 m, 1.1 %) and the crest displacement within 1 %. (Through the jump the
+///   regularization sets the course: CMOD overshoots and falls back as the crack runs from 15
+///   to 20 m, by 15 % with zeta = 20 s and 12 % with 60 s: the README.)
+#[test]
+fn the_wet_crack_jumps_along_the_joint_and_ends_where_it_would_with_any_regularization() {
+    let runs = [20.0, 60.0].map(|zeta| (zeta, jumping(zeta)));
+    for (zeta, h) in &runs {
+        let levels = h.column("reservoir_level");
+        let (cmod, cracked) = (h.column("mouth_opening"), h.column("cracked_length"));
+        assert!(h.column("crack_length").iter().all(|&l| l == 60.0));
+        for (k, &level) in levels.iter().enumerate() {
+            let p = h.column("mouth_pressure")[k];
+            assert!(
+                (p - RHO_W_G * level).abs() < 1e-6 * RHO_W_G * level,
+                "zeta {zeta} s, h = {level} m: mouth pressure {p:e} Pa"
+            );
+            if k > 0 {
+                assert!(cracked[k] >= cracked[k - 1], "zeta {zeta} s: {cracked:?}");
+                if cracked[k] <= 3.0 {
+                    assert!(cmod[k] >= cmod[k - 1], "zeta {zeta} s: CMOD {cmod:?}");
+                }
+            }
+        }
+        let reach = |l: f64| levels[cracked.iter().position(|&c| c > l).unwrap()];
+        let (from, to) = (reach(3.0), reach(18.0));
+        eprintln!("zeta {zeta} s: the crack runs from 3 to 18 m from {from} to {to} m");
+        assert!(to - from < 0.6, "zeta {zeta} s: from {from} m to {to} m");
+    }
+    let [(_, a), (_, b)] = &runs;
+    let last = |h: &History, col: &str| *h.column(col).last().unwrap();
+    assert_eq!(last(a, "reservoir_level"), last(b, "reservoir_level"));
+    let (la, lb) = (last(a, "cracked_length"), last(b, "cracked_length"));
+    assert!((la - lb).abs() <= 1.0, "softened {la} and {lb} m");
+    for (col, tol) in [("mouth_opening", 0.03), ("crest_ux", 0.01)] {
+        let (x, y) = (last(a, col), last(b, col));
+        eprintln!("{col} at 77.6 m: {x:e} (20 s), {y:e} (60 s)");
+        assert!((x - y).abs() <= tol * x.abs(), "{col}: {x} and {y}");
+    }
+}
+
+/// Requirement (mesh convergence, before the jump): CMOD at 72, 74 and 75 m (the last three
+/// levels of `RISE`'s steps before the first jump; the crack starts at 74 m) on joints of 2, 1
+/// and 0.5 m cells (2 ranks): the 1 m and 0.5 m joints within 10 % (measured 5.4, 1.5 and 1.0 %),
+/// and the difference between two meshes smaller on the finer pair at every level (2 against
+/// 1 m: 16, 16 and 1.8 %). Lower, where the heel has opened by less than a tenth of w_c, the
+/// finer joint opens earlier (the re-entrant corner's singular stress on a smaller cell): 23 %
+/// between 1 and 0.5 m at 68 m (the README's table).
+#[test]
+fn the_heel_opening_converges_as_the_joint_is_refined() {
+    let levels = [72.0, 74.0, 75.0];
+    let cmod: Vec<Vec<f64>> = ["2.0", "1.0", "0.5"]
+        .iter()
+        .map(|h| {
+            let mut edits = fixed_steps(RISE, ("4.75 d", "0.25 d"));
+            edits.push(("h_joint = 1.0".into(), format!("h_joint = {h}")));
+            let run = run_case("dam-icold-2d", &borrowed(&edits), 2, &["--quiet"]);
+            let history = History::read(&run.out);
+            let at = history.column("reservoir_level");
+            let w = history.column("mouth_opening");
+            levels
+                .iter()
+                .map(|l| w[at.iter().position(|a| a == l).expect("the level")])
+                .collect()
+        })
+        .collect();
+    for (k, level) in levels.iter().enumerate() {
+        let [coarse, mid, fine] = [0, 1, 2].map(|m| cmod[m][k]);
+        let (d_coarse, d_fine) = ((coarse - mid).abs() / mid, (mid - fine).abs() / fine);
+        eprintln!("{level} m: CMOD {coarse:e}, {mid:e}, {fine:e} m: {d_coarse:.3}, {d_fine:.3}");
+        assert!(d_fine < 0.10, "{level} m: {mid} and {fine} m");
+        assert!(d_fine < d_coarse, "{level} m: {d_coarse} then {d_fine}");
     }
 }
