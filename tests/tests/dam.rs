@@ -259,9 +259,9 @@ fn the_dam_cracks_from_the_heel_earlier_with_water_in_the_crack_on_1_2_and_3_ran
     }
 }
 
-/// The case on 2 ranks (its adaptive steps) to 5.4 d (77.6 m), with the joint's viscous
+/// The case on `ranks` ranks (its adaptive steps) to 5.4 d (77.6 m), with the joint's viscous
 /// regularization `zeta` (s).
-fn jumping(zeta: f64) -> History {
+fn jumping(zeta: f64, ranks: usize) -> History {
     let time = time_table();
     let output = &time[time.find("output_times").unwrap()..];
     let short = time
@@ -274,13 +274,20 @@ fn jumping(zeta: f64) -> History {
             format!("viscous_regularization = \"{zeta} s\""),
         ),
     ];
-    let run = run_case("dam-icold-2d", &borrowed(&edits), 2, &["--quiet"]);
+    let run = run_case("dam-icold-2d", &borrowed(&edits), ranks, &["--quiet"]);
     History::read(&run.out)
 }
 
+/// The level (m) at which the softened length of `h` first exceeds `l` (m).
+fn level_past(h: &History, l: f64) -> f64 {
+    let at = h.column("cracked_length").iter().position(|&c| c > l);
+    h.column("reservoir_level")[at.unwrap_or_else(|| panic!("never past {l} m"))]
+}
+
 /// Requirement (cases/dam-icold-2d, the wet crack's jump; the coarse mesh, the case's adaptive
-/// steps, 2 ranks, to 77.6 m): the crack runs along the joint in a jump, and what it comes to
-/// does not depend on the viscous regularization that carries the solver through the jump.
+/// steps, to 77.6 m): the crack runs along the joint in a jump, the same on 1, 2 and 3 ranks,
+/// and what it comes to does not depend on the viscous regularization that carries the solver
+/// through the jump.
 /// - The crack softens its first 3 m over 2.3 m of rise from the critical level (74 to 76.3 m),
 ///   then runs from 3 m to 18 m within less than 0.6 m of rise (measured 0.23 m with zeta =
 ///   20 s, 0.47 m with 60 s), the steps cut to about zeta to follow it.
@@ -291,9 +298,15 @@ fn jumping(zeta: f64) -> History {
 ///   6.15e-4 and 6.21e-4 m, 1.1 %) and the crest displacement within 1 %. (Through the jump the
 ///   regularization sets the course: CMOD overshoots and falls back as the crack runs from 15
 ///   to 20 m, by 15 % with zeta = 20 s and 12 % with 60 s: the README.)
+/// - With zeta = 20 s on 1, 2 and 3 ranks, the same jump: the levels where the softened length
+///   passes 3 m and 18 m within 1e-3 m (measured: the same to 1e-5 m on 1 and 2 ranks), and at
+///   77.6 m the same softened length and CMOD and the crest displacement within 1e-3 (measured
+///   5e-4 and 2e-5: the adaptive steps follow the round-off of the partition's LU through the
+///   jump).
 #[test]
 fn the_wet_crack_jumps_along_the_joint_and_ends_where_it_would_with_any_regularization() {
-    let runs = [20.0, 60.0].map(|zeta| (zeta, jumping(zeta)));
+    let runs =
+        [(20.0, 2), (60.0, 2), (20.0, 1), (20.0, 3)].map(|(zeta, n)| (zeta, jumping(zeta, n)));
     for (zeta, h) in &runs {
         let levels = h.column("reservoir_level");
         let (cmod, cracked) = (h.column("mouth_opening"), h.column("cracked_length"));
@@ -311,13 +324,33 @@ fn the_wet_crack_jumps_along_the_joint_and_ends_where_it_would_with_any_regulari
                 }
             }
         }
-        let reach = |l: f64| levels[cracked.iter().position(|&c| c > l).unwrap()];
-        let (from, to) = (reach(3.0), reach(18.0));
+        let (from, to) = (level_past(h, 3.0), level_past(h, 18.0));
         eprintln!("zeta {zeta} s: the crack runs from 3 to 18 m from {from} to {to} m");
         assert!(to - from < 0.6, "zeta {zeta} s: from {from} m to {to} m");
     }
-    let [(_, a), (_, b)] = &runs;
+    let [(_, a), (_, b), ranks @ ..] = &runs;
     let last = |h: &History, col: &str| *h.column(col).last().unwrap();
+    for (n, (_, other)) in [1, 3].iter().zip(ranks) {
+        for l in [3.0, 18.0] {
+            let (x, y) = (level_past(a, l), level_past(other, l));
+            assert!(
+                (x - y).abs() < 1e-3,
+                "{l} m: {x} m on 2 ranks, {y} m on {n}"
+            );
+        }
+        assert_eq!(
+            last(a, "cracked_length"),
+            last(other, "cracked_length"),
+            "{n} ranks"
+        );
+        for col in ["mouth_opening", "crest_ux"] {
+            let (x, y) = (last(a, col), last(other, col));
+            assert!(
+                (x - y).abs() <= 1e-3 * x.abs(),
+                "{col}: {x} on 2 ranks, {y} on {n}"
+            );
+        }
+    }
     assert_eq!(last(a, "reservoir_level"), last(b, "reservoir_level"));
     let (la, lb) = (last(a, "cracked_length"), last(b, "cracked_length"));
     assert!((la - lb).abs() <= 1.0, "softened {la} and {lb} m");
