@@ -289,8 +289,8 @@ fn level_past(h: &History, l: f64) -> f64 {
 /// and what it comes to does not depend on the viscous regularization that carries the solver
 /// through the jump.
 /// - The crack softens its first 3 m over 2.3 m of rise from the critical level (74 to 76.3 m),
-///   then runs from 3 m to 18 m within less than 0.6 m of rise (measured 0.23 m with zeta =
-///   20 s, 0.47 m with 60 s), the steps cut to about zeta to follow it.
+///   then runs from 3 m to 18 m within less than 0.6 m of rise (measured 0.24 m with zeta =
+///   20 s, 0.49 m with 60 s), the steps cut to about zeta to follow it.
 /// - It stays on the joint, the softened length never decreases, and the crack's pressure at
 ///   the mouth is rho_w g h to 1e-6 at every step; CMOD grows with the level up to the jump.
 /// - After the jump, the state is the same with zeta = 20 s and 60 s: at 77.6 m the softened
