@@ -189,7 +189,7 @@ fn first_growth(h: &History) -> Option<usize> {
 /// - with water in the crack, the crack's pressure at the mouth is the reservoir's there,
 ///   rho_w g h, to 1e-6 at every output (the pore pressure of the upstream face's node);
 /// - the critical level (the softened length starts to grow) is lower with water in the crack
-///   (measured: 74 m wet, 76 m dry on this mesh), and at every level from 67 m on the wet
+///   (measured: 74 m wet, 75 m dry on this mesh), and at every level from 67 m on the wet
 ///   crack opens more;
 /// - the same answer on 1, 2 and 3 ranks: the same softened lengths, and CMOD, crest
 ///   displacement and base reactions within 1e-6 of the 1-rank run's (LU solves: round-off).
