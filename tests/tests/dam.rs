@@ -117,8 +117,9 @@ fn the_uncracked_dam_carries_its_weight_and_the_thrust_as_beam_theory_says() {
 /// Requirement (runs that cannot go on): a Biot run whose Newton fails on 2 ranks, with interface
 /// elements across the partition (lip copies whose pressure is their parent's, owned by the other
 /// rank), ends with exit 3 and the message naming the place of the largest residual, never a
-/// panic. The dam with the reservoir raised to 72 m in one step and no pseudo-time or dt cuts to
-/// fall back on (a known difficulty of the wet heel: see cases/dam-icold-2d/README.md).
+/// panic. The dam with the reservoir raised to 72 m in one step, without the joint's viscous
+/// regularization and with no pseudo-time or dt cuts to fall back on (the heel snaps open: see
+/// "The jumps and the regularization" in cases/dam-icold-2d/README.md).
 const FAST: &str = "[[0, 0], [\"0.25 d\", 0.9], [\"4 d\", 1.1]]";
 
 #[test]
