@@ -33,13 +33,16 @@ fn time_table() -> String {
     case[start..=line_end].to_string()
 }
 
-/// The edits of the case's level table into `to` and of its adaptive steps into fixed steps
-/// of `dt` to `t_end`, each written out.
-fn fixed_steps(to: &str, (t_end, dt): (&str, &str)) -> Vec<(String, String)> {
-    let mut edits = vec![(TABLE.to_string(), to.to_string()); 4];
+/// The edit of the case's adaptive steps into fixed steps of `dt` to `t_end`, each written
+/// out.
+fn fixed_steps(t_end: &str, dt: &str) -> (String, String) {
     let time = format!("[time]\nt_end = \"{t_end}\"\ndt = \"{dt}\"\noutput_every = 1\n");
-    edits.push((time_table(), time));
-    edits
+    (time_table(), time)
+}
+
+/// The edits of the case's level table into `to` (one per water condition).
+fn levels(to: &str) -> Vec<(String, String)> {
+    vec![(TABLE.to_string(), to.to_string()); 4]
 }
 
 /// `edits` as the test helpers take them.
@@ -53,7 +56,8 @@ fn borrowed(edits: &[(String, String)]) -> Vec<(&str, &str)> {
 #[test]
 fn the_uncracked_dam_carries_its_weight_and_the_thrust_as_beam_theory_says() {
     // the reservoir to the crest in 4 days, one step a day
-    let mut edits = fixed_steps("[[0, 0], [\"4 d\", 1.0]]", ("4 d", "1 d"));
+    let mut edits = levels("[[0, 0], [\"4 d\", 1.0]]");
+    edits.push(fixed_steps("4 d", "1 d"));
     edits.extend([
         ("\"1.3 MPa\"".into(), "\"100 MPa\"".into()),
         ("\"150 J/m^2\"".into(), "\"1e6 J/m^2\"".into()),
@@ -124,7 +128,8 @@ const FAST: &str = "[[0, 0], [\"0.25 d\", 0.9], [\"4 d\", 1.1]]";
 
 #[test]
 fn a_failed_newton_across_the_partition_is_a_clean_stop() {
-    let mut edits = fixed_steps(FAST, ("0.25 d", "0.25 d"));
+    let mut edits = levels(FAST);
+    edits.push(fixed_steps("0.25 d", "0.25 d"));
     edits.extend([
         (
             "relaxation_steps = 1".into(),
@@ -145,25 +150,21 @@ fn a_failed_newton_across_the_partition_is_a_clean_stop() {
     assert!(out.join("checkpoint.h5").exists());
 }
 
-/// The reservoir to 60 m in a day, then 1 m per quarter-day step (the level table of the case's
-/// four water conditions, each edit replacing one).
-const RISE: &str = "[[0, 0], [\"1 d\", 0.75], [\"6 d\", 1.0]]";
-
 /// The water of the upstream face and the floor as a load only: the pore pressure there is the
 /// air's, 0, so that no water gets into the crack or the ground and the crack, open to the air
-/// at the heel, stays at p = 0 (a dry crack). Edits of the case after [`fixed_steps`] to `RISE`.
+/// at the heel, stays at p = 0 (a dry crack).
 fn dry_edits() -> Vec<(String, String)> {
     let wet = format!(
-        "type = \"pore_pressure\"\nhydrostatic = {{ level = \"80 m\", density = \"1000 kg/m^3\" }}\nfunction = {{ type = \"table\", points = {RISE} }}"
+        "type = \"pore_pressure\"\nhydrostatic = {{ level = \"80 m\", density = \"1000 kg/m^3\" }}\nfunction = {{ type = \"table\", points = {TABLE} }}"
     );
     let dry = "type = \"pore_pressure\"\nvalue = 0.0".to_string();
     vec![(wet, dry); 2]
 }
 
-/// The coarse dam with the reservoir rising by `RISE` in fixed quarter-day steps to `t_end` on
-/// `ranks` ranks, wet or dry.
+/// The coarse dam in fixed quarter-day steps (1 m of rise each from day 1) to `t_end` on `ranks`
+/// ranks, wet or dry.
 fn cracking(ranks: usize, t_end: &str, dry: bool) -> History {
-    let mut edits = fixed_steps(RISE, (t_end, "0.25 d"));
+    let mut edits = vec![fixed_steps(t_end, "0.25 d")];
     if dry {
         edits.extend(dry_edits());
     }
@@ -171,13 +172,9 @@ fn cracking(ranks: usize, t_end: &str, dry: bool) -> History {
     History::read(&run.out)
 }
 
-/// The first output at which the joint's softened length exceeds its value at the first output
-/// (after the gravity stage, the heel's corner point has softened in shear under the dam's
-/// weight alone, with no opening): where the crack starts to run along the joint. Its level is
-/// the critical level.
-fn first_growth(h: &History) -> Option<usize> {
-    let cracked = h.column("cracked_length");
-    cracked.iter().position(|&c| c > cracked[0])
+/// The first output at which the joint's softened length exceeds `l` (m).
+fn first_past(h: &History, l: f64) -> Option<usize> {
+    h.column("cracked_length").iter().position(|&c| c > l)
 }
 
 /// Requirement (cases/dam-icold-2d, cracking; the coarse mesh, 1 m cells along the joint, the
@@ -214,7 +211,10 @@ fn the_dam_cracks_from_the_heel_earlier_with_water_in_the_crack_on_1_2_and_3_ran
             assert!(cmod[k] >= cmod[k - 1], "{what}: CMOD {cmod:?}");
             assert!(cracked[k] >= cracked[k - 1], "{what}: {cracked:?}");
         }
-        let k = first_growth(h).unwrap_or_else(|| panic!("{what}: {cracked:?}"));
+        // where the crack starts to run along the joint: the softened length grows past its
+        // value after the gravity stage (the heel's corner point, softened in shear under the
+        // dam's weight alone, with no opening); its level is the critical level
+        let k = first_past(h, cracked[0]).unwrap_or_else(|| panic!("{what}: {cracked:?}"));
         assert!(cmod[k - 1] > d0, "{what}: CMOD {cmod:?}");
         eprintln!(
             "{what}: critical level {} m, CMOD at 75 m {:e} m",
@@ -281,8 +281,8 @@ fn jumping(zeta: f64, ranks: usize) -> History {
 
 /// The level (m) at which the softened length of `h` first exceeds `l` (m).
 fn level_past(h: &History, l: f64) -> f64 {
-    let at = h.column("cracked_length").iter().position(|&c| c > l);
-    h.column("reservoir_level")[at.unwrap_or_else(|| panic!("never past {l} m"))]
+    let at = first_past(h, l).unwrap_or_else(|| panic!("never past {l} m"));
+    h.column("reservoir_level")[at]
 }
 
 /// Requirement (cases/dam-icold-2d, the wet crack's jump; the coarse mesh, the case's adaptive
@@ -363,7 +363,7 @@ fn the_wet_crack_jumps_along_the_joint_and_ends_where_it_would_with_any_regulari
 }
 
 /// Requirement (mesh convergence, before the jump): CMOD at 72, 74 and 75 m (the last three
-/// levels of `RISE`'s steps before the first jump; the crack starts at 74 m) on joints of 2, 1
+/// levels of the quarter-day steps before the first jump; the crack starts at 74 m) on joints of 2, 1
 /// and 0.5 m cells (2 ranks): the 1 m and 0.5 m joints within 10 % (measured 5.4, 1.5 and 1.0 %),
 /// and the difference between two meshes smaller on the finer pair at every level (2 against
 /// 1 m: 16, 16 and 1.8 %). Lower, where the heel has opened by less than a tenth of w_c, the
@@ -375,7 +375,7 @@ fn the_heel_opening_converges_as_the_joint_is_refined() {
     let cmod: Vec<Vec<f64>> = ["2.0", "1.0", "0.5"]
         .iter()
         .map(|h| {
-            let mut edits = fixed_steps(RISE, ("4.75 d", "0.25 d"));
+            let mut edits = vec![fixed_steps("4.75 d", "0.25 d")];
             edits.push(("h_joint = 1.0".into(), format!("h_joint = {h}")));
             let run = run_case("dam-icold-2d", &borrowed(&edits), 2, &["--quiet"]);
             let history = History::read(&run.out);
