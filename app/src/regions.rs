@@ -5,7 +5,7 @@ use crate::config::{BcKind, BoundaryPressure, Case, FluidBcKind, Material, Therm
 use crate::discretization::Discretization;
 use crate::parallel::Fatal;
 use porofrac_mesh::Mesh;
-use porofrac_physics::assembly::BoundaryTerm;
+use porofrac_physics::assembly::{BoundaryTerm, Kink};
 use porofrac_physics::terms::{Pressure, Traction};
 
 /// The case's gravity vector, m/s^2 (zero when `[physics] gravity` is absent).
@@ -30,9 +30,18 @@ pub fn displacement_loads(
                 let p = p * f;
                 Box::new(Pressure::new(move |_, _| p))
             }
-            BcKind::Pressure(water) => {
+            BcKind::Pressure(BoundaryPressure::Hydrostatic(water)) => {
                 let water = *water;
-                Box::new(Pressure::new(move |_, x| water.at(x, f, &g)))
+                // the free surface, elevation -(g . x)/|g| = level: the kink of max(h - z, 0)
+                let g_norm = g.iter().map(|c| c * c).sum::<f64>().sqrt();
+                let surface = Kink {
+                    normal: g.map(|c| -c),
+                    offset: water.level * f * g_norm,
+                };
+                Box::new(
+                    Pressure::new(move |_, x| water.pressure(x, water.level * f, &g))
+                        .with_kink(surface),
+                )
             }
             BcKind::Traction(v) => {
                 let v = [0, 1, 2].map(|d| v.get(d).copied().unwrap_or(0.0) * f);

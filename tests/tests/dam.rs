@@ -4,11 +4,10 @@
 //! - the supports' reactions are the loads: base_fy = the dam's weight rho_c g A (A = 2408 m^2 of
 //!   dam) plus the water on the 80 m of reservoir floor, rho_w g h 80 m, to 1e-6 (the Newton
 //!   tolerance is 1e-12 of the load scale; the floor's pressure is uniform, the weight's integrand
-//!   constant); base_fx = -rho_w g h^2 / 2 (the thrust on the upstream face) to 1e-6 with the
-//!   water at the crest (a node of the face) and to 1e-3 below it, where the water line cuts a
-//!   facet of the face: the Gauss rule integrates the kinked max(h - y, 0) on that facet (about
-//!   8 m) inexactly (measured 1.4e-5 of the thrust at 20 m, 5.2e-4 at 40 m; splitting the facet at
-//!   the water line would make it exact);
+//!   constant); base_fx = -rho_w g h^2 / 2 (the thrust on the upstream face) to 1e-6, also
+//!   where the water line cuts a facet of the face (at 20, 40 and 60 m): the facet is integrated
+//!   on each side of the water line (without that split the kink of max(h - y, 0) costs 1.4e-5
+//!   of the thrust at 20 m and 5.2e-4 at 40 m);
 //! - the crack's pressure at the mouth (the heel) is the reservoir's there, rho_w g h, to 1e-6;
 //! - the crest displacement history starts from the gravity stage: zero at t = 0;
 //! - the vertical stress along the base, away from the corners (10 m <= x <= 50 m), follows the
@@ -71,9 +70,13 @@ fn the_uncracked_dam_carries_its_weight_and_the_thrust_as_beam_theory_says() {
         let thrust = RHO_W_G * level * level / 2.0;
         let floor = RHO_W_G * level * 80.0;
         let (fx, fy) = (h.column("base_fx")[k], h.column("base_fy")[k]);
-        let tol = if level == 80.0 { 1e-6 } else { 1e-3 };
+        eprintln!(
+            "h = {level} m: base_fx {:.1e} and base_fy {:.1e} from the loads (relative)",
+            (fx + thrust) / thrust,
+            (fy - weight - floor) / (weight + floor)
+        );
         assert!(
-            (fx + thrust).abs() < tol * thrust,
+            (fx + thrust).abs() < 1e-6 * thrust,
             "h = {level} m: base_fx {fx:e} N/m, thrust {thrust:e} N/m"
         );
         assert!(

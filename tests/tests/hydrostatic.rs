@@ -75,6 +75,41 @@ fn a_wall_under_hydrostatic_pressure_has_the_exact_displacement_on_tri6_and_tet1
     }
 }
 
+/// Requirement (reservoir loads, the water line across a facet): with the water at 1.3 m on the
+/// 2 m wall, the level cuts facets of the unstructured mesh (h = 0.5 m) anywhere, and the wall's
+/// load is still integrated exactly: each cut facet is integrated on both sides of the water line.
+/// The roller wall's reaction equals the thrust rho_w g h^2 / 2 (times the 0.5 m depth in 3D) to
+/// 1e-9 (a direct solve: round-off). Without the split the Gauss rule misses the kink by 1e-5 to
+/// 1e-3 of the thrust (measured on the dam).
+#[test]
+fn the_water_line_across_a_facet_loads_the_wall_with_the_exact_thrust_on_tri6_and_tet10() {
+    for dim in [2, 3] {
+        let case = format!(
+            "[case]\nname = \"wall\"\n\n[mesh]\nfile = \"box.geo\"\norder = 2\n\n\
+             [physics]\nmodel = \"elasticity\"\n{}\n\n\
+             [[material]]\ngroup = \"solid\"\nyoungs_modulus = \"1 GPa\"\npoisson_ratio = 0.25\n\n\
+             [[bc]]\ngroup = \"left\"\ntype = \"displacement\"\nux = 0.0\n\n\
+             [[bc]]\ngroup = \"pin\"\ntype = \"displacement\"\nuy = 0.0\n\n{}\n\
+             [[bc]]\ngroup = \"right\"\ntype = \"pressure\"\nhydrostatic = {{ level = \"1.3 m\" }}\n\n\
+             [[probe]]\nname = \"wall_fx\"\nfield = \"reaction_x\"\ngroup = \"left\"\n\n\
+             [solver]\npreset = \"direct\"\n",
+            gravity(dim),
+            plane(dim)
+        );
+        let (_tmp, out) = run_box(dim, &case);
+        let depth = if dim == 2 { 1.0 } else { 0.5 };
+        let thrust = RHO_G * 1.3 * 1.3 / 2.0 * depth;
+        let fx = summary(&out)["solution"]["probes"]["wall_fx"]
+            .as_f64()
+            .unwrap();
+        eprintln!("{dim}D: wall reaction {fx:e} N, thrust {thrust:e} N");
+        assert!(
+            (fx - thrust).abs() < 1e-9 * thrust,
+            "{dim}D: wall reaction {fx:e} N, thrust {thrust:e} N"
+        );
+    }
+}
+
 #[test]
 fn a_pore_pressure_follows_the_reservoir_level_table_on_tri6_and_tet10() {
     for dim in [2, 3] {

@@ -19,6 +19,26 @@ pub struct FacetPoint<'a> {
     pub fields: &'a [FieldPoint],
 }
 
+/// A plane `normal . x = offset` across which a boundary term's f0 has a kink (water up to
+/// its level): the facets it crosses are integrated on each side of it, so that the rule stays
+/// as exact as on a smooth load ([`crate::fe::QuadratureRule::split`]; the cut is exact on lines,
+/// curved or not, and on flat triangles).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Kink {
+    /// The plane's normal (any length, not zero).
+    pub normal: [f64; 3],
+    /// `normal . x` on the plane (m times |normal|).
+    pub offset: f64,
+}
+
+impl Kink {
+    /// The signed distance of `x` (m) from the plane, times |normal|.
+    pub fn side(&self, x: &[f64; 3]) -> f64 {
+        let n = &self.normal;
+        n[0] * x[0] + n[1] * x[1] + n[2] * x[2] - self.offset
+    }
+}
+
 /// A boundary term contributing `int_Gamma v . f0` to the equation of one test field.
 pub trait BoundaryTerm {
     /// Index of the test field. Default 0.
@@ -27,6 +47,11 @@ pub trait BoundaryTerm {
     }
     /// Quadrature degree on facets of `kind`; a call uses the largest over its terms.
     fn quadrature_degree(&self, kind: CellKind) -> usize;
+    /// The plane across which f0 has a kink, if any. Default none. A call uses the first
+    /// its terms give.
+    fn kink(&self) -> Option<Kink> {
+        None
+    }
     /// Add f0 at point `p` of `facet`.
     fn residual(&self, facet: usize, p: &FacetPoint<'_>, f0: &mut Vector);
     /// True if f0 depends on the value of trial field `trial` (g0). Default false.
@@ -69,7 +94,7 @@ where
             }
         }
     };
-    let mut ev = FacetEval::new(*set, fields);
+    let mut ev = FacetEval::new(*set, fields, terms.iter().find_map(|t| t.kink()));
     element_loop(&mut ev, set.facets, state, &plan, at_point, |rows, _, v| {
         sink.add(rows, v)
     })
@@ -113,7 +138,7 @@ where
             }
         }
     };
-    let mut ev = FacetEval::new(*set, fields);
+    let mut ev = FacetEval::new(*set, fields, terms.iter().find_map(|t| t.kink()));
     element_loop(
         &mut ev,
         set.facets,

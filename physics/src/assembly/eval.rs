@@ -2,8 +2,12 @@
 //! cached per kind, DOF gathering and field values at quadrature points, for cells
 //! ([`CellEval`]) and facets ([`FacetEval`]). Buffers are reused from entity to entity.
 
-use super::{Basis, CellSet, DofValues, FacetPoint, FacetSet, Field, FieldPoint, Point, TimeLevel};
-use crate::fe::{CellKind, FacetTabulation, FeError, FieldTabulation, Tabulation};
+use super::{
+    Basis, CellSet, DofValues, FacetPoint, FacetSet, Field, FieldPoint, Kink, Point, TimeLevel,
+};
+use crate::fe::{
+    shape_values, CellKind, FacetTabulation, FeError, FieldTabulation, Tabulation, MAX_NODES,
+};
 
 /// What the element loop (see [`super::driver`]) needs of an evaluator.
 pub(crate) trait EntityEval {
@@ -240,25 +244,31 @@ impl EntityEval for CellEval<'_> {
 
 /// Evaluates field values (no gradients) on the facets of a [`FacetSet`], with the
 /// normals oriented by [`super::FacetTopology::inside_point`].
+/// Facets that `kink` crosses get a composite rule of their own.
 pub(crate) struct FacetEval<'a> {
     set: FacetSet<'a>,
     fields: &'a [Field<'a>],
     tabs: KindCache<FacetTabulation>,
     g: Gathered,
+    kink: Option<Kink>,
+    /// The tabulation of the facet last loaded if the kink crosses it.
+    cut: Option<FacetTabulation>,
 }
 
 impl<'a> FacetEval<'a> {
-    pub fn new(set: FacetSet<'a>, fields: &'a [Field<'a>]) -> Self {
+    pub fn new(set: FacetSet<'a>, fields: &'a [Field<'a>], kink: Option<Kink>) -> Self {
         FacetEval {
             set,
             fields,
             tabs: KindCache::new(),
             g: Gathered::new(fields, false),
+            kink,
+            cut: None,
         }
     }
 
     pub fn tab(&self) -> &FacetTabulation {
-        self.tabs.get()
+        self.cut.as_ref().unwrap_or_else(|| self.tabs.get())
     }
 
     /// Basis values of field `f` at point `q`.
@@ -298,6 +308,16 @@ impl EntityEval for FacetEval<'_> {
         let tab = self
             .tabs
             .select(kind, || FacetTabulation::new(kind, degree(kind)))?;
+        self.cut = self.kink.and_then(|k| {
+            let phi: Vec<f64> = nodes.iter().map(|&n| k.side(&self.set.coords[n])).collect();
+            let rule = tab.rule().split(&phi[..kind.n_vertices()], |xi| {
+                let mut n = [0.0; MAX_NODES];
+                shape_values(kind, xi, &mut n[..phi.len()]);
+                n.iter().zip(&phi).map(|(n, f)| n * f).sum()
+            })?;
+            Some(FacetTabulation::with_rule(kind, rule))
+        });
+        let tab = self.cut.as_mut().unwrap_or(tab);
         tab.reinit_gather(facet, nodes, self.set.coords)?;
         if let Some(inside) = topo.inside_point(facet) {
             tab.orient_outward(inside);
@@ -311,7 +331,7 @@ impl EntityEval for FacetEval<'_> {
     }
 
     fn eval_point(&mut self, q: usize) {
-        let tab = self.tabs.get();
+        let tab = self.cut.as_ref().unwrap_or_else(|| self.tabs.get());
         for (f, fp) in self.g.fp.iter_mut().enumerate() {
             let n = facet_values(tab, self.fields[f].basis, q);
             eval_field(fp, 0, n, &[], &self.g.vals[f]);

@@ -31,7 +31,7 @@ mod time;
 mod volume;
 
 pub use boundary::{
-    assemble_boundary_jacobian, assemble_boundary_residual, BoundaryTerm, FacetPoint,
+    assemble_boundary_jacobian, assemble_boundary_residual, BoundaryTerm, FacetPoint, Kink,
 };
 pub use interface::{
     assemble_interface_jacobian, assemble_interface_residual, visit_interface_points,

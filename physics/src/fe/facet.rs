@@ -34,7 +34,15 @@ impl FacetTabulation {
                 role: "a facet (line in 2D, triangle in 3D)",
             });
         }
-        let rule = QuadratureRule::for_kind(kind, degree);
+        Ok(FacetTabulation::with_rule(
+            kind,
+            QuadratureRule::for_kind(kind, degree),
+        ))
+    }
+
+    /// Tabulation of facet kind `kind` (a line or a triangle, checked by [`Self::new`]) with
+    /// the reference rule `rule`, e.g. a composite one ([`QuadratureRule::split`]).
+    pub fn with_rule(kind: CellKind, rule: QuadratureRule) -> FacetTabulation {
         let nn = kind.n_nodes();
         let nq = rule.len();
         let vk = kind.linear();
@@ -47,7 +55,7 @@ impl FacetTabulation {
             shape_gradients(kind, xi, &mut dn[q * nn..(q + 1) * nn]);
             shape_values(vk, xi, &mut vn[q * nv..(q + 1) * nv]);
         }
-        Ok(FacetTabulation {
+        FacetTabulation {
             kind,
             n,
             dn,
@@ -57,7 +65,7 @@ impl FacetTabulation {
             jxw: vec![0.0; nq],
             normal: vec![[0.0; 3]; nq],
             rule,
-        })
+        }
     }
 
     /// Spatial dimension of the problem the facet lives in (2 for lines, 3 for triangles).

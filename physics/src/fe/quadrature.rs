@@ -138,6 +138,108 @@ impl QuadratureRule {
         };
         b.finish(used, 1.0 / 6.0)
     }
+
+    /// This rule (on the reference line or triangle) mapped onto the sub-simplex of the
+    /// reference element with vertices `v` (2 for a line, 3 for a triangle), its weights
+    /// scaled by the piece's measure.
+    fn mapped(&self, v: &[[f64; 3]]) -> QuadratureRule {
+        let e = |k: usize| [0, 1, 2].map(|i| v[k][i] - v[0][i]);
+        let (jac, e1, e2) = match self.dim {
+            1 => (e(1)[0].abs(), e(1), [0.0; 3]),
+            _ => {
+                let (a, b) = (e(1), e(2));
+                ((a[0] * b[1] - a[1] * b[0]).abs(), a, b)
+            }
+        };
+        QuadratureRule {
+            dim: self.dim,
+            degree: self.degree,
+            points: self
+                .points
+                .iter()
+                .map(|p| [0, 1, 2].map(|i| v[0][i] + p[0] * e1[i] + p[1] * e2[i]))
+                .collect(),
+            weights: self.weights.iter().map(|w| w * jac).collect(),
+        }
+    }
+
+    /// A composite rule of the same degree on the reference line or triangle: this rule on
+    /// each side of the zero set of `phi`, a function of the reference point that is linear on
+    /// triangles and may be of any degree on lines (given through `vertices`, its values at the
+    /// vertices), so that an integrand with a kink along phi = 0 is integrated as exactly as a
+    /// smooth one. `None` if phi keeps its sign on the element (no split needed).
+    pub fn split(
+        &self,
+        vertices: &[f64],
+        phi: impl Fn(&[f64; 3]) -> f64,
+    ) -> Option<QuadratureRule> {
+        let (lo, hi) = vertices
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+        if !(lo < 0.0 && hi > 0.0) {
+            return None;
+        }
+        let pieces: Vec<Vec<[f64; 3]>> = match self.dim {
+            1 => {
+                // one sign change between the vertices: bisect phi along the line
+                let (mut a, mut b) = (0.0, 1.0);
+                let s0 = vertices[0] < 0.0;
+                for _ in 0..60 {
+                    let m = 0.5 * (a + b);
+                    if (phi(&[m, 0.0, 0.0]) < 0.0) == s0 {
+                        a = m;
+                    } else {
+                        b = m;
+                    }
+                }
+                let c = [0.5 * (a + b), 0.0, 0.0];
+                vec![vec![[0.0; 3], c], vec![c, [1.0, 0.0, 0.0]]]
+            }
+            2 => {
+                let tri = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+                let mut out = Vec::new();
+                for sign in [1.0, -1.0] {
+                    let side = clip(&tri, &vertices.iter().map(|x| sign * x).collect::<Vec<_>>());
+                    // a fan of triangles over the clipped polygon
+                    for k in 1..side.len().saturating_sub(1) {
+                        out.push(vec![side[0], side[k], side[k + 1]]);
+                    }
+                }
+                out
+            }
+            _ => return None,
+        };
+        let mut rule = QuadratureRule {
+            dim: self.dim,
+            degree: self.degree,
+            points: Vec::new(),
+            weights: Vec::new(),
+        };
+        for piece in pieces {
+            let m = self.mapped(&piece);
+            rule.points.extend(m.points);
+            rule.weights.extend(m.weights);
+        }
+        Some(rule)
+    }
+}
+
+/// The part of the polygon `poly` where the linear function with values `f` at its corners is
+/// non-negative (Sutherland-Hodgman against one half-plane).
+fn clip(poly: &[[f64; 3]], f: &[f64]) -> Vec<[f64; 3]> {
+    let mut out = Vec::new();
+    for k in 0..poly.len() {
+        let j = (k + 1) % poly.len();
+        let (a, b, fa, fb) = (poly[k], poly[j], f[k], f[j]);
+        if fa >= 0.0 {
+            out.push(a);
+        }
+        if (fa < 0.0) != (fb < 0.0) && fa != fb {
+            let t = fa / (fa - fb);
+            out.push([0, 1, 2].map(|i| a[i] + t * (b[i] - a[i])));
+        }
+    }
+    out
 }
 
 /// Builds symmetric simplex rules from barycentric orbits.
@@ -316,6 +418,90 @@ mod tests {
                         rule.len()
                     );
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn split_rules_integrate_kinks_exactly() {
+        // Requirement (a load with a kink, such as water up to a level): the composite rule
+        // integrates max(phi, 0) p exactly for polynomials p of the rule's degree less one.
+        // Line: phi = xi - c (quadratic phi through a curved facet: the same root).
+        let c: f64 = 0.3;
+        let rule = QuadratureRule::line(4);
+        assert!(rule.split(&[1.0, 2.0], |x| x[0] + 1.0).is_none());
+        let split = rule.split(&[-c, 1.0 - c], |x| x[0] - c).unwrap();
+        for i in 0..=3 {
+            let q: f64 = split
+                .points
+                .iter()
+                .zip(&split.weights)
+                .map(|(p, w)| w * (p[0] - c).max(0.0) * p[0].powi(i))
+                .sum();
+            // int_c^1 (x - c) x^i dx
+            let i = i as f64;
+            let ex = (1.0 - c.powf(i + 2.0)) / (i + 2.0) - c * (1.0 - c.powf(i + 1.0)) / (i + 1.0);
+            assert!((q - ex).abs() < 1e-14, "x^{i}: {q} against {ex}");
+        }
+        // The plain rule misses it by far more than round-off: the test can fail.
+        let plain: f64 = rule
+            .points
+            .iter()
+            .zip(&rule.weights)
+            .map(|(p, w)| w * (p[0] - c).max(0.0))
+            .sum();
+        assert!((plain - (1.0 - c).powi(2) / 2.0).abs() > 1e-4);
+
+        // Triangle: the line phi = a xi + b eta + d cutting off one corner, two corners, or
+        // through a vertex; against a fine subdivision of the reference triangle (2e-6: its own
+        // error on the kink, O(h^2) with 200 divisions).
+        let rule = QuadratureRule::triangle(4);
+        let fine = |f: &dyn Fn(f64, f64) -> f64| {
+            let n = 200;
+            let h = 1.0 / n as f64;
+            let base = QuadratureRule::triangle(2);
+            let mut s = 0.0;
+            for i in 0..n {
+                for j in 0..n - i {
+                    let (x, y) = (i as f64 * h, j as f64 * h);
+                    let mut tris = vec![[[x, y, 0.0], [x + h, y, 0.0], [x, y + h, 0.0]]];
+                    if i + j + 1 < n {
+                        tris.push([[x + h, y, 0.0], [x + h, y + h, 0.0], [x, y + h, 0.0]]);
+                    }
+                    for t in tris {
+                        let m = base.mapped(&t);
+                        for (p, w) in m.points.iter().zip(&m.weights) {
+                            s += w * f(p[0], p[1]);
+                        }
+                    }
+                }
+            }
+            s
+        };
+        for (a, b, d) in [
+            (1.0, 0.7, -0.4),
+            (-1.0, 0.2, 0.6),
+            (1.0, -1.0, 0.0),
+            (0.3, 1.0, -0.5),
+        ] {
+            let phi = |x: f64, y: f64| a * x + b * y + d;
+            let vertices = [phi(0.0, 0.0), phi(1.0, 0.0), phi(0.0, 1.0)];
+            let split = rule.split(&vertices, |x| phi(x[0], x[1])).unwrap();
+            let area: f64 = split.weights.iter().sum();
+            assert!((area - 0.5).abs() < 1e-14);
+            for (i, j) in [(0, 0), (1, 0), (0, 1), (1, 2)] {
+                let f = |x: f64, y: f64| phi(x, y).max(0.0) * x.powi(i) * y.powi(j);
+                let q: f64 = split
+                    .points
+                    .iter()
+                    .zip(&split.weights)
+                    .map(|(p, w)| w * f(p[0], p[1]))
+                    .sum();
+                let ex = fine(&f);
+                assert!(
+                    (q - ex).abs() < 2e-6,
+                    "({a}, {b}, {d}) x^{i} y^{j}: {q} against {ex}"
+                );
             }
         }
     }
