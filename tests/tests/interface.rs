@@ -98,12 +98,13 @@ dt = "1 s"
 preset = "direct"
 
 [[probe]]
-name = "top_fy"
+name = "pull"
 field = "reaction_y"
 group = "top"
 "#;
 
-/// The pull (N/m) over time (s) of the block, its joint as `CASE` has it with `edits`.
+/// The pull (N/m) over time (s) of the block (the top's reaction), its joint as `CASE` has it
+/// with `edits`.
 fn pulled(edits: &[(&str, &str)]) -> (Vec<f64>, Vec<f64>) {
     let tmp = tempfile::TempDir::new().unwrap();
     let (t, pull, _) = pulled_in(&tmp, edits);
@@ -123,7 +124,7 @@ fn pulled_in(
     let out = run_written_case(tmp.path(), ("block.geo", GEO), &case, 2, "out", 600);
     let h = History::read(&out);
     // the force pulling the top: the reaction of its constraint on the body
-    (h.column("time"), h.column("top_fy"), out)
+    (h.column("time"), h.column("pull"), out)
 }
 
 /// Requirement (plots): every fracture case's view.py (cases/<case>/view.py, each the shared
@@ -224,5 +225,71 @@ fn a_joint_pulled_open_in_mode_i_has_its_own_strength_and_dissipates_its_fractur
     assert!(
         most < 1e-3 * sigma_t * width,
         "an open joint pulled with {most:e} N/m"
+    );
+}
+
+/// Requirement (interface groups, a mode II fracture energy of its own): the intact joint,
+/// G_II = 3 G_f = 450 J/m^2 and no friction, sheared instead of pulled: the top slides by 1 mm
+/// in 50 steps, held at uy = 0 like the bottom (which is held in x too), so the joint slips in
+/// (nearly) pure mode II, its critical slip 3 d_c / beta = 0.69 mm.
+/// - The peak shear force is at most the joint's shear strength beta sigma_t times the width
+///   (1 % over for the softening step) and within 10 % of it: the shear stress is not uniform
+///   along the joint, whose ends are free edges, so the middle softens before the ends reach the
+///   strength (measured 5.8 % below).
+/// - Once the joint has separated, the work of the shear force over the slide is G_II times the
+///   area within 2 % (the trapezoid rule over the steps, as for the pull; measured 1.3 %), and
+///   the dissipated energy is the law's mode II separation work, G_II less the stiff first
+///   branch's corner (3 sigma_t d0 / 2), times the area, within 1e-3 (the mixity is 1 but for
+///   round-off where the lips stay closed).
+#[test]
+fn a_joint_sheared_in_mode_ii_dissipates_its_own_mode_ii_energy() {
+    let (sigma_t, g_ii, width) = (1.3e6, 450.0, 1.0);
+    let edits = [
+        ("nucleation = [\"joint\"]\n", ""),
+        ("state = \"weak\"", "state = \"intact\""),
+        (
+            "fracture_energy = \"150 J/m^2\"\n",
+            "fracture_energy = \"150 J/m^2\"\nshear_fracture_energy = \"450 J/m^2\"\nfriction = 0.0\n",
+        ),
+        (
+            "group = \"bottom\"\ntype = \"displacement\"\nuy = 0.0",
+            "group = \"bottom\"\ntype = \"displacement\"\nux = 0.0\nuy = 0.0",
+        ),
+        ("uy = \"0.5 mm\"", "ux = \"1 mm\"\nuy = 0.0"),
+        ("field = \"reaction_y\"", "field = \"reaction_x\""),
+    ];
+    let tmp = tempfile::TempDir::new().unwrap();
+    let (t, shear, out) = pulled_in(&tmp, &edits);
+    let u: Vec<f64> = t.iter().map(|t| 1e-3 * (t / 50.0).min(1.0)).collect();
+    let peak = shear.iter().cloned().fold(f64::MIN, f64::max);
+    let mut work = 0.5 * shear[0] * u[0];
+    for k in 1..t.len() {
+        work += 0.5 * (shear[k] + shear[k - 1]) * (u[k] - u[k - 1]);
+    }
+    let dissipated = *History::read(&out)
+        .column("dissipated_energy")
+        .last()
+        .unwrap();
+    eprintln!("sheared: peak {peak:.4e} N/m, work {work:.3} J/m, dissipated {dissipated:.6} J/m");
+    assert!(
+        peak < 1.01 * sigma_t * width && peak > 0.9 * sigma_t * width,
+        "peak shear {peak:e} N/m, the joint's shear strength x width {:e} N/m",
+        sigma_t * width
+    );
+    let last = *shear.last().unwrap();
+    assert!(
+        last.abs() < 1e-3 * sigma_t * width,
+        "the joint has not separated: shear force {last:e} N/m at the end"
+    );
+    assert!(
+        (work - g_ii * width).abs() < 0.02 * g_ii * width,
+        "work of the shear force {work:.2} J/m, G_II x area {:.2} J/m",
+        g_ii * width
+    );
+    let d0 = 2.0 * 150.0 / sigma_t * 1e-3;
+    let separation = (g_ii - 3.0 * sigma_t * d0 / 2.0) * width;
+    assert!(
+        (dissipated - separation).abs() < 1e-3 * separation,
+        "dissipated {dissipated} J/m, mode II separation work {separation} J/m"
     );
 }

@@ -21,6 +21,8 @@ pub(super) struct RawFracture {
     tensile_strength: Spanned<Quantity>,
     /// G_f, J/m^2, > 0.
     fracture_energy: Spanned<Quantity>,
+    /// G_II, J/m^2, > 0 (default G_f).
+    shear_fracture_energy: Option<Spanned<Quantity>>,
     /// beta, >= 0 (default 1).
     mixed_mode_weight: Option<Spanned<Quantity>>,
     /// Normal penalty of closed lips, Pa/m, > 0 (default: 100 E / h, see [`Fracture`]).
@@ -57,8 +59,10 @@ pub struct Fracture {
     pub nucleation: Vec<(String, Loc)>,
     /// Tensile strength sigma_t, Pa.
     pub tensile_strength: f64,
-    /// Fracture energy G_f, J/m^2.
+    /// Fracture energy G_f, J/m^2 (mode I).
     pub fracture_energy: f64,
+    /// Mode II fracture energy G_II, J/m^2; `None`: G_f (the plain Camacho-Ortiz law).
+    pub shear_fracture_energy: Option<f64>,
     /// Mixed-mode weight beta (-).
     pub mixed_mode_weight: f64,
     /// Normal contact penalty, Pa/m; `None`: 100 E / h with the material's Young's modulus E and
@@ -141,6 +145,17 @@ impl Doc<'_> {
                 units::FRACTURE_ENERGY,
                 "[fracture] fracture_energy",
             )?,
+            shear_fracture_energy: f
+                .shear_fracture_energy
+                .as_ref()
+                .map(|q| {
+                    self.positive(
+                        q,
+                        units::FRACTURE_ENERGY,
+                        "[fracture] shear_fracture_energy",
+                    )
+                })
+                .transpose()?,
             mixed_mode_weight: at_least(
                 &f.mixed_mode_weight,
                 units::DIMENSIONLESS,

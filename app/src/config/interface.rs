@@ -20,6 +20,8 @@ pub(super) struct RawInterface {
     tensile_strength: Option<Spanned<Quantity>>,
     /// G_f, J/m^2, > 0 (default [fracture]'s).
     fracture_energy: Option<Spanned<Quantity>>,
+    /// G_II, J/m^2, > 0 (default [fracture]'s if it gives one, else this table's G_f).
+    shear_fracture_energy: Option<Spanned<Quantity>>,
     /// beta, >= 0 (default [fracture]'s).
     mixed_mode_weight: Option<Spanned<Quantity>>,
     /// Coulomb friction coefficient of the closed state, >= 0 (default [fracture]'s).
@@ -64,9 +66,10 @@ pub struct Interface {
 pub struct CohesiveProperties {
     /// Tensile strength sigma_t, Pa: the cohesive peak and the criterion's threshold.
     pub tensile_strength: f64,
-    /// Fracture energy G_f, J/m^2 (mode I; with the Camacho-Ortiz effective opening the pure
-    /// mode II energy is the same, beta setting the shear strength beta sigma_t).
+    /// Fracture energy G_f, J/m^2 (mode I).
     pub fracture_energy: f64,
+    /// Mode II fracture energy G_II, J/m^2 (the shear strength is beta sigma_t); `None`: G_f.
+    pub shear_fracture_energy: Option<f64>,
     /// Mixed-mode weight beta (-).
     pub mixed_mode_weight: f64,
     /// Coulomb friction coefficient of closed lips (-).
@@ -85,6 +88,7 @@ impl CohesiveProperties {
         CohesiveProperties {
             tensile_strength: f.tensile_strength,
             fracture_energy: f.fracture_energy,
+            shear_fracture_energy: f.shear_fracture_energy,
             mixed_mode_weight: f.mixed_mode_weight,
             friction: f.friction,
             cohesion: 0.0,
@@ -180,6 +184,14 @@ impl Doc<'_> {
                         f.fracture_energy,
                         true,
                     )?,
+                    shear_fracture_energy: match &i.shear_fracture_energy {
+                        Some(q) => Some(self.positive(
+                            q,
+                            units::FRACTURE_ENERGY,
+                            "[[interface]] shear_fracture_energy",
+                        )?),
+                        None => f.shear_fracture_energy,
+                    },
                     mixed_mode_weight: or(
                         &i.mixed_mode_weight,
                         ("mixed_mode_weight", units::DIMENSIONLESS),

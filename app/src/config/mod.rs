@@ -123,7 +123,9 @@
 //!                            # normal effective stress across a facet reaches sigma_t (default none)
 //! tensile_strength = "2 MPa" # sigma_t, Pa, > 0: the Rankine criterion and the cohesive peak
 //! fracture_energy = "10 J/m^2"  # G_f, J/m^2, > 0: critical opening d_c = 2 G_f / sigma_t
-//! mixed_mode_weight = 1.0    # beta, >= 0 (default 1)
+//! shear_fracture_energy = "50 J/m^2"  # G_II, J/m^2, > 0 (default G_f): the work of a separation
+//!                            # in pure shear; G_f + (G_II - G_f) m at the mixity m = beta^2 s^2/d^2
+//! mixed_mode_weight = 1.0    # beta, >= 0 (default 1): shear strength beta sigma_t
 //! contact_stiffness = "1e14 Pa/m"  # closed lips, Pa/m, > 0 (default 100 E / h_min)
 //! friction = 0.6             # Coulomb coefficient of closed lips, >= 0 (default 0.6)
 //! lip_pressure = "1 MPa"     # model elasticity: a uniform pressure on the lips, Pa
@@ -147,8 +149,9 @@
 //!                            # when the growth criterion reaches its strength (a weak plane)
 //! tensile_strength = "1.3 MPa"  # sigma_t on these facets, Pa (default [fracture]'s): the
 //!                            # criterion's threshold and the cohesive peak
-//! fracture_energy = "150 J/m^2"  # G_f, J/m^2 (default [fracture]'s); with the Camacho-Ortiz
-//!                            # effective opening the pure mode II energy is the same G_f
+//! fracture_energy = "150 J/m^2"  # G_f, J/m^2 (default [fracture]'s)
+//! shear_fracture_energy = "1500 J/m^2"  # G_II, J/m^2 (default [fracture]'s if given, else this
+//!                            # table's G_f)
 //! mixed_mode_weight = 1.0    # beta (default [fracture]'s): shear strength beta sigma_t
 //! friction = 0.6             # Coulomb coefficient of the closed state (default [fracture]'s)
 //! cohesion = "0.5 MPa"       # cohesion of the closed state, Pa, >= 0 (default 0), lost with damage

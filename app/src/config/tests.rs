@@ -2012,7 +2012,7 @@ fn interface_tables() {
     let text = biot_fracture(
         "friction = 0.5\nviscous_regularization = \"30 s\"\n\n[[interface]]\ngroup = \"joint\"\n\
          tensile_strength = \"1.3 MPa\"\nfracture_energy = \"150 J/m^2\"\ncohesion = \"0.2 MPa\"\n\
-         viscous_regularization = \"1 min\"\n\n\
+         viscous_regularization = \"1 min\"\nshear_fracture_energy = \"600 J/m^2\"\n\n\
          [[interface]]\ngroup = \"fault\"\nstate = \"open\"\nresidual_aperture = \"1e-5 m\"\n",
     );
     let case = load(&text).unwrap_or_else(|e| panic!("{e}"));
@@ -2051,6 +2051,43 @@ fn interface_tables() {
         (0.0, Some(1e-5))
     );
     assert_eq!(fault.law.viscous_regularization, 30.0);
+    // G_II: the joint's own; the fault's none (G_f) as [fracture] gives none, else [fracture]'s
+    assert_eq!(joint.law.shear_fracture_energy, Some(600.0));
+    assert_eq!(fault.law.shear_fracture_energy, None);
+    assert_eq!(case.fracture.as_ref().unwrap().shear_fracture_energy, None);
+    let given = text.replace(
+        "friction = 0.5\n",
+        "friction = 0.5\nshear_fracture_energy = \"40 J/m^2\"\n",
+    );
+    let with_ii = load(&given).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        with_ii.fracture.as_ref().unwrap().shear_fracture_energy,
+        Some(40.0)
+    );
+    assert_eq!(with_ii.interfaces[0].law.shear_fracture_energy, Some(600.0));
+    assert_eq!(with_ii.interfaces[1].law.shear_fracture_energy, Some(40.0));
+    for (from, to, key) in [
+        (
+            "\"40 J/m^2\"",
+            "\"-40 J/m^2\"",
+            "[fracture] shear_fracture_energy",
+        ),
+        (
+            "\"600 J/m^2\"",
+            "\"0 J/m^2\"",
+            "[[interface]] shear_fracture_energy",
+        ),
+        (
+            "\"600 J/m^2\"",
+            "\"600 MPa\"",
+            "[[interface]] shear_fracture_energy",
+        ),
+    ] {
+        let bad = given.replace(from, to);
+        let e = load(&bad).unwrap_err();
+        assert!(e.to_string().contains(key), "{e}");
+        assert_eq!(e.line, Some(line_of(&bad, to)), "{e}");
+    }
 
     let groups = |joint_dim: usize| -> Vec<(String, usize)> {
         [

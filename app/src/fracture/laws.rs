@@ -33,8 +33,12 @@ pub trait Law {
 /// The checkpoint names of the plastic slip's components (a 2D checkpoint has the first).
 const SLIP_PLASTIC: [&str; 2] = ["slip_plastic", "slip_plastic_2"];
 
-/// The linear-softening Camacho-Ortiz law: the largest effective opening d_max (m) and the
-/// plastic slip of the frictional contact (m).
+/// The checkpoint name of the part of d_max grown in shear (a law with G_II != G_f has it).
+const D_MAX_SHEAR: &str = "d_max_shear";
+
+/// The linear-softening Camacho-Ortiz law: the largest effective opening d_max (m), the
+/// plastic slip of the frictional contact (m) and, with a mode II energy of its own, the part of
+/// d_max grown in shear (m).
 impl Law for CohesiveLaw {
     fn fresh(&self) -> CohesiveHistory {
         self.fresh_history()
@@ -43,6 +47,7 @@ impl Law for CohesiveLaw {
         CohesiveHistory {
             d_max: self.critical_opening(),
             slip_plastic: [0.0; 2],
+            d_max_shear: 0.0,
         }
     }
     fn is_separated(&self, h: &CohesiveHistory) -> bool {
@@ -56,11 +61,17 @@ impl Law for CohesiveLaw {
         for (i, name) in SLIP_PLASTIC.iter().enumerate().take(slips) {
             arrays.push((name, history.iter().map(|h| h.slip_plastic[i]).collect()));
         }
+        if self.has_shear_energy() {
+            arrays.push((D_MAX_SHEAR, history.iter().map(|h| h.d_max_shear).collect()));
+        }
         arrays
     }
     fn saved_names(&self, slips: usize) -> Vec<&'static str> {
         let mut names = vec!["d_max"];
         names.extend(&SLIP_PLASTIC[..slips]);
+        if self.has_shear_energy() {
+            names.push(D_MAX_SHEAR);
+        }
         names
     }
     fn load(&self, arrays: &[Vec<f64>], slips: usize) -> Vec<CohesiveHistory> {
@@ -70,6 +81,7 @@ impl Law for CohesiveLaw {
                 slip_plastic: std::array::from_fn(
                     |i| if i < slips { arrays[1 + i][k] } else { 0.0 },
                 ),
+                d_max_shear: arrays.get(1 + slips).map_or(0.0, |a| a[k]),
             })
             .collect()
     }
@@ -191,14 +203,21 @@ mod tests {
 
     /// Requirement (restart): a checkpoint keeps every plastic slip component of the crack's
     /// dimension bit for bit, and a 2D checkpoint has the arrays it always had (d_max and
-    /// slip_plastic), so that older checkpoints restart.
+    /// slip_plastic), so that older checkpoints restart; a law with a mode II energy of its own
+    /// also keeps the part of d_max grown in shear.
     #[test]
     fn the_history_round_trips_through_the_checkpoint_arrays_in_2d_and_3d() {
         let law = super::super::test_law(1e13, 0.6);
+        let shear = CohesiveLaw::new(porofrac_physics::materials::CohesiveParameters {
+            shear_fracture_energy: 300.0,
+            ..*law.parameters()
+        })
+        .unwrap();
         let history = [
             CohesiveHistory {
                 d_max: 3e-5,
                 slip_plastic: [1e-7, -2e-7],
+                d_max_shear: 1e-5,
             },
             law.separated(),
         ];
@@ -207,15 +226,23 @@ mod tests {
             law.saved_names(2),
             ["d_max", "slip_plastic", "slip_plastic_2"]
         );
-        for slips in [1, 2] {
-            let saved = law.save(&history, slips);
-            let names: Vec<_> = saved.iter().map(|(n, _)| *n).collect();
-            assert_eq!(names, law.saved_names(slips));
-            let arrays: Vec<Vec<f64>> = saved.into_iter().map(|(_, a)| a).collect();
-            let back = law.load(&arrays, slips);
-            for (b, h) in back.iter().zip(&history) {
-                assert_eq!(b.d_max, h.d_max);
-                assert_eq!(b.slip_plastic[..slips], h.slip_plastic[..slips]);
+        assert_eq!(
+            shear.saved_names(1),
+            ["d_max", "slip_plastic", "d_max_shear"]
+        );
+        for (law, with_shear) in [(&law, false), (&shear, true)] {
+            for slips in [1, 2] {
+                let saved = law.save(&history, slips);
+                let names: Vec<_> = saved.iter().map(|(n, _)| *n).collect();
+                assert_eq!(names, law.saved_names(slips));
+                let arrays: Vec<Vec<f64>> = saved.into_iter().map(|(_, a)| a).collect();
+                let back = law.load(&arrays, slips);
+                for (b, h) in back.iter().zip(&history) {
+                    assert_eq!(b.d_max, h.d_max);
+                    assert_eq!(b.slip_plastic[..slips], h.slip_plastic[..slips]);
+                    let shear = if with_shear { h.d_max_shear } else { 0.0 };
+                    assert_eq!(b.d_max_shear, shear);
+                }
             }
         }
     }

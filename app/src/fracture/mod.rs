@@ -29,6 +29,7 @@ pub(crate) fn test_law(k_n: f64, friction: f64) -> porofrac_physics::materials::
     CohesiveLaw::new(CohesiveParameters {
         tensile_strength: 1e6,
         fracture_energy: 100.0,
+        shear_fracture_energy: 100.0,
         mixed_mode_weight: 1.0,
         initial_opening: None,
         normal_penalty: k_n,

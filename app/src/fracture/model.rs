@@ -62,6 +62,7 @@ pub fn cohesive_law(
     CohesiveLaw::new(CohesiveParameters {
         tensile_strength: law.tensile_strength,
         fracture_energy: law.fracture_energy,
+        shear_fracture_energy: law.shear_fracture_energy.unwrap_or(law.fracture_energy),
         mixed_mode_weight: law.mixed_mode_weight,
         initial_opening: None,
         normal_penalty,

@@ -22,22 +22,28 @@
 //!
 //! # Branches
 //!
-//! With sigma_t, G_f, beta, d_c = 2 G_f / sigma_t, d0, k_n, k_s, mu_f, c_f of
+//! With sigma_t, G_f, G_II, beta, d_c = 2 G_f / sigma_t, d0, k_n, k_s, mu_f, c_f of
 //! [`CohesiveLaw`], the envelope T(d) = sigma_t (1 - d/d_c) (0 for d >= d_c) and
 //! d_max from the history:
 //!
-//! - Open lips (w >= 0), effective opening d = sqrt(beta^2 |s|^2 + w^2):
-//!   - [`CohesiveBranch::Separated`]: d_max >= d_c, or d >= d_c: t = 0, tangent 0.
-//!   - [`CohesiveBranch::Loading`]: d_max <= d < d_c: t = (T(d)/d) [w, beta^2 s], with
-//!     the exact tangent (T/d) diag(1, beta^2, beta^2) - (sigma_t/d) g g^T,
-//!     g = [w, beta^2 s]/d.
-//!   - [`CohesiveBranch::Unloading`] (d < d_max, damaged) and [`CohesiveBranch::Initial`]
-//!     (d < d_max = d0, intact: the stiff first-loading branch that regularises the
-//!     extrinsic law): the secant to the origin with the damage frozen,
-//!     t = k [w, beta^2 s], tangent k diag(1, beta^2, beta^2), k = T(d_max)/d_max. There is no
-//!     division by d, so delta = 0 is regular (t = 0, secant tangent).
+//! - Open lips (w >= 0), effective opening d = sqrt(beta^2 |s|^2 + w^2), mixity
+//!   m = beta^2 |s|^2 / d^2 (0 at delta = 0), and the opening that counts on the mode I
+//!   envelope, d' = gamma(m) d with gamma = G_f / (G_f + (G_II - G_f) m)
+//!   ([`CohesiveLaw::mode_factor`]; gamma = 1 when G_II = G_f): a separation at a fixed m ends
+//!   at d = d_c / gamma and works G_f / gamma.
+//!   - [`CohesiveBranch::Separated`]: d_max >= d_c, or d' >= d_c: t = 0, tangent 0.
+//!   - [`CohesiveBranch::Loading`]: d_max <= d' < d_c: t = (T(d')/d) [w, beta^2 s], with
+//!     the exact tangent (T(d')/d) diag(1, beta^2, beta^2) + g0 (d(T(d')/d)/d delta)^T,
+//!     g0 = [w, beta^2 s]: symmetric when G_II = G_f, not otherwise.
+//!   - [`CohesiveBranch::Unloading`] (d' < d_max, damaged) and [`CohesiveBranch::Initial`]
+//!     (d' < d_max = d0, intact: the stiff first-loading branch that regularises the
+//!     extrinsic law): the secant to the origin in d' with the damage frozen,
+//!     t = k gamma [w, beta^2 s], k = T(d_max)/d_max, with the tangent
+//!     k gamma diag(1, beta^2, beta^2) plus k g0 (d gamma/d delta)^T. Bounded as delta -> 0,
+//!     and delta = 0 is regular (t = 0, the mode I secant).
 //!
-//!   The updated history has d_max = max(d_max, d). The plastic slip (a vector in the
+//!   The updated history has d_max = max(d_max, d') and d_max_shear grown by m times the
+//!   growth of min(d_max, d_c) (for [`CohesiveLaw::dissipated`]). The plastic slip (a vector in the
 //!   crack plane) is RESET to the current slip s while the lips are open: separated lips
 //!   carry no stick-spring memory, so when they touch again they stick where they touch
 //!   (keeping the old value would load the stick spring with all the slip made while open
@@ -87,6 +93,10 @@ pub struct CohesiveHistory {
     /// Plastic slip s_p (m): the slip (along t1, t2) at which the contact stick spring is
     /// unstressed.
     pub slip_plastic: [f64; 2],
+    /// The part of d_max (up to d_c) grown in shear, the integral of the mixity m over
+    /// d d_max (m): what the dissipated energy needs when G_II differs from G_f (0 otherwise
+    /// unused).
+    pub d_max_shear: f64,
 }
 
 /// Which branch of the law [`response`] used.
@@ -130,9 +140,15 @@ pub fn response(law: &CohesiveLaw, delta: [f64; 3], history: &CohesiveHistory) -
     // A history below d0 (or NaN) is read as intact.
     let d_max = history.d_max.max(law.initial_opening());
     if w < 0.0 {
-        contact(law, w, s, d_max, history.slip_plastic)
+        contact(
+            law,
+            w,
+            s,
+            (d_max, history.d_max_shear),
+            history.slip_plastic,
+        )
     } else {
-        open(law, w, s, d_max)
+        open(law, w, s, (d_max, history.d_max_shear))
     }
 }
 
@@ -141,16 +157,36 @@ fn norm(s: [f64; 2]) -> f64 {
     s[0].hypot(s[1])
 }
 
-/// Open lips (w >= 0).
-fn open(law: &CohesiveLaw, w: f64, s: [f64; 2], d_max: f64) -> CohesiveResponse {
+/// Open lips (w >= 0), from the history's (d_max, d_max_shear).
+fn open(
+    law: &CohesiveLaw,
+    w: f64,
+    s: [f64; 2],
+    (d_max, d_max_shear): (f64, f64),
+) -> CohesiveResponse {
     let beta = law.mixed_mode_weight();
     let beta2 = beta * beta;
     let (sigma_t, d_c) = (law.tensile_strength(), law.critical_opening());
     // hypot: no overflow for large finite jumps.
     let d = (beta * norm(s)).hypot(w);
+    let g0 = [w, beta2 * s[0], beta2 * s[1]];
+    // the mixity m and d gamma / d delta = gamma'(m) dm/d delta, with
+    // dm/d delta = 2 (beta^2 [0, s] - m g0) / d^2 (0 at delta = 0)
+    let (m, dgamma) = if d > 0.0 {
+        let m = (beta * norm(s) / d).powi(2);
+        let (_, dg) = law.mode_factor(m);
+        let dm = [0, 1, 2].map(|i| 2.0 * ((if i > 0 { g0[i] } else { 0.0 }) - m * g0[i]) / (d * d));
+        (m, dm.map(|x| dg * x))
+    } else {
+        (0.0, [0.0; 3])
+    };
+    let (gamma, _) = law.mode_factor(m);
+    let dh = gamma * d;
+    let grown = dh.min(d_c) - d_max.min(d_c);
     let history = CohesiveHistory {
-        d_max: d_max.max(d),
+        d_max: d_max.max(dh),
         slip_plastic: s,
+        d_max_shear: d_max_shear + m * grown.max(0.0),
     };
     let damage = law.damage(&history);
     let done = |traction, tangent, branch| CohesiveResponse {
@@ -160,24 +196,28 @@ fn open(law: &CohesiveLaw, w: f64, s: [f64; 2], d_max: f64) -> CohesiveResponse 
         damage,
         branch,
     };
-    if d_max >= d_c || d >= d_c {
-        done([0.0; 3], [[0.0; 3]; 3], CohesiveBranch::Separated)
-    } else if d >= d_max {
-        // d >= d_max >= d0 > 0.
-        let f = sigma_t * (1.0 / d - 1.0 / d_c);
-        let g = [w / d, beta2 * s[0] / d, beta2 * s[1] / d];
-        let c = sigma_t / d;
+    // t = f g0 and its tangent f diag(1, beta^2, beta^2) + g0 df^T with
+    // df = -c g0 + e: the part in c computed once per pair, exactly symmetric
+    let secant = |f: f64, c: f64, e: [f64; 3]| {
         let diagonal = [f, f * beta2, f * beta2];
         let mut tangent = [[0.0; 3]; 3];
         for i in 0..3 {
-            tangent[i][i] = diagonal[i] - c * g[i] * g[i];
-            for j in 0..i {
-                // Computed once: the tangent is exactly symmetric.
-                tangent[i][j] = -c * g[j] * g[i];
-                tangent[j][i] = tangent[i][j];
+            for j in 0..=i {
+                let sym = -c * g0[i] * g0[j];
+                tangent[i][j] = sym + g0[i] * e[j];
+                tangent[j][i] = sym + g0[j] * e[i];
             }
+            tangent[i][i] += diagonal[i];
         }
-        let traction = [f * w, f * beta2 * s[0], f * beta2 * s[1]];
+        (g0.map(|g| f * g), tangent)
+    };
+    if d_max >= d_c || dh >= d_c {
+        done([0.0; 3], [[0.0; 3]; 3], CohesiveBranch::Separated)
+    } else if dh >= d_max {
+        // d' >= d_max >= d0 > 0: f = T(gamma d)/d = sigma_t (1/d - gamma/d_c)
+        let f = sigma_t * (1.0 / d - gamma / d_c);
+        let c = sigma_t / (d * d * d);
+        let (traction, tangent) = secant(f, c, dgamma.map(|x| -sigma_t * x / d_c));
         done(traction, tangent, CohesiveBranch::Loading)
     } else {
         let k = law.envelope(d_max) / d_max;
@@ -186,9 +226,8 @@ fn open(law: &CohesiveLaw, w: f64, s: [f64; 2], d_max: f64) -> CohesiveResponse 
         } else {
             CohesiveBranch::Initial
         };
-        let ks = k * beta2;
-        let tangent = [[k, 0.0, 0.0], [0.0, ks, 0.0], [0.0, 0.0, ks]];
-        done([k * w, ks * s[0], ks * s[1]], tangent, branch)
+        let (traction, tangent) = secant(k * gamma, 0.0, dgamma.map(|x| k * x));
+        done(traction, tangent, branch)
     }
 }
 
@@ -197,7 +236,7 @@ fn contact(
     law: &CohesiveLaw,
     w: f64,
     s: [f64; 2],
-    d_max: f64,
+    d_max: (f64, f64),
     slip_plastic: [f64; 2],
 ) -> CohesiveResponse {
     let (k_n, k_s, mu_f) = (law.normal_penalty(), law.shear_penalty(), law.friction());
@@ -205,8 +244,8 @@ fn contact(
     // history are continuous through closure. It is 0 once the bond is separated.
     let bond = open(law, 0.0, s, d_max);
     let mut history = CohesiveHistory {
-        d_max: bond.history.d_max,
         slip_plastic,
+        ..bond.history
     };
     let damage = law.damage(&history);
     let t_n = k_n * w;
@@ -263,6 +302,7 @@ mod tests {
         CohesiveParameters {
             tensile_strength: 1e6,
             fracture_energy: 100.0,
+            shear_fracture_energy: 100.0,
             mixed_mode_weight: 0.8,
             initial_opening: None,
             normal_penalty: 5e12,
@@ -280,6 +320,7 @@ mod tests {
         CohesiveHistory {
             d_max,
             slip_plastic: [slip_plastic, 0.0],
+            d_max_shear: 0.0,
         }
     }
 
@@ -441,6 +482,138 @@ mod tests {
             let r = resp(&law, delta, &h1);
             assert_eq!(r.history, hist(1e-4, delta[1]));
             assert!(r.tangent[0][0] > 0.0 && r.tangent[1][1] > 0.0 && r.tangent[0][1] == 0.0);
+        }
+    }
+
+    /// The work of the traction along the jumps `path` (m), the history moved on at each
+    /// jump as an accepted state would (trapezoids), and the history at the end.
+    fn work_along(
+        law: &CohesiveLaw,
+        path: &[[f64; 3]],
+        mut h: CohesiveHistory,
+    ) -> (f64, CohesiveHistory) {
+        let mut work = 0.0;
+        let mut last = response(law, path[0], &h);
+        for pair in path.windows(2) {
+            let r = response(law, pair[1], &h);
+            for i in 0..3 {
+                work += 0.5 * (last.traction[i] + r.traction[i]) * (pair[1][i] - pair[0][i]);
+            }
+            h = r.history;
+            last = r;
+        }
+        (work, h)
+    }
+
+    /// `n` equal steps from `a` to `b` (m), both included.
+    fn segment(a: [f64; 3], b: [f64; 3], n: usize) -> Vec<[f64; 3]> {
+        (0..=n)
+            .map(|k| {
+                let t = k as f64 / n as f64;
+                [0, 1, 2].map(|i| a[i] + t * (b[i] - a[i]))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_mode_ii_energy_of_its_own_sets_the_work_of_separation_at_every_mixity() {
+        // Requirement (interfaces with mode I and mode II fracture energies): with G_II = 4 G_f
+        // and 0.3 G_f,
+        // - the tangent is the derivative of the traction on every open branch at every mixity,
+        //   also with a 3D slip (central differences; the mixity makes the secant branches
+        //   nonlinear: tolerance 1e-7 of the largest entry, as for the softening branch);
+        // - a separation at a fixed mixity m works (G_f + (G_II - G_f) m) less the corner the
+        //   stiff first branch cuts off, (1 + (G_II/G_f - 1) m) times the mode I separation work
+        //   (trapezoids of 2e4 steps: 1e-4 at the kinks), and the history's dissipated energy is
+        //   that work (1e-9: the same sum in closed form);
+        // - a path that opens in mode I to half of d_c, closes, and separates in pure shear works
+        //   the mode I energy of the first half and the mode II energy of the rest, which the
+        //   dissipated energy reports (1e-3).
+        for ratio in [4.0, 0.3] {
+            let law = CohesiveLaw::new(CohesiveParameters {
+                shear_fracture_energy: ratio * 100.0,
+                ..params()
+            })
+            .unwrap();
+            let (beta, d0, d_c) = (
+                law.mixed_mode_weight(),
+                law.initial_opening(),
+                law.critical_opening(),
+            );
+            for (phi, psi) in [
+                (0.0f64, 0.0f64),
+                (0.3, 0.0),
+                (0.8, 0.0),
+                (1.2, 0.0),
+                (-0.5, 0.0),
+                (1.5, 0.0),
+                (0.7, 1.1),
+            ] {
+                let m = phi.sin().powi(2);
+                let (gamma, _) = law.mode_factor(m);
+                let dir = [
+                    phi.cos(),
+                    phi.sin() * psi.cos() / beta,
+                    phi.sin() * psi.sin() / beta,
+                ];
+                let at = |d: f64| dir.map(|x| x * d);
+                for (dh, h0, branch) in [
+                    (1e-5, law.fresh_history(), CohesiveBranch::Loading),
+                    (1.9e-4, hist(5e-5, 0.0), CohesiveBranch::Loading),
+                    (4e-5, hist(1e-4, 0.0), CohesiveBranch::Unloading),
+                    (0.5 * d0, law.fresh_history(), CohesiveBranch::Initial),
+                ] {
+                    let delta = at(dh / gamma);
+                    let k = response(&law, delta, &h0).tangent;
+                    let h = 1e-6 * dh / gamma;
+                    check_tangent(&law, delta, &h0, h, branch, 1e-7, max_abs(&k));
+                }
+            }
+            let mode_one = law.separation_work();
+            for (m, dir) in [
+                (0.0, [1.0, 0.0, 0.0]),
+                (0.5, [1.0, 1.0 / beta, 0.0]),
+                (1.0, [0.0, 1.0 / beta, 0.0]),
+            ] {
+                let (gamma, _) = law.mode_factor(m);
+                let d_end = 1.1 * d_c / gamma;
+                let norm =
+                    (dir[0] * dir[0] + beta * beta * (dir[1] * dir[1] + dir[2] * dir[2])).sqrt();
+                let end = dir.map(|x| x * d_end / norm);
+                let (work, h) =
+                    work_along(&law, &segment([0.0; 3], end, 20_000), law.fresh_history());
+                let want = mode_one * (1.0 + (ratio - 1.0) * m);
+                assert!(
+                    ((work - want) / want).abs() < 1e-4,
+                    "G_II/G_f {ratio}, m {m}: work {work} against {want} J/m^2"
+                );
+                assert!(law.is_separated(&h));
+                let dissipated = law.dissipated(&h);
+                assert!(
+                    ((dissipated - want) / want).abs() < 1e-9,
+                    "G_II/G_f {ratio}, m {m}: dissipated {dissipated} against {want} J/m^2"
+                );
+            }
+            let half = [0.5 * d_c, 0.0, 0.0];
+            let mut path = segment([0.0; 3], half, 20_000);
+            path.extend(segment(half, [0.0; 3], 20_000));
+            path.extend(segment(
+                [0.0; 3],
+                [0.0, 1.1 * ratio * d_c / beta, 0.0],
+                40_000,
+            ));
+            let (work, h) = work_along(&law, &path, law.fresh_history());
+            let sigma_t = law.tensile_strength();
+            let want = 0.5 * sigma_t * (0.5 * d_c - d0) + ratio * 0.5 * sigma_t * 0.5 * d_c;
+            assert!(
+                ((work - want) / want).abs() < 1e-3,
+                "G_II/G_f {ratio}: work {work} against {want} J/m^2"
+            );
+            let dissipated = law.dissipated(&h);
+            assert!(
+                ((dissipated - want) / want).abs() < 1e-3,
+                "G_II/G_f {ratio}: dissipated {dissipated} against {want} J/m^2"
+            );
         }
     }
 
@@ -882,6 +1055,7 @@ mod tests {
                 let ht = CohesiveHistory {
                     d_max: h.d_max,
                     slip_plastic: [sp * phi.cos(), sp * phi.sin()],
+                    d_max_shear: 0.0,
                 };
                 let r = response(&law, turned(delta, phi), &ht);
                 assert_eq!(r.branch, branch, "{delta:?} turned by {phi}");
@@ -939,6 +1113,7 @@ mod tests {
         let h1 = CohesiveHistory {
             d_max: law.critical_opening(),
             slip_plastic: [1e-7, -2e-7],
+            d_max_shear: 0.0,
         };
         check_tangent(&law, slip, &h1, 1e-10, CohesiveBranch::Slip, 1e-8, k_n);
         // the slip branch's traction lies on the limit, along the trial's direction: the

@@ -1,6 +1,6 @@
 //! Cohesive interface law of the crack (DESIGN.md section 3): extrinsic Camacho-Ortiz
-//! mixed-mode linear softening with a stiff initial branch, penalty contact and Coulomb
-//! friction. This file holds the validated parameters and derived quantities; the
+//! mixed-mode linear softening with a stiff initial branch and a mode II fracture energy of its
+//! own, penalty contact and Coulomb friction. This file holds the validated parameters and derived quantities; the
 //! pointwise law is [`crate::kernels::cohesive`].
 
 use super::MaterialError;
@@ -15,8 +15,13 @@ pub struct CohesiveParameters {
     /// Tensile strength sigma_t (Pa, > 0): the peak of the softening envelope.
     pub tensile_strength: f64,
     /// Fracture energy G_f (J/m^2, > 0): area under the softening envelope,
-    /// G_f = sigma_t d_c / 2.
+    /// G_f = sigma_t d_c / 2, in mode I.
     pub fracture_energy: f64,
+    /// Mode II fracture energy G_II (J/m^2, > 0): the work of a separation in pure shear.
+    /// In mixed mode the energy is G_f + (G_II - G_f) m with the mixity m = beta^2 |s|^2 / d^2
+    /// (Benzeggagh and Kenane 1996 with exponent 1): see [`CohesiveLaw::mode_factor`]. G_II =
+    /// G_f is the plain Camacho-Ortiz law.
+    pub shear_fracture_energy: f64,
     /// Mixed-mode weight beta (-, >= 0): effective opening d = sqrt(beta^2 s^2 + w^2),
     /// ratio of shear to normal strength (Camacho and Ortiz 1996). beta = 0 makes the
     /// open interface purely normal (no shear traction).
@@ -66,6 +71,9 @@ impl CohesiveLaw {
         if !positive(p.fracture_energy) {
             return Err(MaterialError::FractureEnergy(p.fracture_energy));
         }
+        if !positive(p.shear_fracture_energy) {
+            return Err(MaterialError::ShearFractureEnergy(p.shear_fracture_energy));
+        }
         if !non_negative(p.mixed_mode_weight) {
             return Err(MaterialError::MixedModeWeight(p.mixed_mode_weight));
         }
@@ -111,9 +119,26 @@ impl CohesiveLaw {
     pub fn fracture_energy(&self) -> f64 {
         self.params.fracture_energy
     }
+    /// Mode II fracture energy G_II (J/m^2).
+    pub fn shear_fracture_energy(&self) -> f64 {
+        self.params.shear_fracture_energy
+    }
+    /// Whether G_II differs from G_f (the history's `d_max_shear` then matters).
+    pub fn has_shear_energy(&self) -> bool {
+        self.params.shear_fracture_energy != self.params.fracture_energy
+    }
     /// Mixed-mode weight beta (-).
     pub fn mixed_mode_weight(&self) -> f64 {
         self.params.mixed_mode_weight
+    }
+    /// The factor gamma(m) = G_f / G(m) = 1 / (1 + (G_II/G_f - 1) m) (-) by which a jump of
+    /// mixity m (-, 0 mode I .. 1 mode II) and effective opening d counts as the mode I
+    /// opening gamma d on the softening envelope, so that a separation at a fixed mixity works
+    /// G(m) = G_f + (G_II - G_f) m; and d gamma / d m (-).
+    pub fn mode_factor(&self, m: f64) -> (f64, f64) {
+        let r = self.params.shear_fracture_energy / self.params.fracture_energy - 1.0;
+        let gamma = 1.0 / (1.0 + r * m);
+        (gamma, -r * gamma * gamma)
     }
     /// Critical effective opening d_c = 2 G_f / sigma_t (m): full separation beyond.
     pub fn critical_opening(&self) -> f64 {
@@ -166,24 +191,27 @@ impl CohesiveLaw {
     pub fn separation_work(&self) -> f64 {
         0.5 * self.d_c * self.peak_traction()
     }
-    /// Energy per unit area the law has dissipated at the history `h` (J/m^2): the work of a
-    /// loading along the secant to d0 and the envelope to d_max, less the elastic energy the
-    /// secant to the origin gives back on unloading, (T(d0) d - T(d) d0) / 2 with
-    /// d = min(d_max, d_c): 0 intact, [`CohesiveLaw::separation_work`] once separated. With the
-    /// effective opening it holds in mixed mode too (the traction's work is T(d) dd).
+    /// Energy per unit area the law has dissipated at the history `h` (J/m^2). In mode I, the
+    /// work of a loading along the secant to d0 and the envelope to d_max, less the elastic
+    /// energy the secant to the origin gives back on unloading, (T(d0) d - T(d) d0) / 2 =
+    /// sigma_t (d - d0) / 2 with d = min(d_max, d_c): 0 intact, [`CohesiveLaw::separation_work`]
+    /// once separated. In mixed mode each increment of d_max at mixity m dissipates
+    /// G(m)/G_f times as much, which the history's `d_max_shear` (the integral of m dd_max)
+    /// accounts for: sigma_t ((d - d0) + (G_II/G_f - 1) d_max_shear) / 2.
     pub fn dissipated(&self, h: &CohesiveHistory) -> f64 {
-        let d0 = self.d0;
-        let d = h.d_max.max(d0).min(self.d_c);
+        let d = h.d_max.max(self.d0).min(self.d_c);
         if d.is_nan() {
             return 0.0;
         }
-        0.5 * (self.peak_traction() * d - self.envelope(d) * d0)
+        let r = self.params.shear_fracture_energy / self.params.fracture_energy - 1.0;
+        0.5 * self.params.tensile_strength * ((d - self.d0) + r * h.d_max_shear)
     }
     /// History of a new (intact) interface point: d_max = d0, no plastic slip.
     pub fn fresh_history(&self) -> CohesiveHistory {
         CohesiveHistory {
             d_max: self.d0,
             slip_plastic: [0.0; 2],
+            d_max_shear: 0.0,
         }
     }
     /// Damage D = (d_max - d0) / (d_c - d0) clamped to [0, 1] (-) for the history `h`: the
@@ -218,10 +246,12 @@ impl CohesiveLaw {
     pub fn describe(&self) -> String {
         let p = &self.params;
         format!(
-            "cohesive: sigma_t = {:.4e} Pa, G_f = {:.4e} J/m^2, d_c = {:.4e} m, d0 = {:.4e} m, \
-             beta = {:.4}, k_n = {:.4e} Pa/m, k_s = {:.4e} Pa/m, mu_f = {:.4}, c_f = {:.4e} Pa\n",
+            "cohesive: sigma_t = {:.4e} Pa, G_f = {:.4e} J/m^2, G_II = {:.4e} J/m^2, \
+             d_c = {:.4e} m, d0 = {:.4e} m, beta = {:.4}, k_n = {:.4e} Pa/m, k_s = {:.4e} Pa/m, \
+             mu_f = {:.4}, c_f = {:.4e} Pa\n",
             p.tensile_strength,
             p.fracture_energy,
+            p.shear_fracture_energy,
             self.d_c,
             self.d0,
             p.mixed_mode_weight,
@@ -241,6 +271,7 @@ mod tests {
         CohesiveParameters {
             tensile_strength: 1e6,
             fracture_energy: 100.0,
+            shear_fracture_energy: 100.0,
             mixed_mode_weight: 1.0,
             initial_opening: None,
             normal_penalty: 1e13,
@@ -274,17 +305,20 @@ mod tests {
         let mid = CohesiveHistory {
             d_max: 0.5 * (2e-7 + 2e-4),
             slip_plastic: [0.0; 2],
+            d_max_shear: 0.0,
         };
         assert!((law.damage(&mid) - 0.5).abs() < 1e-12);
         let broken = CohesiveHistory {
             d_max: 1.0,
             slip_plastic: [0.0; 2],
+            d_max_shear: 0.0,
         };
         assert_eq!(law.damage(&broken), 1.0);
         assert!(law.is_separated(&broken));
         let nan = CohesiveHistory {
             d_max: f64::NAN,
             slip_plastic: [0.0; 2],
+            d_max_shear: 0.0,
         };
         assert_eq!(law.damage(&nan), 0.0);
         // dissipated: none intact, all of the separation's work once separated, and halfway

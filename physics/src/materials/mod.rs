@@ -126,6 +126,9 @@ pub enum MaterialError {
     /// Cohesive fracture energy not positive (or not finite).
     #[error("fracture energy G_f must be positive and finite, got G_f = {0} J/m^2")]
     FractureEnergy(f64),
+    /// Mode II fracture energy not positive (or not finite).
+    #[error("mode II fracture energy G_II must be positive and finite, got G_II = {0} J/m^2")]
+    ShearFractureEnergy(f64),
     /// Mixed-mode weight negative (or not finite).
     #[error("mixed-mode weight beta must be non-negative and finite, got beta = {0}")]
     MixedModeWeight(f64),

@@ -399,6 +399,7 @@ mod tests {
         CohesiveLaw::new(CohesiveParameters {
             tensile_strength: 1e6,
             fracture_energy: 100.0,
+            shear_fracture_energy: 100.0,
             mixed_mode_weight: 0.8,
             initial_opening: None,
             normal_penalty: 1e13,
