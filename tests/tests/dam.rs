@@ -296,7 +296,12 @@ fn level_past(h: &History, l: f64) -> f64 {
 ///   then runs from 3 m to 18 m within less than 0.6 m of rise (measured 0.24 m with zeta =
 ///   20 s, 0.49 m with 60 s), the steps cut to about zeta to follow it.
 /// - It stays on the joint, the softened length never decreases, and the crack's pressure at
-///   the mouth is rho_w g h to 1e-6 at every step; CMOD grows with the level up to the jump.
+///   the mouth is rho_w g h to 1e-6 at every step. CMOD grows with the level up to the jump, and
+///   with zeta = 20 s (the case's) again once the crack has come to rest past 18 m, from the
+///   first step of 30 zeta or more there (the viscous traction has died down: measured from
+///   76.75 m) to 77.6 m. Inside the jump it rises and falls back, states that are not
+///   equilibria (the README: "The jumps and the regularization"); with zeta = 60 s the
+///   relaxation lingers to 77.15 m (a 0.3 % dip of CMOD at 77.1 m, steps of 70 to 340 s).
 /// - After the jump, the state is the same with zeta = 20 s and 60 s: at 77.6 m the softened
 ///   lengths within one element (1 m; measured 27.0 and 26.7 m), CMOD within 3 % (measured
 ///   6.15e-4 and 6.21e-4 m, 1.1 %) and the crest displacement within 1 %. (Through the jump the
@@ -315,6 +320,14 @@ fn the_wet_crack_jumps_along_the_joint_and_ends_where_it_would_with_any_regulari
         let levels = h.column("reservoir_level");
         let (cmod, cracked) = (h.column("mouth_opening"), h.column("cracked_length"));
         assert!(h.column("crack_length").iter().all(|&l| l == 60.0));
+        let dt = h.column("dt");
+        // the first step after the jump with the crack at rest (checked for the case's zeta)
+        let at_rest = match *zeta == 20.0 {
+            true => (0..levels.len())
+                .find(|&k| cracked[k] >= 18.0 && dt[k] >= 30.0 * zeta)
+                .expect("the crack at rest after the jump"),
+            false => levels.len(),
+        };
         for (k, &level) in levels.iter().enumerate() {
             let p = h.column("mouth_pressure")[k];
             assert!(
@@ -323,8 +336,13 @@ fn the_wet_crack_jumps_along_the_joint_and_ends_where_it_would_with_any_regulari
             );
             if k > 0 {
                 assert!(cracked[k] >= cracked[k - 1], "zeta {zeta} s: {cracked:?}");
-                if cracked[k] <= 3.0 {
-                    assert!(cmod[k] >= cmod[k - 1], "zeta {zeta} s: CMOD {cmod:?}");
+                if cracked[k] <= 3.0 || k > at_rest {
+                    assert!(
+                        cmod[k] >= cmod[k - 1],
+                        "zeta {zeta} s, h = {level} m: CMOD {} then {} m",
+                        cmod[k - 1],
+                        cmod[k]
+                    );
                 }
             }
         }
