@@ -243,8 +243,8 @@ impl EntityEval for CellEval<'_> {
 }
 
 /// Evaluates field values (no gradients) on the facets of a [`FacetSet`], with the
-/// normals oriented by [`super::FacetTopology::inside_point`].
-/// Facets that `kink` crosses get a composite rule of their own.
+/// normals oriented by [`super::FacetTopology::inside_point`]; the facets that `kink` crosses
+/// get a composite rule of their own.
 pub(crate) struct FacetEval<'a> {
     set: FacetSet<'a>,
     fields: &'a [Field<'a>],
