@@ -172,15 +172,15 @@ fn open(
     let g0 = [w, beta2 * s[0], beta2 * s[1]];
     // the mixity m and d gamma / d delta = gamma'(m) dm/d delta, with
     // dm/d delta = 2 (beta^2 [0, s] - m g0) / d^2 (0 at delta = 0)
-    let (m, dgamma) = if d > 0.0 {
+    let (m, dm) = if d > 0.0 {
         let m = (beta * norm(s) / d).powi(2);
-        let (_, dg) = law.mode_factor(m);
         let dm = [0, 1, 2].map(|i| 2.0 * ((if i > 0 { g0[i] } else { 0.0 }) - m * g0[i]) / (d * d));
-        (m, dm.map(|x| dg * x))
+        (m, dm)
     } else {
         (0.0, [0.0; 3])
     };
-    let (gamma, _) = law.mode_factor(m);
+    let (gamma, dg) = law.mode_factor(m);
+    let dgamma = dm.map(|x| dg * x);
     let dh = gamma * d;
     let grown = dh.min(d_c) - d_max.min(d_c);
     let history = CohesiveHistory {
