@@ -36,21 +36,27 @@ fn run_box(dim: usize, case: &str) -> (tempfile::TempDir, std::path::PathBuf) {
     (tmp, out)
 }
 
+/// The elastic box of `dim` held by rollers on its left wall (and at the pin), with water at
+/// `level` (m) pressing on its right wall, Poisson's ratio `nu`, and `extra` tables.
+fn wall_case(dim: usize, nu: f64, level: &str, extra: &str) -> String {
+    format!(
+        "[case]\nname = \"wall\"\n\n[mesh]\nfile = \"box.geo\"\norder = 2\n\n\
+         [physics]\nmodel = \"elasticity\"\n{}\n\n\
+         [[material]]\ngroup = \"solid\"\nyoungs_modulus = \"1 GPa\"\npoisson_ratio = {nu:?}\n\n\
+         [[bc]]\ngroup = \"left\"\ntype = \"displacement\"\nux = 0.0\n\n\
+         [[bc]]\ngroup = \"pin\"\ntype = \"displacement\"\nuy = 0.0\n\n{}\n\
+         [[bc]]\ngroup = \"right\"\ntype = \"pressure\"\nhydrostatic = {{ level = \"{level}\" }}\n\n\
+         {extra}[solver]\npreset = \"direct\"\n",
+        gravity(dim),
+        plane(dim)
+    )
+}
+
 #[test]
 fn a_wall_under_hydrostatic_pressure_has_the_exact_displacement_on_tri6_and_tet10() {
     for dim in [2, 3] {
         // the water at 3 m, above the top (2 m): p = rho_w g (3 - y) on the whole wall
-        let case = format!(
-            "[case]\nname = \"wall\"\n\n[mesh]\nfile = \"box.geo\"\norder = 2\n\n\
-             [physics]\nmodel = \"elasticity\"\n{}\n\n\
-             [[material]]\ngroup = \"solid\"\nyoungs_modulus = \"1 GPa\"\npoisson_ratio = 0.0\n\n\
-             [[bc]]\ngroup = \"left\"\ntype = \"displacement\"\nux = 0.0\n\n\
-             [[bc]]\ngroup = \"pin\"\ntype = \"displacement\"\nuy = 0.0\n\n{}\n\
-             [[bc]]\ngroup = \"right\"\ntype = \"pressure\"\nhydrostatic = {{ level = \"3 m\" }}\n\n\
-             [solver]\npreset = \"direct\"\n",
-            gravity(dim),
-            plane(dim)
-        );
+        let case = wall_case(dim, 0.0, "3 m", "");
         let (_tmp, out) = run_box(dim, &case);
         let u = read_field_in(&out, "wall", "displacement");
         let (_, values) = u.steps.last().unwrap();
@@ -84,18 +90,8 @@ fn a_wall_under_hydrostatic_pressure_has_the_exact_displacement_on_tri6_and_tet1
 #[test]
 fn the_water_line_across_a_facet_loads_the_wall_with_the_exact_thrust_on_tri6_and_tet10() {
     for dim in [2, 3] {
-        let case = format!(
-            "[case]\nname = \"wall\"\n\n[mesh]\nfile = \"box.geo\"\norder = 2\n\n\
-             [physics]\nmodel = \"elasticity\"\n{}\n\n\
-             [[material]]\ngroup = \"solid\"\nyoungs_modulus = \"1 GPa\"\npoisson_ratio = 0.25\n\n\
-             [[bc]]\ngroup = \"left\"\ntype = \"displacement\"\nux = 0.0\n\n\
-             [[bc]]\ngroup = \"pin\"\ntype = \"displacement\"\nuy = 0.0\n\n{}\n\
-             [[bc]]\ngroup = \"right\"\ntype = \"pressure\"\nhydrostatic = {{ level = \"1.3 m\" }}\n\n\
-             [[probe]]\nname = \"wall_fx\"\nfield = \"reaction_x\"\ngroup = \"left\"\n\n\
-             [solver]\npreset = \"direct\"\n",
-            gravity(dim),
-            plane(dim)
-        );
+        let probe = "[[probe]]\nname = \"wall_fx\"\nfield = \"reaction_x\"\ngroup = \"left\"\n\n";
+        let case = wall_case(dim, 0.25, "1.3 m", probe);
         let (_tmp, out) = run_box(dim, &case);
         let depth = if dim == 2 { 1.0 } else { 0.5 };
         let thrust = RHO_G * 1.3 * 1.3 / 2.0 * depth;
