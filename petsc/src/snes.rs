@@ -347,6 +347,16 @@ impl<'a> Snes<'a> {
         }
     }
 
+    /// How often Newton computes the Jacobian (SNESSetLagJacobian): `1` in every iteration
+    /// (PETSc's default), `-2` once more at the next iteration and then never again, `-1` never
+    /// again: the matrices, and so the factorisation or AMG hierarchy the PC built from them,
+    /// are reused by every later iteration and solve (the PC is rebuilt only when a matrix
+    /// changes). For problems whose Jacobian does not depend on the iterate.
+    pub fn set_lag_jacobian(&mut self, lag: sys::PetscInt) -> Result<()> {
+        // SAFETY: valid SNES; a plain value (PETSc checks its range).
+        unsafe { chk!(SNESSetLagJacobian(self.raw, lag)) }
+    }
+
     /// The maximum number of Newton iterations (SNESGetTolerances), e.g. to restore it after
     /// a solve that changed it.
     pub fn max_iterations(&self) -> Result<usize> {

@@ -308,6 +308,38 @@ pub struct NonlinearSolver {
     max_its: usize,
     /// Whether `-snes_atol` is in the database (then it wins over the load-scaled one).
     user_atol: bool,
+    /// The step whose Jacobian SNES keeps, for a problem whose Jacobian does not depend on the
+    /// iterate ([`Operator::of`]).
+    kept: Option<Operator>,
+}
+
+/// What the Jacobian of a linear problem (no cracks, no heat: every term is linear in the
+/// unknowns) depends on besides the mesh and the materials: the step dt (s) and theta, the
+/// scale of the mass-balance rows and whether pressure and temperature are held (the gravity
+/// stage). The constrained rows are those of the conditions' groups at every station. While it
+/// stays the same, SNES keeps the Jacobian, the preconditioning matrix and the PC built from
+/// them (the LU factors, the AMG hierarchy and the field splits): a step costs its residuals
+/// and the triangular solves or Krylov iterations.
+#[derive(Copy, Clone, PartialEq)]
+struct Operator {
+    dt: f64,
+    theta: f64,
+    p_scale: f64,
+    drained: bool,
+}
+
+impl Operator {
+    /// The operator of `station` solved as `how`, if its Jacobian does not depend on the iterate.
+    fn of(station: &Station<'_, '_>, how: &Solve<'_>) -> Option<Operator> {
+        let model = station.model;
+        let linear = model.cracks.is_none() && model.heat.is_none();
+        (linear && matches!(how, Solve::Newton)).then_some(Operator {
+            dt: station.level.dt(),
+            theta: station.level.theta(),
+            p_scale: station.p_scale,
+            drained: station.drained,
+        })
+    }
 }
 
 impl NonlinearSolver {
@@ -326,8 +358,28 @@ impl NonlinearSolver {
             line_search: snes.line_search_type()?,
             max_its: snes.max_iterations()?,
             user_atol: petsc::options::has_name("-snes_atol")?,
+            kept: None,
             snes,
         })
+    }
+
+    /// Lets SNES keep the Jacobian it holds if it is that of `operator` (computed once more
+    /// otherwise, then kept); a problem without one computes it in every Newton iteration.
+    /// Every input is the same on every rank, so every rank decides alike. Collective.
+    fn reuse(&mut self, operator: Option<Operator>) -> Result<(), Fatal> {
+        match operator {
+            Some(op) if self.kept == Some(op) => {}
+            Some(op) => {
+                self.snes.set_lag_jacobian(-2)?;
+                self.kept = Some(op);
+            }
+            None if self.kept.is_some() => {
+                self.snes.set_lag_jacobian(1)?;
+                self.kept = None;
+            }
+            None => {}
+        }
+        Ok(())
     }
 }
 
@@ -365,6 +417,7 @@ fn newton(
     let initial_norm = f0.norm2()?;
     *residual_scale = residual_scale.max(initial_norm);
     let atol = 1e-12 * *residual_scale;
+    solver.reuse(Operator::of(station, &how))?;
     let line_search = match how {
         // the one of the fallback pair that the database does not name
         Solve::OtherLineSearch if solver.line_search == "cp" => "bt",

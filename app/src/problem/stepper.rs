@@ -90,13 +90,21 @@ impl Step {
         t >= self.station * (1.0 - 1e-12)
     }
 
-    /// The next sub-step from `t` (s): its length (s) and its end (s).
+    /// The next sub-step from `t` (s): its length (s) and its end (s). A sub-step that is the
+    /// step's [`Step::size`] but for the round-off of t_{n+1} - t_n has that size exactly, so
+    /// that equal steps have bit-equal sizes (and a linear problem keeps its Jacobian).
     pub fn sub_step(&self, t: f64) -> (f64, f64) {
         let dt = self.dt_sub.min(self.station - t);
         let end = if dt == self.station - t {
             self.station
         } else {
             t + dt
+        };
+        let size = self.size();
+        let dt = if (dt - size).abs() <= 1e-12 * size {
+            size
+        } else {
+            dt
         };
         (dt, end)
     }
