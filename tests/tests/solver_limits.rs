@@ -1,7 +1,7 @@
 //! Requirement (solver limits): `[solver] max_cuts` bounds how many times in a row a fixed step
 //! whose Newton solve failed is halved before the run stops with exit code 3, and `[solver]
 //! relaxation_steps` bounds the pseudo-time steps of the station relaxation (the last resort
-//! of a run with cracks after Newton failed with both line searches), each as given in the case.
+//! of a run with cracks after Newton failed with every line search), each as given in the case.
 //!
 //! A linear solver that never converges (one GMRES iteration, no preconditioner) makes every
 //! Newton solve fail, so the number of attempts is known exactly.
@@ -51,10 +51,10 @@ fn max_cuts_bounds_the_halvings_of_a_fixed_step() {
 #[test]
 fn relaxation_steps_bounds_the_pseudo_time_steps_of_a_station() {
     // cases/stepwise (with cracks), max_cuts = 0: the first station's solves are Newton, Newton
-    // with the other line search, relaxation_steps pseudo-time steps and the final Newton, each
-    // one SNES solve (one "0 SNES Function norm" line of -snes_monitor). Every pseudo-step fails
-    // and multiplies its shift by 10, from 0.1 to past the 1e8 that ends the relaxation after 10
-    // steps: 3 and 5 stay below that.
+    // with full steps, Newton with the other line search, relaxation_steps pseudo-time steps and
+    // the final Newton, each one SNES solve (one "0 SNES Function norm" line of -snes_monitor).
+    // Every pseudo-step fails and multiplies its shift by 10, from 0.1 to past the 1e8 that ends
+    // the relaxation after 10 steps: 3 and 5 stay below that.
     for n in [3, 5] {
         let solver = failing_solver(&format!("max_cuts = 0\nrelaxation_steps = {n}"));
         let edits = [("preset = \"direct\"", solver.as_str())];
@@ -64,7 +64,7 @@ fn relaxation_steps_bounds_the_pseudo_time_steps_of_a_station() {
             .lines()
             .filter(|l| l.trim_start().starts_with("0 SNES Function norm"))
             .count();
-        assert_eq!(solves, 2 + n + 1, "relaxation_steps = {n}:\n{}", r.stdout);
+        assert_eq!(solves, 3 + n + 1, "relaxation_steps = {n}:\n{}", r.stdout);
         let relaxed = "relaxing the station in pseudo-time";
         assert!(r.stdout.contains(relaxed), "{}", r.stdout);
     }

@@ -191,7 +191,7 @@
 //!                            # 0: the first failure stops). With adapt = true: [time] cut, dt_min
 //! relaxation_steps = 200     # model biot with [fracture]: the most pseudo-time steps of the
 //!                            # station relaxation, the last resort after Newton failed with
-//!                            # both line searches; integer >= 1 (default 200)
+//!                            # every line search; integer >= 1 (default 200)
 //! [solver.petsc]             # PETSc options without the leading dash
 //! ksp_rtol = 1e-10
 //! [output]

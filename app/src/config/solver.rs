@@ -51,7 +51,7 @@ pub struct Solver {
     /// accepted sub-step doubles it back. >= 0 (0: the first failure stops the run), default 8.
     pub max_cuts: usize,
     /// `relaxation_steps` (model biot with `[fracture]`): the most pseudo-time steps of the
-    /// station relaxation, the last resort after Newton failed with both line searches. >= 1,
+    /// station relaxation, the last resort after Newton failed with every line search. >= 1,
     /// default 200.
     pub relaxation_steps: usize,
 }

@@ -66,8 +66,8 @@ const T: usize = 2;
 /// Rankine criterion, violating tips are split and the same station is solved again from the
 /// state at t_n on the new mesh, until no tip violates it (DESIGN.md s.3): a crack may advance
 /// several elements within one step, and crack events never change the time step. A station
-/// whose Newton solve fails is solved again at the same t with the other line search, then in
-/// pseudo-time ([`solve_station`]); only if that fails too is dt cut.
+/// whose Newton solve fails is solved again at the same t with full Newton steps, then with the
+/// other line search, then in pseudo-time ([`solve_station`]); only if that fails too is dt cut.
 ///
 /// With `restart`, the run continues from that checkpoint (see [`crate::checkpoint`]). A
 /// SIGINT or SIGTERM caught by `signals` ends the run after the current step with a checkpoint:

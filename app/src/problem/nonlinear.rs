@@ -49,8 +49,8 @@ pub struct Faces<'a> {
     pub material: &'a [usize],
 }
 
-/// How [`solve_step`] solves: Newton as the options database says, Newton with the other line
-/// search, or one pseudo-time step.
+/// How [`solve_step`] solves: Newton as the options database says, with full steps, with the
+/// other line search, or one pseudo-time step.
 #[derive(Copy, Clone)]
 pub enum Solve<'a> {
     Newton,
@@ -60,6 +60,8 @@ pub enum Solve<'a> {
     /// peak of its law, where backtracking on |F| stalls; `bt` gets a dry notch through its
     /// breakdown, where `cp` overshoots.
     OtherLineSearch,
+    /// Full Newton steps (line search `basic`): see [`ATTEMPTS`].
+    FullSteps,
     Pseudo(PseudoStep<'a>),
 }
 
@@ -422,6 +424,7 @@ fn newton(
         // the one of the fallback pair that the database does not name
         Solve::OtherLineSearch if solver.line_search == "cp" => "bt",
         Solve::OtherLineSearch => "cp",
+        Solve::FullSteps => "basic",
         _ => solver.line_search.as_str(),
     };
     let max_its = match how {
@@ -560,10 +563,19 @@ pub fn relax_station(
     Ok((attempt, newton, krylov))
 }
 
-/// Solves a station of a run with cracks: Newton; if it fails, Newton again from the same first
-/// guess with the other line search ([`Solve::OtherLineSearch`]); if that fails too, the station
-/// relaxed in pseudo-time ([`relax_station`]). Returns the last attempt and the Newton and Krylov
-/// iterations of all of them. Without cracks (a linear problem), Newton alone. Collective.
+/// The attempts at a station of a run with cracks, each from the same first guess, before the
+/// pseudo-time relaxation: Newton with the database's line search, then with full steps, then
+/// with the other line search. Full steps come second: a freshly split face or a notch filling
+/// with fluid makes the full Newton step raise |F| by orders of magnitude on its way to the
+/// solution, where a line search on |F| shrinks the step to 1e-4 and stalls (ci/bench-fracture,
+/// 6k DOFs: the first station's re-solve converged in 10 full steps, after backtracking gave
+/// up in 20 and `cp` in 50 and 110 pseudo-time steps relaxed it).
+const ATTEMPTS: [Solve<'static>; 3] = [Solve::Newton, Solve::FullSteps, Solve::OtherLineSearch];
+
+/// Solves a station of a run with cracks: the [`ATTEMPTS`] in turn until one converges; if none
+/// does, the station relaxed in pseudo-time ([`relax_station`]). Returns the last attempt and the
+/// Newton and Krylov iterations of all of them. Without cracks (a linear problem), Newton
+/// alone. Collective.
 pub fn solve_station(
     station: &Station<'_, '_>,
     sys: &mut System,
@@ -572,21 +584,34 @@ pub fn solve_station(
 ) -> Result<(Attempt, usize, usize), Fatal> {
     let mut start = sys.x.duplicate()?;
     start.copy_from(&sys.x)?;
-    let mut attempt = solve_step(station, sys, residual_scale, Solve::Newton)?;
-    let (mut newton, mut krylov) = (attempt.newton, attempt.report.iterations);
-    if attempt.converged || station.model.cracks.is_none() {
-        return Ok((attempt, newton, krylov));
+    let (mut newton, mut krylov) = (0, 0);
+    let attempts = match station.model.cracks {
+        Some(_) => &ATTEMPTS[..],
+        None => &ATTEMPTS[..1],
+    };
+    let mut last = None;
+    for (i, &how) in attempts.iter().enumerate() {
+        if matches!(how, Solve::FullSteps) && sys.solver.line_search == "basic" {
+            continue; // the first attempt took full steps already
+        }
+        if i > 0 {
+            sys.x.copy_from(&start)?;
+            sys.x.ghost_update()?;
+        }
+        let attempt = solve_step(station, sys, residual_scale, how)?;
+        (newton, krylov) = (newton + attempt.newton, krylov + attempt.report.iterations);
+        if attempt.converged {
+            return Ok((attempt, newton, krylov));
+        }
+        last = Some(attempt);
     }
-    sys.x.copy_from(&start)?;
-    sys.x.ghost_update()?;
-    attempt = solve_step(station, sys, residual_scale, Solve::OtherLineSearch)?;
-    (newton, krylov) = (newton + attempt.newton, krylov + attempt.report.iterations);
-    if attempt.converged {
-        return Ok((attempt, newton, krylov));
+    let last = last.expect("at least one attempt");
+    if station.model.cracks.is_none() {
+        return Ok((last, newton, krylov));
     }
     say(&format!(
-        "porofrac: t = {:.6e} s: Newton failed ({}, with either line search), relaxing the station in pseudo-time",
-        station.t, attempt.report.reason
+        "porofrac: t = {:.6e} s: Newton failed ({}, with every line search), relaxing the station in pseudo-time",
+        station.t, last.report.reason
     ));
     let (attempt, n, k) = relax_station(station, sys, residual_scale, &start)?;
     Ok((attempt, newton + n, krylov + k))
