@@ -99,6 +99,19 @@ impl Ksp {
         }
     }
 
+    /// Keeps the preconditioner as it is set up even when the operator's values change
+    /// (KSPSetReusePreconditioner): with `-ksp_diagonal_scale`, every solve scales the operator in
+    /// place and back, which would otherwise count as a new matrix and set the PC up again.
+    pub fn set_reuse_preconditioner(&mut self, reuse: bool) -> Result<()> {
+        let flag = if reuse {
+            sys::PETSC_TRUE
+        } else {
+            sys::PETSC_FALSE
+        };
+        // SAFETY: valid KSP.
+        unsafe { chk!(KSPSetReusePreconditioner(self.raw, flag)) }
+    }
+
     /// Uses the content of `x` passed to [`Ksp::solve`] as the initial guess (default: zero).
     pub fn set_initial_guess_nonzero(&mut self, nonzero: bool) -> Result<()> {
         let flag = if nonzero {

@@ -46,7 +46,7 @@ use observers::{
     Accepted, DtReason, Observer, Observers, ProbeColumns, ReservoirLevel, StepColumns,
 };
 use output::FieldOutput;
-use petsc::{InsertMode, Petsc, Vector};
+use petsc::{InsertMode, LogStage, Petsc, Vector};
 use porofrac_mesh::Mesh;
 use porofrac_physics::assembly::TimeStep;
 use restart::{Bookkeeping, Checkpoint, Identity, Resumed};
@@ -577,12 +577,15 @@ impl<'r, 'm> Run<'r, 'm> {
         let mut carried: Vec<&mut Vector> = vec![prev_x];
         carried.extend(self.older.as_mut().map(|o| &mut o.0));
         let case = model.case;
-        let new = self.sys.split(
-            (self.world, self.petsc),
-            (case, model.sources),
-            &splits.facets,
-            &mut carried,
-        )?;
+        // -log_view's stage "Rebuild": the DOF map, matrices, solver and transfer of a split
+        let new = LogStage::named(self.petsc, "Rebuild")?.run(|| {
+            self.sys.split(
+                (self.world, self.petsc),
+                (case, model.sources),
+                &splits.facets,
+                &mut carried,
+            )
+        })??;
         if let Some((crack, _)) = self.crack.as_mut() {
             crack.grow(&cm.laws(), cm.face_materials(&new.disc.mesh), self.book.t);
         }
@@ -676,7 +679,8 @@ impl<'r, 'm> Run<'r, 'm> {
             t: self.book.t,
             remeshed: self.book.remeshed,
         };
-        self.output.write(&snapshot)?;
+        // -log_view's stage "Output"
+        LogStage::named(self.petsc, "Output")?.run(|| self.output.write(&snapshot))??;
         self.book.remeshed = false;
         Ok(())
     }

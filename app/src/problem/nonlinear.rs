@@ -369,8 +369,9 @@ impl NonlinearSolver {
     /// otherwise, then kept); a problem without one computes it in every Newton iteration.
     /// Every input is the same on every rank, so every rank decides alike. Collective.
     fn reuse(&mut self, operator: Option<Operator>) -> Result<(), Fatal> {
+        let keep = operator.is_some() && operator == self.kept;
         match operator {
-            Some(op) if self.kept == Some(op) => {}
+            _ if keep => {}
             Some(op) => {
                 self.snes.set_lag_jacobian(-2)?;
                 self.kept = Some(op);
@@ -381,6 +382,9 @@ impl NonlinearSolver {
             }
             None => {}
         }
+        // The PC too: the diagonal scaling of the fieldsplit preset changes the kept operator's
+        // values in place (and back) in every solve.
+        self.snes.ksp()?.set_reuse_preconditioner(keep)?;
         Ok(())
     }
 }
