@@ -126,8 +126,9 @@ pub const LINEAR_NEWTON: &[(&str, &str)] = &[
 
 /// SNES defaults of a nonlinear model (cohesive cracks with contact): Newton with a backtracking
 /// line search (the Biot driver retries a failed station with full steps, then with the
-/// critical-point line search, then in pseudo-time), no divergence test on the residual growth (the first iterate after a split or a
-/// fresh injection can raise |F| by many orders before Newton settles), and no cap on the step's
+/// critical-point line search, then in pseudo-time), no divergence test on the residual growth
+/// (the first iterate after a split or a fresh injection can raise |F| by many orders before
+/// Newton settles), and no cap on the step's
 /// 2-norm: the line search's default `maxstep` of 1e8 would shrink every step whose pressure part
 /// (Pa) is large, which a fresh injection's first steps always are (1e9 and more), and Newton
 /// would creep at lambda ~ 0.01. Not `cp` first: it is quicker after splits (cases/stepwise's

@@ -30,7 +30,8 @@ impl LogStage {
         // SAFETY: a stage registered by `named`; PETSc keeps a stack of stages.
         unsafe { chk!(PetscLogStagePush(self.0))? };
         let out = f();
-        // SAFETY: pops the stage pushed above (the stack is balanced: `f` cannot pop it).
+        // SAFETY: pops the stage pushed above (the stages `f` pushes, it pops: `run` is their
+        // only entry point).
         unsafe { chk!(PetscLogStagePop())? };
         Ok(out)
     }

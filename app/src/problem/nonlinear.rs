@@ -370,17 +370,11 @@ impl NonlinearSolver {
     /// Every input is the same on every rank, so every rank decides alike. Collective.
     fn reuse(&mut self, operator: Option<Operator>) -> Result<(), Fatal> {
         let keep = operator.is_some() && operator == self.kept;
-        match operator {
-            _ if keep => {}
-            Some(op) => {
-                self.snes.set_lag_jacobian(-2)?;
-                self.kept = Some(op);
-            }
-            None if self.kept.is_some() => {
-                self.snes.set_lag_jacobian(1)?;
-                self.kept = None;
-            }
-            None => {}
+        if !keep && (operator.is_some() || self.kept.is_some()) {
+            // -2: computed at the next Newton iteration, then kept; 1: in every iteration
+            self.snes
+                .set_lag_jacobian(if operator.is_some() { -2 } else { 1 })?;
+            self.kept = operator;
         }
         // The PC too: the diagonal scaling of the fieldsplit preset changes the kept operator's
         // values in place (and back) in every solve.
