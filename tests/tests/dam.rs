@@ -308,10 +308,14 @@ fn level_past(h: &History, l: f64) -> f64 {
 ///   regularization sets the course: CMOD overshoots and falls back as the crack runs from 15
 ///   to 20 m, by 15 % with zeta = 20 s and 12 % with 60 s: the README.)
 /// - With zeta = 20 s on 1, 2 and 3 ranks, the same jump: the levels where the softened length
-///   passes 3 m and 18 m within 1e-3 m (measured: the same to 1e-5 m on 1 and 2 ranks), and at
-///   77.6 m the same softened length and CMOD and the crest displacement within 1e-3 (measured
-///   5e-4 and 2e-5: the adaptive steps follow the round-off of the partition's LU through the
-///   jump).
+///   passes 3 m and 18 m within 1e-3 m (measured: the same to 1e-5 m), and at 77.6 m the same
+///   softened length, the crest displacement within 1e-3 (measured 2e-4) and CMOD within 5e-3
+///   (measured 1.2e-5 between 1 and 2 ranks, 1.6e-3 and 2.5e-3 on 3 ranks in two runs). The
+///   adaptive steps follow the round-off of the partition's LU (MUMPS on several ranks is not
+///   bit-reproducible) through the jump: 232 steps on 1 and 2 ranks, 222 on 3. The states
+///   inside the jump are not equilibria, so the damage the jump leaves in the process zone
+///   depends on the steps that carried it, as it does on zeta (1 % of CMOD between 20 and 60 s):
+///   the bound is half that.
 #[test]
 fn the_wet_crack_jumps_along_the_joint_and_ends_where_it_would_with_any_regularization() {
     let runs =
@@ -348,6 +352,14 @@ fn the_wet_crack_jumps_along_the_joint_and_ends_where_it_would_with_any_regulari
         }
         let (from, to) = (level_past(h, 3.0), level_past(h, 18.0));
         eprintln!("zeta {zeta} s: the crack runs from 3 to 18 m from {from} to {to} m");
+        eprintln!(
+            "  at {} m: CMOD {:e} m, crest_ux {:e} m, softened {} m, {} steps",
+            levels.last().unwrap(),
+            cmod.last().unwrap(),
+            h.column("crest_ux").last().unwrap(),
+            cracked.last().unwrap(),
+            levels.len()
+        );
         assert!(to - from < 0.6, "zeta {zeta} s: from {from} m to {to} m");
     }
     let [(_, a), (_, b), ranks @ ..] = &runs;
@@ -365,10 +377,10 @@ fn the_wet_crack_jumps_along_the_joint_and_ends_where_it_would_with_any_regulari
             last(other, "cracked_length"),
             "{n} ranks"
         );
-        for col in ["mouth_opening", "crest_ux"] {
+        for (col, tol) in [("mouth_opening", 5e-3), ("crest_ux", 1e-3)] {
             let (x, y) = (last(a, col), last(other, col));
             assert!(
-                (x - y).abs() <= 1e-3 * x.abs(),
+                (x - y).abs() <= tol * x.abs(),
                 "{col}: {x} on 2 ranks, {y} on {n}"
             );
         }
