@@ -171,6 +171,31 @@ impl Matrix {
         unsafe { chk!(MatZeroEntries(self.raw)) }
     }
 
+    /// Whether the matrix has been assembled (MatAssembled): a preallocated matrix has its
+    /// nonzero pattern only after its first assembly.
+    pub fn is_assembled(&self) -> Result<bool> {
+        let mut assembled = sys::PETSC_FALSE;
+        // SAFETY: `self.raw` is a valid Mat; `assembled` receives a flag.
+        unsafe { chk!(MatAssembled(self.raw, &mut assembled))? };
+        Ok(assembled == sys::PETSC_TRUE)
+    }
+
+    /// Copies the values of `a` into this matrix, which has the same nonzero pattern (MatCopy
+    /// with SAME_NONZERO_PATTERN: the value arrays are copied, nothing is re-allocated or
+    /// searched; collective). Both must have been assembled: a preallocated matrix never
+    /// assembled has row lengths but no column indices, and PETSc checks no more than the
+    /// number of nonzeros. An error if that differs or if this matrix was never assembled.
+    pub fn copy_values_from(&mut self, a: &Matrix) -> Result<()> {
+        if !self.is_assembled()? {
+            return Err(Error::invalid(
+                "copy_values_from: the target has no nonzero pattern yet (never assembled)",
+            ));
+        }
+        // SAFETY: `a.raw` and `self.raw` are valid, distinct Mats (`&` and `&mut` borrows);
+        // `a` is only read.
+        unsafe { chk!(MatCopy(a.raw, self.raw, sys::SAME_NONZERO_PATTERN)) }
+    }
+
     /// Imposes Dirichlet conditions symmetrically (MatZeroRowsColumns; collective, after
     /// assembly): zeroes the given global rows and the same columns, puts `diag` on their diagonal.
     /// With `x` (holding the prescribed values at those rows) and `b`, also adjusts the right-hand

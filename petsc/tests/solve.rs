@@ -442,6 +442,48 @@ fn check_dirichlet(ctx: &Ctx) -> Check {
             owned[r - lo]
         );
     }
+    // MatCopy into a matrix preallocated alike: refused before its first assembly (no
+    // pattern yet), then, with other values assembled (as the fieldsplit preset's
+    // preconditioning matrix, into which the Jacobian's values are copied), the same operator
+    // after the copy, the zeroed Dirichlet rows and columns included; into another pattern it
+    // is refused.
+    let mut twin = p(Matrix::new_aij(
+        &ctx.petsc, n_local, n_local, nn, nn, 1, &d, &o,
+    ))?;
+    ensure!(
+        twin.copy_values_from(&a).is_err(),
+        "a copy into a matrix never assembled accepted"
+    );
+    let (_, mut scratch) = p(twin.create_vecs())?;
+    assemble_laplacian(ctx, &mut twin, &mut scratch, nn, Some, 2.0)?;
+    p(twin.copy_values_from(&a))?;
+    let (mut ax, mut tx) = (p(x.duplicate())?, p(x.duplicate())?);
+    p(a.mult(&x, &mut ax))?;
+    p(twin.mult(&x, &mut tx))?;
+    let (ax, tx) = (
+        p(ax.with_array(|v| v.to_vec()))?,
+        p(tx.with_array(|v| v.to_vec()))?,
+    );
+    ensure!(ax == tx, "the copy's product differs: {ax:?} and {tx:?}");
+    let ones = vec![1; n_local];
+    let mut diagonal = p(Matrix::new_aij(
+        &ctx.petsc,
+        n_local,
+        n_local,
+        nn,
+        nn,
+        1,
+        &ones,
+        &vec![0; n_local],
+    ))?;
+    for r in lo..hi {
+        p(diagonal.set_values(&[r], &[r], &[1.0], InsertMode::Insert))?;
+    }
+    p(diagonal.assemble())?;
+    ensure!(
+        diagonal.copy_values_from(&a).is_err(),
+        "a copy into another nonzero pattern accepted"
+    );
     Ok(())
 }
 

@@ -270,7 +270,9 @@ fn row_scale(
 }
 
 /// The fixed-stress diagonal of the preconditioning matrix, if there is one (it depends on dt
-/// only): the model's fixed-stress term assembled at the state at t_n.
+/// only): the model's fixed-stress term assembled at the state at t_n, its rows scaled as the
+/// Jacobian's ([`Discrete::row_scale`]) and zero on the constrained rows, so that the
+/// preconditioning matrix is the finished Jacobian plus this diagonal.
 fn fixed_stress_diagonal(
     model: &Model<'_>,
     problem: &Discrete<'_>,
@@ -294,6 +296,19 @@ fn fixed_stress_diagonal(
     );
     d.assemble()?;
     assembled.map_err(Fatal::runtime)?;
+    let scale = match &problem.row_scale {
+        Some(l) => Some(l.with_array(|a| a.to_vec())?),
+        None => None,
+    };
+    let start = problem.owned.start;
+    d.with_array_mut(|a| {
+        if let Some(l) = scale {
+            a.iter_mut().zip(l).for_each(|(v, l)| *v *= l);
+        }
+        for &r in problem.fixed {
+            a[r - start] = 0.0;
+        }
+    })?;
     Ok(Some(d))
 }
 
@@ -405,12 +420,18 @@ fn newton(
 ) -> Result<Attempt, Fatal> {
     let Unknowns { x, jac, pre } = unknowns;
     let residual = |xk: &Vector, f: &mut Vector| problem.residual(xk, f);
+    // The preconditioning matrix is the Jacobian's values plus the fixed-stress diagonal:
+    // assembled the first time (that gives it the Jacobian's pattern), copied after.
     let jacobian = |xk: &Vector, a: &mut Matrix, p: Option<&mut Matrix>| {
-        problem.matrix(xk, a, None)?;
-        match p {
-            Some(p) => problem.matrix(xk, p, fixed_stress),
-            None => Ok(()),
+        problem.matrix(xk, a)?;
+        let (Some(p), Some(d)) = (p, fixed_stress) else {
+            return Ok(());
+        };
+        match p.is_assembled().map_err(|e| e.to_string())? {
+            true => p.copy_values_from(a).map_err(|e| e.to_string())?,
+            false => problem.matrix(xk, p)?,
         }
+        p.add_to_diagonal(d).map_err(|e| e.to_string())
     };
     let mut f0 = x.duplicate()?;
     residual(x, &mut f0).map_err(Fatal::runtime)?;

@@ -146,15 +146,9 @@ impl Discrete<'_> {
         .map_err(|x| text(&x))
     }
 
-    /// The Jacobian, or with `diagonal` the preconditioning matrix, with the constraints
-    /// imposed symmetrically (and the mass-balance rows scaled by p_scale, then the pseudo-time
-    /// shift).
-    pub fn matrix(
-        &self,
-        xk: &Vector,
-        a: &mut Matrix,
-        diagonal: Option<&Vector>,
-    ) -> Result<(), String> {
+    /// The Jacobian with the constraints imposed symmetrically (and the mass-balance rows
+    /// scaled by p_scale, then the pseudo-time shift).
+    pub fn matrix(&self, xk: &Vector, a: &mut Matrix) -> Result<(), String> {
         let state = LocalValues::new(xk, self.ghosts).map_err(|x| text(&x))?;
         a.zero_entries().map_err(|x| text(&x))?;
         let tl = Some(self.time);
@@ -197,9 +191,6 @@ impl Discrete<'_> {
         }
         a.assemble().map_err(|x| text(&x))?;
         result?;
-        if let Some(d) = diagonal {
-            a.add_to_diagonal(d).map_err(|x| text(&x))?;
-        }
         if let Some(l) = &self.row_scale {
             a.scale_rows(l).map_err(|x| text(&x))?;
         }
