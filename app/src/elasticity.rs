@@ -189,7 +189,7 @@ pub fn run(
             &u0,
             None,
             &volume_terms,
-            &mut MatSink(&mut jac),
+            &mut MatSink::new(&mut jac),
         )
         .map_err(fail)?;
         assemble_interface_jacobian(
@@ -198,7 +198,7 @@ pub fn run(
             &u0,
             None,
             &interface_terms,
-            &mut MatSink(&mut jac),
+            &mut MatSink::new(&mut jac),
         )
         .map_err(fail)?;
         Ok(())

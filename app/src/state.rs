@@ -50,12 +50,49 @@ impl VectorSink for VecSink<'_> {
     }
 }
 
-/// Adds element matrices into a PETSc matrix.
-pub struct MatSink<'a>(pub &'a mut Matrix);
+/// Adds element matrices into a PETSc matrix, each block with its rows and columns in
+/// ascending order: PETSc's AIJ insertion then searches each row for the next column from
+/// where it found the previous one, not from the row's start.
+pub struct MatSink<'a> {
+    matrix: &'a mut Matrix,
+    /// The block's rows, columns and values in ascending order (reused from block to block).
+    sorted: (Vec<usize>, Vec<usize>, Vec<f64>),
+    /// The orders of the rows and the columns.
+    order: (Vec<usize>, Vec<usize>),
+}
+
+impl<'a> MatSink<'a> {
+    /// The sink of `matrix`.
+    pub fn new(matrix: &'a mut Matrix) -> Self {
+        MatSink {
+            matrix,
+            sorted: Default::default(),
+            order: Default::default(),
+        }
+    }
+}
+
+/// `order` the positions of `idx` in ascending order of their values, `sorted` those values.
+fn ascending(idx: &[usize], order: &mut Vec<usize>, sorted: &mut Vec<usize>) {
+    order.clear();
+    order.extend(0..idx.len());
+    order.sort_unstable_by_key(|&k| idx[k]);
+    sorted.clear();
+    sorted.extend(order.iter().map(|&k| idx[k]));
+}
 
 impl MatrixSink for MatSink<'_> {
     type Error = petsc::Error;
     fn add(&mut self, rows: &[usize], cols: &[usize], vals: &[f64]) -> petsc::Result<()> {
-        self.0.add_values(rows, cols, vals)
+        let (r, c, v) = &mut self.sorted;
+        let (ro, co) = &mut self.order;
+        ascending(rows, ro, r);
+        ascending(cols, co, c);
+        v.clear();
+        for &i in ro.iter() {
+            let row = &vals[i * cols.len()..(i + 1) * cols.len()];
+            v.extend(co.iter().map(|&j| row[j]));
+        }
+        self.matrix.add_values(r, c, v)
     }
 }

@@ -158,7 +158,7 @@ impl Discrete<'_> {
             &state,
             tl,
             self.jacobian_terms,
-            &mut MatSink(a),
+            &mut MatSink::new(a),
         )
         .map_err(|x| text(&x));
         for (mine, term) in &self.loads.boundary {
@@ -168,7 +168,7 @@ impl Discrete<'_> {
                     self.fields,
                     &state,
                     &[term.as_ref()],
-                    &mut MatSink(a),
+                    &mut MatSink::new(a),
                 )
                 .map_err(|x| text(&x));
             }
@@ -185,7 +185,7 @@ impl Discrete<'_> {
                 &state,
                 tl,
                 self.interface_terms,
-                &mut MatSink(a),
+                &mut MatSink::new(a),
             )
             .map_err(|x| text(&x));
         }
