@@ -72,6 +72,70 @@ impl<'a> MatSink<'a> {
     }
 }
 
+/// The (row, column) pairs of a COO assembly, in order.
+pub type CooPairs = (Vec<usize>, Vec<usize>);
+
+/// Collects element matrices for a COO assembly ([`Matrix::set_values_coo`]): their values in
+/// the order given, and their (row, column) pairs once they differ from the matrix's layout
+/// (a first assembly, or other blocks than the last time).
+pub struct CooSink<'a> {
+    layout: Option<(&'a [usize], &'a [usize])>,
+    vals: Vec<f64>,
+    fresh: Option<CooPairs>,
+}
+
+impl<'a> CooSink<'a> {
+    /// A sink comparing its blocks with `layout` (a matrix's [`Matrix::coo_layout`]).
+    pub fn new(layout: Option<(&'a [usize], &'a [usize])>) -> Self {
+        let vals = Vec::with_capacity(layout.map_or(0, |(r, _)| r.len()));
+        CooSink {
+            layout,
+            vals,
+            fresh: None,
+        }
+    }
+
+    /// The values, and the pairs if they are not the layout's.
+    pub fn finish(mut self) -> (Vec<f64>, Option<CooPairs>) {
+        let n = self.vals.len();
+        if self.fresh.is_none() && self.layout.map(|(r, _)| r.len()) != Some(n) {
+            self.diverge(n);
+        }
+        (self.vals, self.fresh)
+    }
+
+    /// Starts the pairs of their own from the layout's first `k`.
+    fn diverge(&mut self, k: usize) {
+        let (r, c) = self.layout.unwrap_or((&[], &[]));
+        self.fresh = Some((r[..k].to_vec(), c[..k].to_vec()));
+    }
+}
+
+impl MatrixSink for CooSink<'_> {
+    type Error = petsc::Error;
+    fn add(&mut self, rows: &[usize], cols: &[usize], vals: &[f64]) -> petsc::Result<()> {
+        for (a, &i) in rows.iter().enumerate() {
+            for (b, &j) in cols.iter().enumerate() {
+                let k = self.vals.len();
+                if self.fresh.is_none() {
+                    let same = self
+                        .layout
+                        .is_some_and(|(r, c)| r.get(k) == Some(&i) && c.get(k) == Some(&j));
+                    if !same {
+                        self.diverge(k);
+                    }
+                }
+                if let Some((r, c)) = &mut self.fresh {
+                    r.push(i);
+                    c.push(j);
+                }
+                self.vals.push(vals[a * cols.len() + b]);
+            }
+        }
+        Ok(())
+    }
+}
+
 /// `order` the positions of `idx` in ascending order of their values, `sorted` those values.
 fn ascending(idx: &[usize], order: &mut Vec<usize>, sorted: &mut Vec<usize>) {
     order.clear();

@@ -110,6 +110,31 @@ fn comm() -> petsc_sys::MPI_Comm {
     unsafe { petsc_sys::PETSC_COMM_WORLD }
 }
 
+/// Whether `flag` holds on any rank of `PETSC_COMM_WORLD` (MPI_Allreduce, logical or;
+/// collective: every rank calls it, in the same order as its other collective calls).
+pub fn any_rank(flag: bool) -> Result<bool> {
+    let send = i32::from(flag);
+    let mut recv = 0i32;
+    // SAFETY: both buffers hold one `i32` (MPI_INT32_T); `comm()` is PETSc's world
+    // communicator, valid while PETSc is initialised (every object's lifetime).
+    let rc = unsafe {
+        mpi::ffi::MPI_Allreduce(
+            (&send as *const i32).cast(),
+            (&mut recv as *mut i32).cast(),
+            1,
+            mpi::ffi::RSMPI_INT32_T,
+            mpi::ffi::RSMPI_LOR,
+            comm(),
+        )
+    };
+    match rc {
+        0 => Ok(recv != 0),
+        rc => Err(Error::invalid(format!(
+            "any_rank: MPI_Allreduce failed ({rc})"
+        ))),
+    }
+}
+
 /// Whether PETSc is still usable for destroying objects (initialised and not yet finalised).
 fn alive() -> bool {
     // SAFETY: plain reads of two PETSc global flags; single-threaded use (objects are !Send).

@@ -28,6 +28,9 @@ pub struct MatInfo {
 /// A sparse matrix (`MATAIJ`: MPIAIJ in parallel, SeqAIJ on one rank) on `PETSC_COMM_WORLD`.
 pub struct Matrix {
     raw: sys::Mat,
+    /// The (row, column) of every value of a COO assembly, in order
+    /// ([`Matrix::set_preallocation_coo`]).
+    coo: Option<(Vec<usize>, Vec<usize>)>,
     _not_send: NotSend,
 }
 
@@ -78,6 +81,7 @@ impl Matrix {
         unsafe { chk!(MatCreate(comm(), &mut raw))? };
         let mat = Matrix {
             raw,
+            coo: None,
             _not_send: NotSend::default(),
         };
         // SAFETY: `mat.raw` is a valid, not yet set up Mat; sizes, type and block size are set
@@ -169,6 +173,70 @@ impl Matrix {
     pub fn zero_entries(&mut self) -> Result<()> {
         // SAFETY: `self.raw` is a valid Mat.
         unsafe { chk!(MatZeroEntries(self.raw)) }
+    }
+
+    /// Makes the nonzero pattern that of the values at `rows` x `cols` (global numbers, one
+    /// pair per value, repeated pairs summed, rows of any rank), in the order in which
+    /// [`Matrix::set_values_coo`] gives them (MatSetPreallocationCOO; collective). It replaces
+    /// the preallocation; the pairs are kept ([`Matrix::coo_layout`]).
+    pub fn set_preallocation_coo(&mut self, rows: Vec<usize>, cols: Vec<usize>) -> Result<()> {
+        if rows.len() != cols.len() {
+            return Err(Error::invalid(format!(
+                "set_preallocation_coo: {} rows and {} columns",
+                rows.len(),
+                cols.len()
+            )));
+        }
+        // PETSc may overwrite the index arrays it is given: copies.
+        let mut i = rows
+            .iter()
+            .map(|&r| to_int(r))
+            .collect::<Result<Vec<_>>>()?;
+        let mut j = cols
+            .iter()
+            .map(|&c| to_int(c))
+            .collect::<Result<Vec<_>>>()?;
+        let n = sys::PetscCount::try_from(i.len())
+            .map_err(|_| Error::invalid("set_preallocation_coo: too many values"))?;
+        // SAFETY: `self.raw` is a valid Mat; `i` and `j` hold `n` indices each, alive and
+        // writable for the call (PETSc copies what it keeps).
+        unsafe {
+            chk!(MatSetPreallocationCOO(
+                self.raw,
+                n,
+                i.as_mut_ptr(),
+                j.as_mut_ptr()
+            ))?
+        };
+        self.coo = Some((rows, cols));
+        Ok(())
+    }
+
+    /// The (rows, columns) of the last [`Matrix::set_preallocation_coo`], if any.
+    pub fn coo_layout(&self) -> Option<(&[usize], &[usize])> {
+        self.coo.as_ref().map(|(r, c)| (r.as_slice(), c.as_slice()))
+    }
+
+    /// Sets every value of the matrix from `vals`, one per pair of the COO layout, in its order
+    /// (MatSetValuesCOO with INSERT_VALUES: repeated pairs summed, values of other ranks' rows
+    /// sent; collective; the matrix is assembled after).
+    pub fn set_values_coo(&mut self, vals: &[f64]) -> Result<()> {
+        let n = self.coo.as_ref().map(|(r, _)| r.len());
+        if n != Some(vals.len()) {
+            return Err(Error::invalid(format!(
+                "set_values_coo: {} values for a COO layout of {n:?}",
+                vals.len()
+            )));
+        }
+        // SAFETY: `self.raw` is a valid Mat preallocated by MatSetPreallocationCOO with
+        // `vals.len()` pairs; `vals` is only read.
+        unsafe {
+            chk!(MatSetValuesCOO(
+                self.raw,
+                vals.as_ptr(),
+                InsertMode::Insert.raw()
+            ))
+        }
     }
 
     /// Whether the matrix has been assembled (MatAssembled): a preallocated matrix has its

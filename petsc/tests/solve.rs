@@ -487,6 +487,67 @@ fn check_dirichlet(ctx: &Ctx) -> Check {
     Ok(())
 }
 
+fn check_coo(ctx: &Ctx) -> Check {
+    // The 1D Laplacian by MatSetValues and by COO (MatSetPreallocationCOO + MatSetValuesCOO)
+    // from the same element loop, whose elements are split over the ranks otherwise than the
+    // rows (so some pairs are other ranks' rows): the same operator, then twice it after a
+    // second set of values; a value list of the wrong length is refused.
+    let nn = N + 2;
+    let (n_local, lo) = ctx.split(nn);
+    let hi = lo + n_local;
+    let (d, o) = nnz(lo, hi, |i| (i.saturating_sub(1)..(i + 2).min(nn)).collect());
+    let new = || {
+        p(Matrix::new_aij(
+            &ctx.petsc, n_local, n_local, nn, nn, 1, &d, &o,
+        ))
+    };
+    let mut a = new()?;
+    let (mut x, mut b) = p(a.create_vecs())?;
+    assemble_laplacian(ctx, &mut a, &mut b, nn, Some, 1.0)?;
+    let mut c = new()?;
+    ensure!(c.coo_layout().is_none(), "a layout before any");
+    let (n_mine, e0) = ctx.split(nn - 1);
+    let (rows, cols): (Vec<usize>, Vec<usize>) = (e0..e0 + n_mine)
+        .flat_map(|e| [(e, e), (e, e + 1), (e + 1, e), (e + 1, e + 1)])
+        .unzip();
+    let vals = |scale: f64| -> Vec<f64> {
+        (0..n_mine)
+            .flat_map(|_| [scale, -scale, -scale, scale])
+            .collect()
+    };
+    p(c.set_preallocation_coo(rows.clone(), cols))?;
+    ensure!(
+        c.coo_layout().map(|(r, _)| r) == Some(rows.as_slice()),
+        "the layout kept"
+    );
+    let product = |m: &Matrix, x: &Vector| -> Result<Vec<f64>, String> {
+        let mut y = p(x.duplicate())?;
+        p(m.mult(x, &mut y))?;
+        p(y.with_array(|v| v.to_vec()))
+    };
+    let owned: Vec<usize> = (lo..hi).collect();
+    let xs: Vec<f64> = owned.iter().map(|&i| (i * i) as f64).collect();
+    p(x.set_values(&owned, &xs, InsertMode::Insert))?;
+    p(x.assemble())?;
+    let ax = product(&a, &x)?;
+    for scale in [1.0, 2.0] {
+        p(c.set_values_coo(&vals(scale)))?;
+        let cx = product(&c, &x)?;
+        let expected: Vec<f64> = ax.iter().map(|v| scale * v).collect();
+        ensure!(cx == expected, "scale {scale}: {cx:?} against {expected:?}");
+    }
+    ensure!(
+        c.set_values_coo(&vals(1.0)[1..]).is_err(),
+        "a value list of the wrong length accepted"
+    );
+    // The agreement a re-layout needs: true on one rank is true on all.
+    ensure!(
+        p(petsc::any_rank(ctx.rank == ctx.size - 1))? && !p(petsc::any_rank(false))?,
+        "any_rank"
+    );
+    Ok(())
+}
+
 fn check_rigid_body(ctx: &Ctx) -> Check {
     // 2D: 3 nodes per rank, 2 displacement rows per node, identity matrix with block size 2.
     let nodes = 3;
@@ -995,6 +1056,7 @@ fn main() {
         ("preallocation_error", check_preallocation_error),
         ("ghosts", check_ghosts),
         ("dirichlet_zero_rows_columns", check_dirichlet),
+        ("coo_assembly", check_coo),
         ("rigid_body_near_null_space", check_rigid_body),
         ("fieldsplit_is", check_fieldsplit),
         (

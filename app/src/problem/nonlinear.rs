@@ -195,6 +195,10 @@ pub fn solve_step(
             p_rows,
             p_scale,
             shift: pseudo_shift(&how)?,
+            // A Jacobian that depends on the iterate is assembled in every Newton iteration:
+            // in COO form. A linear problem's is assembled once per step size (see
+            // `Operator`), by MatSetValues, which keeps no more than the matrix.
+            coo: model.cracks.is_some() || model.heat.is_some(),
             t,
             rank,
         };

@@ -8,13 +8,13 @@ use super::loads::StationLoads;
 use super::sources::PointSource;
 use super::system::facet_set;
 use crate::discretization::MeshEntities;
-use crate::state::{LocalValues, MatSink, VecSink};
+use crate::state::{CooSink, LocalValues, MatSink, VecSink};
 use petsc::{InsertMode, Matrix, Vector};
 use porofrac_mesh::Mesh;
 use porofrac_physics::assembly::{
     assemble_boundary_jacobian, assemble_boundary_residual, assemble_interface_jacobian,
     assemble_interface_residual, assemble_jacobian, assemble_residual, CellSet, Field,
-    InterfaceFields, InterfaceSet, InterfaceTerm, TimeLevel, VolumeTerm,
+    InterfaceFields, InterfaceSet, InterfaceTerm, MatrixSink, TimeLevel, VolumeTerm,
 };
 use porofrac_physics::terms::point_source_residual;
 use std::ops::Range;
@@ -60,6 +60,10 @@ pub struct Discrete<'a> {
     /// 1 on every row but the mass-balance ones (p_scale), if p_scale is not 1.
     pub row_scale: Option<Vector>,
     pub shift: Option<Shift>,
+    /// Whether the Jacobian is assembled in COO form (MatSetValuesCOO: no search for each
+    /// value's place, at the price of keeping the row and column of every element-matrix value):
+    /// for problems that assemble it in every Newton iteration (see `nonlinear::solve_step`).
+    pub coo: bool,
     /// The station (s), for the fault-injection hook, and this rank.
     pub t: f64,
     pub rank: usize,
@@ -150,47 +154,16 @@ impl Discrete<'_> {
     /// scaled by p_scale, then the pseudo-time shift).
     pub fn matrix(&self, xk: &Vector, a: &mut Matrix) -> Result<(), String> {
         let state = LocalValues::new(xk, self.ghosts).map_err(|x| text(&x))?;
-        a.zero_entries().map_err(|x| text(&x))?;
-        let tl = Some(self.time);
-        let mut result = assemble_jacobian(
-            &self.set,
-            self.fields,
-            &state,
-            tl,
-            self.jacobian_terms,
-            &mut MatSink::new(a),
-        )
-        .map_err(|x| text(&x));
-        for (mine, term) in &self.loads.boundary {
-            if result.is_ok() {
-                result = assemble_boundary_jacobian(
-                    &facet_set(self.mesh, self.facets, mine),
-                    self.fields,
-                    &state,
-                    &[term.as_ref()],
-                    &mut MatSink::new(a),
-                )
-                .map_err(|x| text(&x));
+        match self.coo {
+            true => self.assemble_coo(&state, a)?,
+            false => {
+                a.zero_entries().map_err(|x| text(&x))?;
+                let result = self.add_jacobian(&state, &mut MatSink::new(a));
+                // Assembly is collective: every rank gets here, even after a local failure.
+                a.assemble().map_err(|x| text(&x))?;
+                result?;
             }
         }
-        for (heat, td) in &self.loads.injected {
-            if result.is_ok() {
-                result = a.add_values(td, td, &heat.jacobian()).map_err(|x| text(&x));
-            }
-        }
-        if result.is_ok() && !self.interface_terms.is_empty() {
-            result = assemble_interface_jacobian(
-                &self.lips,
-                self.lip_fields,
-                &state,
-                tl,
-                self.interface_terms,
-                &mut MatSink::new(a),
-            )
-            .map_err(|x| text(&x));
-        }
-        a.assemble().map_err(|x| text(&x))?;
-        result?;
         if let Some(l) = &self.row_scale {
             a.scale_rows(l).map_err(|x| text(&x))?;
         }
@@ -199,5 +172,65 @@ impl Discrete<'_> {
         }
         a.zero_rows_columns(self.fixed, 1.0, None, None)
             .map_err(|x| text(&x))
+    }
+
+    /// The element matrices of the Jacobian (volume, boundary, injected heat, interface) into
+    /// `sink`, always in the same order for the same system.
+    fn add_jacobian<S: MatrixSink<Error = petsc::Error>>(
+        &self,
+        state: &LocalValues,
+        sink: &mut S,
+    ) -> Result<(), String> {
+        let tl = Some(self.time);
+        assemble_jacobian(&self.set, self.fields, state, tl, self.jacobian_terms, sink)
+            .map_err(|x| text(&x))?;
+        for (mine, term) in &self.loads.boundary {
+            let facets = facet_set(self.mesh, self.facets, mine);
+            assemble_boundary_jacobian(&facets, self.fields, state, &[term.as_ref()], sink)
+                .map_err(|x| text(&x))?;
+        }
+        for (heat, td) in &self.loads.injected {
+            sink.add(td, td, &heat.jacobian()).map_err(|x| text(&x))?;
+        }
+        if !self.interface_terms.is_empty() {
+            assemble_interface_jacobian(
+                &self.lips,
+                self.lip_fields,
+                state,
+                tl,
+                self.interface_terms,
+                sink,
+            )
+            .map_err(|x| text(&x))?;
+        }
+        Ok(())
+    }
+
+    /// The Jacobian assembled in COO form ([`Discrete::coo`]): the values of every element
+    /// matrix in order, set at once (MatSetValuesCOO); the pattern set again
+    /// (MatSetPreallocationCOO) when the blocks are not those of the last assembly on some rank.
+    /// Collective, also after a local failure (then the values are padded to the layout).
+    fn assemble_coo(&self, state: &LocalValues, a: &mut Matrix) -> Result<(), String> {
+        let mut sink = CooSink::new(a.coo_layout());
+        let result = self.add_jacobian(state, &mut sink);
+        let (mut vals, fresh) = sink.finish();
+        let have = a.coo_layout().is_some();
+        // A failed rank's partial blocks replace the layout only if there is none yet.
+        let mine = fresh.is_some() && (result.is_ok() || !have);
+        let pe = |x: petsc::Error| text(&x);
+        if petsc::any_rank(mine).map_err(pe)? {
+            let (rows, cols) = match (mine, fresh, a.coo_layout()) {
+                (true, Some(f), _) => f,
+                (_, _, Some((r, c))) => (r.to_vec(), c.to_vec()),
+                (_, Some(f), None) => f,
+                (_, None, None) => (Vec::new(), Vec::new()),
+            };
+            a.set_preallocation_coo(rows, cols).map_err(pe)?;
+        }
+        if result.is_err() {
+            vals.resize(a.coo_layout().map_or(0, |(r, _)| r.len()), 0.0);
+        }
+        a.set_values_coo(&vals).map_err(pe)?;
+        result
     }
 }
