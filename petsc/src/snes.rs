@@ -357,9 +357,9 @@ impl<'a> Snes<'a> {
         unsafe { chk!(SNESSetLagJacobian(self.raw, lag)) }
     }
 
-    /// The maximum number of Newton iterations (SNESGetTolerances), e.g. to restore it after
-    /// a solve that changed it.
-    pub fn max_iterations(&self) -> Result<usize> {
+    /// The absolute tolerance on |F| and the maximum number of Newton iterations
+    /// (SNESGetTolerances).
+    fn tolerances(&self) -> Result<(f64, sys::PetscInt)> {
         let (mut atol, mut rtol, mut stol) = (0.0, 0.0, 0.0);
         let (mut its, mut funcs): (sys::PetscInt, sys::PetscInt) = (0, 0);
         // SAFETY: valid SNES; every output pointer is written.
@@ -368,7 +368,24 @@ impl<'a> Snes<'a> {
                 self.raw, &mut atol, &mut rtol, &mut stol, &mut its, &mut funcs
             ))?
         };
-        Ok(to_usize(its))
+        Ok((atol, its))
+    }
+
+    /// The maximum number of Newton iterations (SNESGetTolerances), e.g. to restore it after
+    /// a solve that changed it.
+    pub fn max_iterations(&self) -> Result<usize> {
+        Ok(to_usize(self.tolerances()?.1))
+    }
+
+    /// Whether the last solve found a solution: a positive converged reason, except
+    /// CONVERGED_FNORM_ABS with |F| above the absolute tolerance. PETSc's `cp` line search
+    /// reports that when it stops at the initial point because F.Y < atol_ls |Y| (a Newton step
+    /// orthogonal to F, or the huge step of a near-singular Jacobian), whatever |F| is.
+    pub fn solved(&self) -> Result<bool> {
+        let reason = self.converged_reason()?;
+        let false_abs =
+            reason == sys::SNES_CONVERGED_FNORM_ABS && self.function_norm()? > self.tolerances()?.0;
+        Ok(reason > 0 && !false_abs)
     }
 
     /// Newton iterations of the last solve.

@@ -698,8 +698,59 @@ fn check_domain_backtracking(ctx: &Ctx) -> Check {
     Ok(())
 }
 
+/// A linear F(x) = A x - b whose A is made of 2 x 2 rotations by 90 degrees (antisymmetric,
+/// so is its inverse): from x = 0 the Newton step y = A^-1 b is exact, and orthogonal to F. The
+/// `cp` line search then stops at the initial point and PETSc reports CONVERGED_FNORM_ABS with
+/// |F| = |b|: `solved` says no; with `bt` one step solves it and `solved` says yes.
+fn check_false_convergence_of_cp(ctx: &Ctx) -> Check {
+    let n = 2 * N_LINEAR;
+    let (local, lo) = ctx.split(n);
+    let partner = |i: usize| i ^ 1;
+    let (d, o): (Vec<usize>, Vec<usize>) = (lo..lo + local)
+        .map(|i| match (lo..lo + local).contains(&partner(i)) {
+            true => (1, 0),
+            false => (0, 1),
+        })
+        .unzip();
+    let rotations = || -> Result<Matrix, String> {
+        let mut a = p(Matrix::new_aij(&ctx.petsc, local, local, n, n, 1, &d, &o))?;
+        for i in lo..lo + local {
+            let v = if i % 2 == 0 { 1.0 } else { -1.0 };
+            p(a.set_values(&[i], &[partner(i)], &[v], InsertMode::Insert))?;
+        }
+        p(a.assemble())?;
+        Ok(a)
+    };
+    let (l, mut a) = (rotations()?, rotations()?);
+    let mut b = p(Vector::new_mpi(&ctx.petsc, local, n))?;
+    p(b.set(1.0))?;
+    p(options::insert_string(
+        "-rot_ksp_type gmres -rot_pc_type none -rot_ksp_rtol 1e-14",
+    ))?;
+    for (line_search, solved) in [("cp", false), ("bt", true)] {
+        let mut snes = p(Snes::new(&ctx.petsc))?;
+        p(snes.set_options_prefix("rot_"))?;
+        p(snes.set_function(None, |x: &Vector, f: &mut Vector| {
+            p(l.mult(x, f))?;
+            p(f.axpy(-1.0, &b))
+        }))?;
+        p(snes.set_jacobian(&mut a, |_x: &Vector, _a: &mut Matrix| Ok(())))?;
+        p(snes.set_from_options())?;
+        p(snes.set_line_search_type(line_search))?;
+        let mut x = p(Vector::new_mpi(&ctx.petsc, local, n))?;
+        p(snes.solve(&mut x))?;
+        let (reason, norm) = (p(snes.reason_name())?, p(snes.function_norm())?);
+        ensure!(
+            p(snes.solved())? == solved && (solved || reason == "CONVERGED_FNORM_ABS"),
+            "{line_search}: {reason} with |F| = {norm:e}, solved should be {solved}"
+        );
+    }
+    Ok(())
+}
+
 fn main() {
     let checks: &[(&str, CheckFn)] = &[
+        ("false_convergence_of_cp", check_false_convergence_of_cp),
         ("nonlinear_newton_quadratic", check_nonlinear_newton),
         ("linear_one_newton_step", check_linear_one_step),
         ("scoped_solves_lend_closures_per_call", check_scoped_solves),

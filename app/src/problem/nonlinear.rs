@@ -468,7 +468,7 @@ fn newton(
     snes.solve_scoped(x, (jac, pre), residual, jacobian)
         .map_err(|e| Fatal::runtime(format!("t = {t:.6e} s: {e}")))?;
     let ksp = snes.ksp()?;
-    let report = SolverReport {
+    let mut report = SolverReport {
         ksp_type: ksp.ksp_type()?,
         pc_type: ksp.pc_type()?,
         iterations: snes.linear_iterations()?,
@@ -478,7 +478,16 @@ fn newton(
     };
     let newton = snes.iterations()?;
     x.ghost_update()?;
-    let converged = report.converged_reason > 0;
+    // Not `converged_reason > 0`: PETSc's `cp` line search can report a solve that never left a
+    // large |F| as converged (ci/bench-fracture at 40k DOFs: CONVERGED_FNORM_ABS at |F| = 1.1e8,
+    // the Newton step of the closed notch's near-singular Jacobian; see `Snes::solved`).
+    let converged = snes.solved()?;
+    if report.converged_reason > 0 && !converged {
+        report.reason = format!(
+            "{} at |F| = {:e}: not a solution",
+            report.reason, report.residual_norm
+        );
+    }
     let unconstrained = if station.want_unconstrained && converged {
         problem.unconstrained(x, &mut f0).map_err(Fatal::runtime)?;
         Some(f0.with_array(|a| a.to_vec())?)
