@@ -72,6 +72,31 @@ impl<'a> MatSink<'a> {
     }
 }
 
+/// `order` the positions of `idx` in ascending order of their values, `sorted` those values.
+fn ascending(idx: &[usize], order: &mut Vec<usize>, sorted: &mut Vec<usize>) {
+    order.clear();
+    order.extend(0..idx.len());
+    order.sort_unstable_by_key(|&k| idx[k]);
+    sorted.clear();
+    sorted.extend(order.iter().map(|&k| idx[k]));
+}
+
+impl MatrixSink for MatSink<'_> {
+    type Error = petsc::Error;
+    fn add(&mut self, rows: &[usize], cols: &[usize], vals: &[f64]) -> petsc::Result<()> {
+        let (r, c, v) = &mut self.sorted;
+        let (ro, co) = &mut self.order;
+        ascending(rows, ro, r);
+        ascending(cols, co, c);
+        v.clear();
+        for &i in ro.iter() {
+            let row = &vals[i * cols.len()..(i + 1) * cols.len()];
+            v.extend(co.iter().map(|&j| row[j]));
+        }
+        self.matrix.add_values(r, c, v)
+    }
+}
+
 /// The (row, column) pairs of a COO assembly, in order.
 pub type CooPairs = (Vec<usize>, Vec<usize>);
 
@@ -133,30 +158,5 @@ impl MatrixSink for CooSink<'_> {
             }
         }
         Ok(())
-    }
-}
-
-/// `order` the positions of `idx` in ascending order of their values, `sorted` those values.
-fn ascending(idx: &[usize], order: &mut Vec<usize>, sorted: &mut Vec<usize>) {
-    order.clear();
-    order.extend(0..idx.len());
-    order.sort_unstable_by_key(|&k| idx[k]);
-    sorted.clear();
-    sorted.extend(order.iter().map(|&k| idx[k]));
-}
-
-impl MatrixSink for MatSink<'_> {
-    type Error = petsc::Error;
-    fn add(&mut self, rows: &[usize], cols: &[usize], vals: &[f64]) -> petsc::Result<()> {
-        let (r, c, v) = &mut self.sorted;
-        let (ro, co) = &mut self.order;
-        ascending(rows, ro, r);
-        ascending(cols, co, c);
-        v.clear();
-        for &i in ro.iter() {
-            let row = &vals[i * cols.len()..(i + 1) * cols.len()];
-            v.extend(co.iter().map(|&j| row[j]));
-        }
-        self.matrix.add_values(r, c, v)
     }
 }

@@ -6,8 +6,8 @@ use petsc_sys as sys;
 
 use crate::error::chk;
 use crate::{
-    alive, comm, cstring, to_int, to_usize, type_name, IndexSet, Matrix, NotSend, Petsc, Result,
-    Vector,
+    alive, comm, cstring, petsc_bool, to_int, to_usize, type_name, IndexSet, Matrix, NotSend,
+    Petsc, Result, Vector,
 };
 
 /// A linear solver (`KSP`) on `PETSC_COMM_WORLD`, with its preconditioner.
@@ -103,24 +103,14 @@ impl Ksp {
     /// (KSPSetReusePreconditioner): with `-ksp_diagonal_scale`, every solve scales the operator in
     /// place and back, which would otherwise count as a new matrix and set the PC up again.
     pub fn set_reuse_preconditioner(&mut self, reuse: bool) -> Result<()> {
-        let flag = if reuse {
-            sys::PETSC_TRUE
-        } else {
-            sys::PETSC_FALSE
-        };
         // SAFETY: valid KSP.
-        unsafe { chk!(KSPSetReusePreconditioner(self.raw, flag)) }
+        unsafe { chk!(KSPSetReusePreconditioner(self.raw, petsc_bool(reuse))) }
     }
 
     /// Uses the content of `x` passed to [`Ksp::solve`] as the initial guess (default: zero).
     pub fn set_initial_guess_nonzero(&mut self, nonzero: bool) -> Result<()> {
-        let flag = if nonzero {
-            sys::PETSC_TRUE
-        } else {
-            sys::PETSC_FALSE
-        };
         // SAFETY: valid KSP.
-        unsafe { chk!(KSPSetInitialGuessNonzero(self.raw, flag)) }
+        unsafe { chk!(KSPSetInitialGuessNonzero(self.raw, petsc_bool(nonzero))) }
     }
 
     /// Reads `-ksp_*` / `-pc_*` options (with the prefix, if any) from the options database.

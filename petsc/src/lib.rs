@@ -110,6 +110,14 @@ fn comm() -> petsc_sys::MPI_Comm {
     unsafe { petsc_sys::PETSC_COMM_WORLD }
 }
 
+/// `b` as a `PetscBool`.
+fn petsc_bool(b: bool) -> petsc_sys::PetscBool {
+    match b {
+        true => petsc_sys::PETSC_TRUE,
+        false => petsc_sys::PETSC_FALSE,
+    }
+}
+
 /// Whether `flag` holds on any rank of `PETSC_COMM_WORLD` (MPI_Allreduce, logical or;
 /// collective: every rank calls it, in the same order as its other collective calls).
 pub fn any_rank(flag: bool) -> Result<bool> {

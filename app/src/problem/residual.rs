@@ -219,11 +219,12 @@ impl Discrete<'_> {
         let mine = fresh.is_some() && (result.is_ok() || !have);
         let pe = |x: petsc::Error| text(&x);
         if petsc::any_rank(mine).map_err(pe)? {
+            // This rank's new pairs, or (another rank's blocks changed) its layout again.
             let (rows, cols) = match (mine, fresh, a.coo_layout()) {
                 (true, Some(f), _) => f,
-                (_, _, Some((r, c))) => (r.to_vec(), c.to_vec()),
-                (_, Some(f), None) => f,
-                (_, None, None) => (Vec::new(), Vec::new()),
+                (_, _, layout) => {
+                    layout.map_or_else(Default::default, |(r, c)| (r.to_vec(), c.to_vec()))
+                }
             };
             a.set_preallocation_coo(rows, cols).map_err(pe)?;
         }
