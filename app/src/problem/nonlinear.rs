@@ -198,7 +198,7 @@ pub fn solve_step(
             // A Jacobian that depends on the iterate is assembled in every Newton iteration:
             // in COO form. A linear problem's is assembled once per step size (see
             // `Operator`), by MatSetValues, which keeps no more than the matrix.
-            coo: model.cracks.is_some() || model.heat.is_some(),
+            coo: !linear(model),
             t,
             rank,
         };
@@ -349,12 +349,17 @@ struct Operator {
     drained: bool,
 }
 
+/// Whether every term of `model` is linear in the unknowns (no cracks, no heat): its Jacobian
+/// does not depend on the iterate.
+fn linear(model: &Model<'_>) -> bool {
+    model.cracks.is_none() && model.heat.is_none()
+}
+
 impl Operator {
     /// The operator of `station` solved as `how`, if its Jacobian does not depend on the iterate.
     fn of(station: &Station<'_, '_>, how: &Solve<'_>) -> Option<Operator> {
         let model = station.model;
-        let linear = model.cracks.is_none() && model.heat.is_none();
-        (linear && matches!(how, Solve::Newton)).then_some(Operator {
+        (linear(model) && matches!(how, Solve::Newton)).then_some(Operator {
             dt: station.level.dt(),
             theta: station.level.theta(),
             p_scale: station.p_scale,
